@@ -1,0 +1,39 @@
+# Canonical scenario: AC 16 PD 70/100 as modelled by Rimša, Kačianauskas &
+# Sivilevičius (2014). Every key is documented in docs/scenario.md.
+name: canonical AC 16 PD 70/100 (Rimsa et al. 2014)
+particle:
+  youngs_modulus_pa: 3.0e10      # granite, §1.2
+  poisson_ratio: 0.25            # granite, §1.2
+  diameter_mm: 7.1               # §5.2 (eqn 24 on the gradation below gives 7.12)
+gradation:                       # assumed AC 16 curve (Fig 9 data not in the text), errata E-FIG9
+  sieves_mm:       [0.063, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 5.6, 8.0, 11.2, 16.0]
+  passing_percent: [7.0,   11.0,  17.0, 25.0, 34.0, 42.0, 52.0, 61.0, 73.0, 89.0, 100.0]
+  cutoff_mm: 1.0                 # eqn (24) leaves out particles < 1 mm
+film:
+  thickness_um: 0.0              # Table 2 row "0 (no film)"
+  youngs_modulus_pa: 4.0e7       # Fig 5 curve II; assumed for Table 2
+  poisson_ratio: 0.46            # not stated; assumed = matrix
+  law: { b: 11.0, m: 0.84 }      # eqn (3), granite
+matrix:
+  binder:                        # eqn (1), Table 1 (reference temperature)
+    e0_pa: 4.6e7
+    terms:
+      - { alpha: 0.905, tau_s: 0.113 }
+      - { alpha: 0.082, tau_s: 2.960 }
+  poisson_ratio: 0.46            # §1.2
+  wlf: { c1: 15.0, c2_k: 160.0, t_ref_c: 20.0 }   # eqn (2)
+  temperature_c: 60.0            # Marshall test temperature
+  mastic_factor: 2.0             # §5.2, Fig 10
+  particle_volume_fraction: 0.77 # eqn (25), §5.2
+interface:                       # NOT stated by the paper: calibrated to Table 2
+  gap_mm: 0.6680954              # Lg0, least squares (feasible 0.6448-0.6942 mm; 2h = 0.6463 mm is inside)
+  youngs_modulus_pa: 4.248790e6  # E_b, least squares (feasible 4.165e6-4.342e6 Pa)
+  provenance: "calibrated to Table 2 (asphalt-dem calibrate: two-parameter least squares, E_f = 4e7 Pa assumed); tests/calibration_table2.rs re-derives it"
+readings:                        # docs/errata.md argues each choice
+  prefactor: as_printed
+  k13_form: series
+  gap_geometry: one_sided
+  film_radius: adds
+  film_gap: shrinks_by_delta
+  interface_integral: closed_form
+  prony_form: printed

@@ -1,0 +1,172 @@
+//! Command-line interface: parses arguments and calls the library.
+//! Exit codes: 0 success, 2 bad input (scenario, `--set`, arguments), 1 other failures.
+
+use asphalt_dem::{calibrate, contact, io, scenario::Scenario, sweep};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "asphalt-dem",
+    version,
+    about = "DEM model of asphalt concrete and its virtual Marshall test (Rimsa et al. 2014)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args)]
+struct ScenarioArgs {
+    /// Scenario YAML file (default: the built-in canonical scenario).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Override a scenario key, e.g. --set film.thickness_um=12 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Two-particle connection element stiffness: every phase (eqns 16-23).
+    Stiffness {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fit the unstated gap Lg0 and interface modulus Eb to Table 2.
+    Calibrate {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Also calibrate every reading combination (the reading matrix).
+        #[arg(long)]
+        all_readings: bool,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fig 5 and Fig 6 data (CSV) and plots (SVG).
+    Sweep {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+}
+
+enum Failure {
+    Input(String),
+    Other(String),
+}
+
+impl From<asphalt_dem::scenario::ScenarioError> for Failure {
+    fn from(e: asphalt_dem::scenario::ScenarioError) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+impl From<contact::ContactError> for Failure {
+    fn from(e: contact::ContactError) -> Self {
+        match e {
+            contact::ContactError::Quadrature(_) => Failure::Other(e.to_string()),
+            _ => Failure::Input(e.to_string()),
+        }
+    }
+}
+impl From<io::IoError> for Failure {
+    fn from(e: io::IoError) -> Self {
+        Failure::Other(e.to_string())
+    }
+}
+
+fn load(a: &ScenarioArgs) -> Result<Scenario, Failure> {
+    Ok(Scenario::load(a.scenario.as_deref(), &a.sets)?)
+}
+
+fn json<T: serde::Serialize>(v: &T) -> Result<String, Failure> {
+    serde_json::to_string_pretty(v).map_err(|e| Failure::Other(e.to_string()))
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Stiffness { sc, json: as_json } => {
+            let s = load(&sc)?;
+            let r = contact::summary::stiffness_report(&s)?;
+            if as_json {
+                println!("{}", json(&r)?);
+            } else {
+                print!("{}", contact::summary::report_text(&r));
+            }
+        }
+        Command::Calibrate {
+            sc,
+            all_readings,
+            json: as_json,
+        } => {
+            let s = load(&sc)?;
+            let sum = calibrate::summary(
+                &s.contact_input(),
+                s.matrix_thickness_mm() * 1e-3,
+                all_readings,
+            )?;
+            if as_json {
+                println!("{}", json(&sum)?);
+            } else {
+                print!("{}", calibrate::summary_text(&sum));
+            }
+        }
+        Command::Sweep { sc, out } => {
+            let s = load(&sc)?;
+            let base = s.contact_input();
+            let f5 = sweep::fig5(&base)?;
+            let f6 = sweep::fig6(&base)?;
+            let files = vec![
+                (
+                    "fig5_k_vs_delta.csv".to_owned(),
+                    sweep::to_csv(&f5, "ef_pa", "delta_um").into_bytes(),
+                ),
+                (
+                    "fig6_k_vs_ef.csv".to_owned(),
+                    sweep::to_csv(&f6, "delta_um", "ef_pa").into_bytes(),
+                ),
+                (
+                    "fig5_k_vs_delta.svg".to_owned(),
+                    io::svg::line_chart("fig5", &sweep::fig5_chart(&f5))?.into_bytes(),
+                ),
+                (
+                    "fig6_k_vs_ef.svg".to_owned(),
+                    io::svg::line_chart("fig6", &sweep::fig6_chart(&f6))?.into_bytes(),
+                ),
+            ];
+            for p in io::write_atomic(&out, &files)? {
+                println!("wrote {}", p.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}

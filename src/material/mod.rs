@@ -1,0 +1,56 @@
+//! Materials of the model (paper §1.2 and §5.2).
+//!
+//! One file per concept:
+//!
+//! | file | paper | what |
+//! |---|---|---|
+//! | [`elastic`] | eqn (10) | isotropic elastic solid, confined modulus Ẽ = E/(1−ν²) |
+//! | [`prony`] | eqn (1), Table 1 | Prony series of the bitumen matrix (printed and relaxation forms) |
+//! | [`wlf`] | eqn (2) | Williams–Landel–Ferry temperature shift |
+//! | [`film`] | eqn (3) | bitumen film thickness law δ = B·D^m |
+//! | [`gradation`] | eqn (24), Fig 9 | sieve curve → mean particle size |
+//! | [`matrix`] | eqn (25), Fig 10 | matrix thickness between particles, mastic stiffening factor |
+
+pub mod elastic;
+pub mod film;
+pub mod gradation;
+pub mod matrix;
+pub mod prony;
+pub mod wlf;
+
+pub use elastic::Elastic;
+pub use film::FilmLaw;
+pub use gradation::Gradation;
+pub use prony::{Prony, PronyForm, PronyTerm};
+pub use wlf::Wlf;
+
+/// A material input outside its allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value}: allowed range is {allowed}")]
+pub struct RangeError {
+    /// Dotted scenario key (or parameter name) of the offending value.
+    pub field: String,
+    /// The value given.
+    pub value: f64,
+    /// The allowed range, in words.
+    pub allowed: &'static str,
+}
+
+impl RangeError {
+    pub fn new(field: impl Into<String>, value: f64, allowed: &'static str) -> Self {
+        Self {
+            field: field.into(),
+            value,
+            allowed,
+        }
+    }
+}
+
+/// `Ok(())` when `value` is finite and strictly positive.
+pub fn require_positive(field: &str, value: f64) -> Result<(), RangeError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(RangeError::new(field, value, "(0, +inf)"))
+    }
+}

@@ -1,0 +1,118 @@
+//! Parameter sweeps of the two-particle stiffness: the data behind Fig 5
+//! (k_total vs film thickness δ for three film moduli) and Fig 6 (k_total vs
+//! film modulus E_f for three thicknesses).
+
+use crate::contact::{ContactError, ContactInput, element_stiffness};
+use crate::io::svg::{Chart, Series};
+use serde::Serialize;
+
+/// Fig 5 curves I–III: E_f in Pa.
+pub const FIG5_EF_PA: [f64; 3] = [4e6, 4e7, 4e8];
+/// Fig 6 curves I–III: δ in µm.
+pub const FIG6_DELTA_UM: [f64; 3] = [4.0, 12.0, 50.0];
+
+/// One curve of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Curve {
+    /// The fixed parameter's value (E_f in Pa for Fig 5, δ in µm for Fig 6).
+    pub fixed: f64,
+    /// (swept value, k_total in N/m).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// k_total of `base` with δ and E_f replaced.
+pub fn k_total(base: &ContactInput, delta_um: f64, ef_pa: f64) -> Result<f64, ContactError> {
+    let mut c = *base;
+    c.delta_m = delta_um * 1e-6;
+    c.film.youngs_modulus_pa = ef_pa;
+    Ok(element_stiffness(&c)?.k_total)
+}
+
+/// Fig 5: δ = 0, 1, …, 50 µm for each E_f of [`FIG5_EF_PA`].
+pub fn fig5(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
+    FIG5_EF_PA
+        .iter()
+        .map(|&ef| {
+            let points = (0..=50)
+                .map(|i| {
+                    let d = i as f64;
+                    k_total(base, d, ef).map(|k| (d, k))
+                })
+                .collect::<Result<_, _>>()?;
+            Ok(Curve { fixed: ef, points })
+        })
+        .collect()
+}
+
+/// Fig 6: E_f = 10^5 … 10^10 Pa (10 points a decade) for each δ of [`FIG6_DELTA_UM`].
+pub fn fig6(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
+    FIG6_DELTA_UM
+        .iter()
+        .map(|&d| {
+            let points = (0..=50)
+                .map(|i| {
+                    let ef = libm::pow(10.0, 5.0 + i as f64 / 10.0);
+                    k_total(base, d, ef).map(|k| (ef, k))
+                })
+                .collect::<Result<_, _>>()?;
+            Ok(Curve { fixed: d, points })
+        })
+        .collect()
+}
+
+/// Long-format CSV of a sweep.
+pub fn to_csv(curves: &[Curve], fixed_name: &str, swept_name: &str) -> String {
+    let header = ["curve", fixed_name, swept_name, "k_total_n_per_m"];
+    let rows: Vec<Vec<f64>> = curves
+        .iter()
+        .enumerate()
+        .flat_map(|(i, c)| {
+            c.points
+                .iter()
+                .map(move |&(x, k)| vec![(i + 1) as f64, c.fixed, x, k])
+        })
+        .collect();
+    crate::io::csv::table(&header, &rows)
+}
+
+/// Chart of Fig 5's equivalent.
+pub fn fig5_chart(curves: &[Curve]) -> Chart {
+    let roman = ["I", "II", "III"];
+    Chart {
+        title: "Fig 5: total normal element stiffness vs film thickness".into(),
+        x_label: "film thickness delta (um)".into(),
+        y_label: "k_total (N/m)".into(),
+        log_x: false,
+        series: curves
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Series {
+                name: format!("{} - E_f = {:.0e} Pa", roman[i % 3], c.fixed),
+                points: c.points.clone(),
+            })
+            .collect(),
+        markers: crate::calibrate::TABLE2.to_vec(),
+        marker_label: "Table 2 (paper)".into(),
+    }
+}
+
+/// Chart of Fig 6's equivalent.
+pub fn fig6_chart(curves: &[Curve]) -> Chart {
+    let roman = ["I", "II", "III"];
+    Chart {
+        title: "Fig 6: total normal element stiffness vs film modulus".into(),
+        x_label: "film modulus E_f (Pa, log scale)".into(),
+        y_label: "k_total (N/m)".into(),
+        log_x: true,
+        series: curves
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Series {
+                name: format!("{} - delta = {} um", roman[i % 3], c.fixed),
+                points: c.points.clone(),
+            })
+            .collect(),
+        markers: vec![],
+        marker_label: String::new(),
+    }
+}
