@@ -9,6 +9,15 @@
 //! marshall), with [`calibrate`] fitting the unstated inputs of Table 2 and
 //! [`verification`] holding the paper-claim cases. docs/model.md maps every
 //! equation to its function and test.
+//!
+//! ```
+//! use asphalt_dem::{contact::element_stiffness, scenario::Scenario};
+//!
+//! // Table 2, delta = 50 um: k_total = 7.59e4 N/m to three significant figures.
+//! let sc = Scenario::load(None, &["film.thickness_um=50".to_string()]).unwrap();
+//! let k = element_stiffness(&sc.contact_input()).unwrap().k_total;
+//! assert_eq!(format!("{k:.2e}"), "7.59e4");
+//! ```
 
 pub mod calibrate;
 pub mod contact;

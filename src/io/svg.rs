@@ -92,7 +92,14 @@ pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
                 cc.configure_mesh()
                     .x_desc(chart.x_label.as_str())
                     .y_desc(chart.y_label.as_str())
-                    .y_label_formatter(&|v| format!("{v:.4e}"))
+                    .y_label_formatter(&|v| format!("{v:.3e}"))
+                    .x_label_formatter(&|v| {
+                        if chart.log_x {
+                            format!("{v:.0e}")
+                        } else {
+                            format!("{v}")
+                        }
+                    })
                     .draw()
                     .map_err(|e| perr(e.to_string()))?;
                 for (i, s) in chart.series.iter().enumerate() {
