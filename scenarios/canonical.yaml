@@ -37,3 +37,21 @@ readings:                        # docs/errata.md argues each choice
   film_gap: shrinks_by_delta
   interface_integral: closed_form
   prony_form: printed
+specimen:                        # §5.2, Fig 2e; EN 12697-34 / ASTM D6927 size
+  diameter_mm: 101.6             # paper rounds to 102
+  height_mm: 63.5                # paper rounds to 64
+  seed: 2014
+  packing: mean_size             # the paper's "average particle size" approach
+  particles: 1012                # §5.2
+  containment: centres           # centres inside the cylinder
+  mc_sweeps: 200                 # hard-sphere Monte Carlo sweeps that randomise the packing
+  target_volume_fraction: 0.40   # polydisperse mode only
+  min_diameter_mm: 4.0           # polydisperse mode only (sieve fractions below are left out)
+  max_attempts: 5000             # polydisperse mode only
+network:                         # §2.1, §5.2, Eqn (5)
+  selection: target_count
+  target_elements: 4812          # §5.2: 1012 nodes, 4812 elements
+  min_per_node: 6                # shortest edges each node keeps (6: rigid for both packings)
+  max_gap_mm: 1.0                # gap_cutoff selection only
+  stiffness: uniform             # every element gets the two-particle k_total
+  min_gap_mm: 0.01               # gap_dependent stiffness only

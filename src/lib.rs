@@ -19,10 +19,17 @@
 //! assert_eq!(format!("{k:.2e}"), "7.59e4");
 //! ```
 
+// Index loops mirror the equations (i, j, axis) and stay as written.
+#![allow(clippy::needless_range_loop)]
+
 pub mod calibrate;
 pub mod contact;
 pub mod io;
 pub mod material;
+pub mod network;
+pub mod pipeline;
 pub mod scenario;
+pub mod solver;
+pub mod specimen;
 pub mod sweep;
 pub mod verification;

@@ -48,6 +48,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Pack the Marshall specimen and build its network: specimen.json, specimen.vtk.
+    Specimen {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Fig 5 and Fig 6 data (CSV) and plots (SVG).
     Sweep {
         #[command(flatten)]
@@ -79,6 +87,16 @@ impl From<contact::ContactError> for Failure {
 impl From<io::IoError> for Failure {
     fn from(e: io::IoError) -> Self {
         Failure::Other(e.to_string())
+    }
+}
+
+impl From<asphalt_dem::pipeline::PipelineError> for Failure {
+    fn from(e: asphalt_dem::pipeline::PipelineError) -> Self {
+        if e.is_input() {
+            Failure::Input(e.to_string())
+        } else {
+            Failure::Other(e.to_string())
+        }
     }
 }
 
@@ -116,6 +134,24 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 println!("{}", json(&sum)?);
             } else {
                 print!("{}", calibrate::summary_text(&sum));
+            }
+        }
+        Command::Specimen { sc, out } => {
+            let s = load(&sc)?;
+            let (_, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
+            print!("{}", io::specimen_json::stats_text(&built.stats));
+            let files = vec![
+                (
+                    "specimen.json".to_owned(),
+                    io::specimen_json::specimen_json(&s.name, &built).into_bytes(),
+                ),
+                (
+                    "specimen.vtk".to_owned(),
+                    io::vtk::network_vtk(&s.name, &built.network, None).into_bytes(),
+                ),
+            ];
+            for p in io::write_atomic(&out, &files)? {
+                println!("wrote {}", p.display());
             }
         }
         Command::Sweep { sc, out } => {

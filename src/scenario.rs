@@ -28,6 +28,10 @@ pub struct Scenario {
     pub interface: Interface,
     /// Named readings of the ambiguous equations.
     pub readings: Readings,
+    /// The Marshall specimen and its packing.
+    pub specimen: crate::specimen::SpecimenConfig,
+    /// The connection-element network.
+    pub network: crate::network::NetworkConfig,
 }
 
 /// Particle solid and size.
@@ -117,6 +121,9 @@ pub enum ScenarioError {
     /// A value outside its range.
     #[error(transparent)]
     Range(#[from] RangeError),
+    /// The specimen section is inconsistent.
+    #[error(transparent)]
+    Specimen(crate::specimen::SpecimenError),
     /// The contact inputs are inconsistent (e.g. film thicker than the gap).
     #[error(transparent)]
     Contact(#[from] ContactError),
@@ -129,13 +136,26 @@ impl Scenario {
             .expect("canonical scenario is valid")
     }
 
-    /// Parse YAML text, apply `--set key=value` overrides, validate.
+    /// Parse YAML text laid over the canonical scenario (keys it does not
+    /// give keep their canonical values), apply `--set key=value`
+    /// overrides, validate.
     pub fn from_yaml(origin: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioError> {
-        let mut value: serde_yaml::Value =
-            serde_yaml::from_str(text).map_err(|e| ScenarioError::Yaml {
-                origin: origin.to_owned(),
-                message: e.to_string(),
-            })?;
+        let yerr = |e: serde_yaml::Error| ScenarioError::Yaml {
+            origin: origin.to_owned(),
+            message: e.to_string(),
+        };
+        let mut value: serde_yaml::Value = serde_yaml::from_str(CANONICAL_YAML).map_err(yerr)?;
+        let user: serde_yaml::Value = serde_yaml::from_str(text).map_err(yerr)?;
+        match user {
+            serde_yaml::Value::Mapping(_) => merge(&mut value, user),
+            serde_yaml::Value::Null => {}
+            _ => {
+                return Err(ScenarioError::Yaml {
+                    origin: origin.to_owned(),
+                    message: "a scenario must be a YAML mapping of sections".into(),
+                });
+            }
+        }
         for s in sets {
             apply_set(&mut value, s)?;
         }
@@ -241,6 +261,23 @@ impl Scenario {
             gap0_m: 1e-3 * self.interface.gap_mm,
             readings: self.readings,
         }
+    }
+}
+
+/// Lay `over` onto `base`: mappings merge key by key, anything else replaces.
+fn merge(base: &mut serde_yaml::Value, over: serde_yaml::Value) {
+    match (base, over) {
+        (serde_yaml::Value::Mapping(b), serde_yaml::Value::Mapping(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot, v) => *slot = v,
     }
 }
 

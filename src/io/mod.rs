@@ -6,7 +6,9 @@
 //! failing run leaves no partial outputs.
 
 pub mod csv;
+pub mod specimen_json;
 pub mod svg;
+pub mod vtk;
 
 use std::path::{Path, PathBuf};
 

@@ -1,0 +1,97 @@
+//! Bench (not a test): time and peak memory of packing, Delaunay,
+//! element selection and the rigidity check for 10^3, 10^4, 10^5 particles
+//! (the default mean-size specimen scaled at constant density, 4.755
+//! elements per node as in the paper's 4812/1012). Each size runs in its own
+//! process so its peak memory is its own. Run: `cargo bench --bench network`.
+use asphalt_dem::network::{self, delaunay, rigidity, select};
+use asphalt_dem::scenario::Scenario;
+use asphalt_dem::specimen;
+use std::time::Instant;
+
+fn peak_rss_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines().find(|l| l.starts_with("VmHWM:")).map(|l| {
+                l.split_whitespace()
+                    .nth(1)
+                    .unwrap_or("0")
+                    .parse::<f64>()
+                    .unwrap_or(0.0)
+            })
+        })
+        .unwrap_or(0.0)
+        / 1024.0
+}
+
+fn one(n: usize) {
+    let scale = (n as f64 / 1012.0).cbrt();
+    let sets = vec![
+        format!("specimen.particles={n}"),
+        format!("specimen.diameter_mm={}", 101.6 * scale),
+        format!("specimen.height_mm={}", 63.5 * scale),
+        format!(
+            "network.target_elements={}",
+            (4812.0 / 1012.0 * n as f64).round() as usize
+        ),
+    ];
+    let sc = Scenario::from_yaml("bench", "", &sets).expect("scenario");
+    let t0 = Instant::now();
+    let sp =
+        specimen::build(&sc.specimen, sc.diameter_mm() * 1e-3, &sc.gradation).expect("packing");
+    let t_pack = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let tri = delaunay::triangulate(&sp.centres).expect("delaunay");
+    let t_del = t1.elapsed().as_secs_f64();
+    let edges = tri.edges();
+    let t2 = Instant::now();
+    let pairs = select::select(&sc.network, &sp.centres, &sp.radii, &edges).expect("select");
+    let els: Vec<network::Element> = pairs
+        .iter()
+        .map(|&(i, j)| network::Element::new(i, j, &sp.centres, &sp.radii, 1.0))
+        .collect();
+    let t_sel = t2.elapsed().as_secs_f64();
+    let t3 = Instant::now();
+    let rig = rigidity::check(&sp.centres, &els).expect("rigid");
+    let t_rig = t3.elapsed().as_secs_f64();
+    println!(
+        "| {n} | {} | {} | {pack:.3} | {del:.3} | {sel:.3} | {rig:.3} | {:.1} | {} |",
+        tri.tets.len(),
+        els.len(),
+        peak_rss_mib(),
+        rig.zero_modes,
+        pack = t_pack,
+        del = t_del,
+        sel = t_sel,
+        rig = t_rig,
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(k) = args.iter().position(|a| a == "--size") {
+        one(args[k + 1].parse().expect("size"));
+        return;
+    }
+    println!(
+        "machine: {} cores; times in s (wall), memory = peak RSS of the process",
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    );
+    println!(
+        "| particles | tetrahedra | elements | packing s | Delaunay s | selection s | rigidity s | peak MiB | zero modes |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let exe = std::env::current_exe().expect("exe");
+    for n in [1_000usize, 10_000, 100_000] {
+        let o = std::process::Command::new(&exe)
+            .args(["--size", &n.to_string()])
+            .output()
+            .expect("run");
+        print!("{}", String::from_utf8_lossy(&o.stdout));
+        if !o.status.success() {
+            eprintln!("size {n} failed: {}", String::from_utf8_lossy(&o.stderr));
+        }
+    }
+}

@@ -1,0 +1,195 @@
+//! The structural network (paper §2.1, Fig 2d, Eqn 5): a Delaunay
+//! tetrahedralisation of the particle centres, a deterministic selection of
+//! its edges as connection elements, a rigidity check, and per-element data.
+//!
+//! | file | what |
+//! |---|---|
+//! | [`delaunay`] | Bowyer–Watson on exact predicates |
+//! | [`select`] | which Delaunay edges become connection elements |
+//! | [`element`] | per-element geometry (n, L, gap) and stiffness k_n |
+//! | [`rigidity`] | the six-zero-mode check, floppy nodes by id |
+//! | [`stats`] | counts and distributions |
+
+pub mod delaunay;
+pub mod element;
+pub mod rigidity;
+pub mod select;
+pub mod stats;
+
+pub use element::Element;
+
+use serde::{Deserialize, Serialize};
+
+/// How elements are chosen from the Delaunay edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Selection {
+    /// Each node's `min_per_node` shortest edges, then the globally shortest
+    /// until `target_elements` (paper: 4812 for 1012 nodes).
+    TargetCount,
+    /// Every Delaunay edge.
+    AllDelaunay,
+    /// Each node's `min_per_node` shortest edges (by gap), then every edge whose
+    /// surface gap is at most `max_gap_mm` (for the polydisperse packing).
+    GapCutoff,
+}
+
+/// How each element's stiffness k_n is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StiffnessRule {
+    /// Every element gets the canonical two-particle k_total (the paper's approach).
+    Uniform,
+    /// Each element's own radii and gap in the two-particle model (eqns 16–23),
+    /// the gap floored at `min_gap_mm`.
+    GapDependent,
+}
+
+/// Scenario section `network`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkConfig {
+    /// Selection rule.
+    pub selection: Selection,
+    /// Number of elements for `target_count` (paper: 4812).
+    pub target_elements: usize,
+    /// Shortest edges every node keeps.
+    pub min_per_node: usize,
+    /// Largest surface gap kept by `gap_cutoff`, mm.
+    pub max_gap_mm: f64,
+    /// Stiffness rule.
+    pub stiffness: StiffnessRule,
+    /// Smallest gap used by `gap_dependent`, mm.
+    pub min_gap_mm: f64,
+}
+
+/// A network ready for assembly.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Network {
+    /// Node positions, m.
+    pub nodes: Vec<[f64; 3]>,
+    /// Node radii, m.
+    pub radii: Vec<f64>,
+    /// Connection elements.
+    pub elements: Vec<Element>,
+}
+
+/// Why a network could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NetworkError {
+    /// Triangulation failed.
+    #[error(transparent)]
+    Delaunay(#[from] delaunay::DelaunayError),
+    /// A value out of range.
+    #[error(transparent)]
+    Range(#[from] crate::material::RangeError),
+    /// The element stiffness failed.
+    #[error(transparent)]
+    Contact(#[from] crate::contact::ContactError),
+    /// The requested element count is outside what the selection can give.
+    #[error(
+        "network.target_elements = {target}: allowed range is [{min}, {max}] ({min} = every node's network.min_per_node shortest edges, {max} = Delaunay edges)"
+    )]
+    TargetOutOfRange {
+        /// Requested.
+        target: usize,
+        /// Mandatory elements.
+        min: usize,
+        /// Delaunay edges.
+        max: usize,
+    },
+    /// The network is not rigid.
+    #[error(transparent)]
+    Rigidity(#[from] rigidity::RigidityError),
+}
+
+/// A built network with its provenance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Built {
+    /// The network.
+    pub network: Network,
+    /// Statistics.
+    pub stats: stats::Stats,
+    /// Rigidity certificate.
+    pub rigidity: rigidity::RigidityReport,
+}
+
+/// Element stiffness under the chosen rule.
+fn element_k(
+    cfg: &NetworkConfig,
+    base: &crate::contact::ContactInput,
+    uniform_k: f64,
+    ri: f64,
+    rj: f64,
+    gap: f64,
+) -> Result<f64, NetworkError> {
+    match cfg.stiffness {
+        StiffnessRule::Uniform => Ok(uniform_k),
+        StiffnessRule::GapDependent => {
+            let mut c = *base;
+            c.rp_m = 0.5 * (ri + rj);
+            let floor = cfg.min_gap_mm * 1e-3 + c.readings.film_gap.shrink_factor() * c.delta_m;
+            c.gap0_m = gap.max(floor);
+            Ok(crate::contact::element_stiffness(&c)?.k_total)
+        }
+    }
+}
+
+/// Check the section's ranges.
+pub fn validate(cfg: &NetworkConfig) -> Result<(), crate::material::RangeError> {
+    use crate::material::{RangeError, require_positive};
+    if cfg.min_per_node < 3 {
+        return Err(RangeError::new(
+            "network.min_per_node",
+            cfg.min_per_node as f64,
+            "[3, +inf) (a node needs 3 bars)",
+        ));
+    }
+    require_positive("network.max_gap_mm", cfg.max_gap_mm)?;
+    require_positive("network.min_gap_mm", cfg.min_gap_mm)?;
+    Ok(())
+}
+
+/// Triangulate the specimen, select elements, give them stiffness, check rigidity.
+pub fn build(
+    sp: &crate::specimen::Specimen,
+    cfg: &NetworkConfig,
+    base: &crate::contact::ContactInput,
+) -> Result<Built, NetworkError> {
+    validate(cfg)?;
+    let tri = delaunay::triangulate(&sp.centres)?;
+    let edges = tri.edges();
+    let pairs = select::select(cfg, &sp.centres, &sp.radii, &edges)?;
+    let uniform_k = crate::contact::element_stiffness(base)?.k_total;
+    let mut elements = Vec::with_capacity(pairs.len());
+    for (i, j) in pairs {
+        let mut e = Element::new(i, j, &sp.centres, &sp.radii, 0.0);
+        e.k_n = element_k(
+            cfg,
+            base,
+            uniform_k,
+            sp.radii[i as usize],
+            sp.radii[j as usize],
+            e.gap,
+        )?;
+        elements.push(e);
+    }
+    let rig = rigidity::check(&sp.centres, &elements)?;
+    let network = Network {
+        nodes: sp.centres.clone(),
+        radii: sp.radii.clone(),
+        elements,
+    };
+    let st = stats::stats(
+        &network,
+        tri.tets.len(),
+        edges.len(),
+        sp.volume_fraction(),
+        &rig,
+    );
+    Ok(Built {
+        network,
+        stats: st,
+        rigidity: rig,
+    })
+}

@@ -1,0 +1,238 @@
+//! Rigidity of a bar network: it must have exactly six zero-energy modes (the
+//! rigid-body motions of 3D space) before any solve.
+//!
+//! Method: nodes with fewer than three elements cannot be held by bars and are
+//! reported at once. Otherwise six degrees of freedom are fixed by the 3-2-1
+//! rule — node a (nearest the centroid): x, y, z; node b (farthest from a):
+//! the two axes most perpendicular to ab; node c (farthest from line ab): the
+//! axis along which rotation about ab moves it most — which removes exactly
+//! the rigid-body motions. The reduced stiffness (unit k_n, so geometry alone
+//! decides) is then positive definite iff the network is rigid. It is
+//! factorised (faer Cholesky); inverse iteration gives its smallest
+//! eigenvalue λ_min. λ_min / max(K_ii) < 1e-10, or a failed factorisation,
+//! means a mechanism; its mode shape (from inverse iteration on K + ε I)
+//! names the nodes that move.
+
+use super::Element;
+use crate::solver::{Dofs, SpdSolver, assemble};
+use serde::Serialize;
+
+/// Relative size of λ_min below which the network counts as a mechanism.
+pub const ZERO_MODE_TOL: f64 = 1e-10;
+
+/// A rigid network's certificate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RigidityReport {
+    /// Zero-energy modes of the free network (6 when rigid).
+    pub zero_modes: usize,
+    /// λ_min / max(K_ii) of the 3-2-1-constrained unit-stiffness matrix.
+    pub lambda_min_ratio: f64,
+    /// The six constrained (node, axis) pairs.
+    pub constrained: Vec<(u32, u8)>,
+}
+
+/// Why a network is not rigid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RigidityError {
+    /// Nodes held by fewer than three elements.
+    #[error(
+        "network is not rigid: nodes {nodes:?} have fewer than 3 connection elements (floating or under-constrained)"
+    )]
+    UnderConnected {
+        /// Node ids.
+        nodes: Vec<u32>,
+    },
+    /// A mechanism beyond the six rigid-body modes.
+    #[error(
+        "network is not rigid: it has more than 6 zero-energy modes (lambda_min/max K_ii = {ratio:e}); nodes that move in the mechanism: {nodes:?}"
+    )]
+    Mechanism {
+        /// The nodes with the largest motion in the mode.
+        nodes: Vec<u32>,
+        /// λ_min / max(K_ii).
+        ratio: f64,
+    },
+    /// Too few nodes.
+    #[error("network has {0} nodes: at least 4 are needed")]
+    TooSmall(usize),
+    /// Linear algebra failure.
+    #[error("rigidity check failed: {0}")]
+    Solver(String),
+}
+
+fn d2(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
+/// The 3-2-1 constrained dofs for `nodes`.
+pub fn three_two_one(nodes: &[[f64; 3]]) -> Vec<(u32, u8)> {
+    let n = nodes.len() as f64;
+    let mut cen = [0.0; 3];
+    for p in nodes {
+        for a in 0..3 {
+            cen[a] += p[a] / n;
+        }
+    }
+    let argbest = |f: &dyn Fn(usize) -> f64, maximise: bool| -> usize {
+        let mut best = 0;
+        for i in 1..nodes.len() {
+            let (v, b) = (f(i), f(best));
+            if (maximise && v > b) || (!maximise && v < b) {
+                best = i;
+            }
+        }
+        best
+    };
+    let a = argbest(&|i| d2(nodes[i], cen), false);
+    let b = argbest(&|i| d2(nodes[i], nodes[a]), true);
+    let pa = nodes[a];
+    let ab = [
+        nodes[b][0] - pa[0],
+        nodes[b][1] - pa[1],
+        nodes[b][2] - pa[2],
+    ];
+    let l = (ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2]).sqrt();
+    let u = [ab[0] / l, ab[1] / l, ab[2] / l];
+    let cross = |v: [f64; 3]| {
+        [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ]
+    };
+    let c = argbest(
+        &|i| {
+            let w = cross([
+                nodes[i][0] - pa[0],
+                nodes[i][1] - pa[1],
+                nodes[i][2] - pa[2],
+            ]);
+            w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
+        },
+        true,
+    );
+    // b: the two axes with the smallest |u| components.
+    let mut ax: Vec<u8> = vec![0, 1, 2];
+    ax.sort_by(|&p, &q| u[p as usize].abs().total_cmp(&u[q as usize].abs()));
+    let w = cross([
+        nodes[c][0] - pa[0],
+        nodes[c][1] - pa[1],
+        nodes[c][2] - pa[2],
+    ]);
+    let cax = (0..3u8)
+        .max_by(|&p, &q| w[p as usize].abs().total_cmp(&w[q as usize].abs()))
+        .unwrap_or(0);
+    vec![
+        (a as u32, 0),
+        (a as u32, 1),
+        (a as u32, 2),
+        (b as u32, ax[0]),
+        (b as u32, ax[1]),
+        (c as u32, cax),
+    ]
+}
+
+fn unit_elements(elements: &[Element]) -> Vec<Element> {
+    elements
+        .iter()
+        .map(|e| Element { k_n: 1.0, ..*e })
+        .collect()
+}
+
+/// Smallest eigenvalue estimate and its vector by inverse iteration.
+fn inverse_iteration(s: &SpdSolver) -> (f64, Vec<f64>) {
+    let n = s.n();
+    let mut x: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64 / 7.0).collect();
+    let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let nx = norm(&x);
+    x.iter_mut().for_each(|a| *a /= nx);
+    for _ in 0..60 {
+        let mut y = s.solve(&x);
+        let ny = norm(&y);
+        if !(ny.is_finite() && ny > 0.0) {
+            break;
+        }
+        y.iter_mut().for_each(|a| *a /= ny);
+        x = y;
+    }
+    let kx = s.apply(&x);
+    let lambda: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+    (lambda, x)
+}
+
+fn moving_nodes(dofs: &Dofs, x: &[f64], n_nodes: usize) -> Vec<u32> {
+    let mut amp = vec![0.0; n_nodes];
+    for (d, e) in dofs.eq.iter().enumerate() {
+        if let Some(k) = e {
+            amp[d / 3] += x[*k] * x[*k];
+        }
+    }
+    let max = amp.iter().cloned().fold(0.0, f64::max);
+    let mut idx: Vec<usize> = (0..n_nodes).filter(|&i| amp[i] >= 0.01 * max).collect();
+    idx.sort_by(|&a, &b| amp[b].total_cmp(&amp[a]).then(a.cmp(&b)));
+    idx.truncate(20);
+    idx.into_iter().map(|i| i as u32).collect()
+}
+
+/// Check that the network has exactly six zero-energy modes.
+pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport, RigidityError> {
+    if nodes.len() < 4 {
+        return Err(RigidityError::TooSmall(nodes.len()));
+    }
+    let mut degree = vec![0usize; nodes.len()];
+    for e in elements {
+        degree[e.i as usize] += 1;
+        degree[e.j as usize] += 1;
+    }
+    let weak: Vec<u32> = (0..nodes.len())
+        .filter(|&i| degree[i] < 3)
+        .map(|i| i as u32)
+        .collect();
+    if !weak.is_empty() {
+        return Err(RigidityError::UnderConnected { nodes: weak });
+    }
+    let constrained = three_two_one(nodes);
+    let mut fixed = vec![false; 3 * nodes.len()];
+    for &(n, a) in &constrained {
+        fixed[3 * n as usize + a as usize] = true;
+    }
+    let dofs = Dofs::new(&fixed);
+    let unit = unit_elements(elements);
+    let (mut lower, _) = assemble(&unit, &dofs);
+    match SpdSolver::new(dofs.n_free, &lower) {
+        Ok(s) => {
+            let (lambda, x) = inverse_iteration(&s);
+            let ratio = lambda / s.max_diagonal();
+            if ratio < ZERO_MODE_TOL {
+                return Err(RigidityError::Mechanism {
+                    nodes: moving_nodes(&dofs, &x, nodes.len()),
+                    ratio,
+                });
+            }
+            Ok(RigidityReport {
+                zero_modes: 6,
+                lambda_min_ratio: ratio,
+                constrained,
+            })
+        }
+        Err(crate::solver::SolveError::NotPositiveDefinite { .. }) => {
+            // Regularise to find the mode shape.
+            let maxd = lower
+                .iter()
+                .filter(|t| t.0 == t.1)
+                .map(|t| t.2)
+                .fold(0.0, f64::max);
+            for k in 0..dofs.n_free {
+                lower.push((k, k, 1e-9 * maxd));
+            }
+            let s = SpdSolver::new(dofs.n_free, &lower)
+                .map_err(|e| RigidityError::Solver(e.to_string()))?;
+            let (lambda, x) = inverse_iteration(&s);
+            Err(RigidityError::Mechanism {
+                nodes: moving_nodes(&dofs, &x, nodes.len()),
+                ratio: lambda / s.max_diagonal(),
+            })
+        }
+        Err(e) => Err(RigidityError::Solver(e.to_string())),
+    }
+}

@@ -1,0 +1,10 @@
+//! Linear algebra of the network: sparse assembly of Eqn (5) blocks and a
+//! sparse Cholesky (faer `Llt`) that keeps its symbolic factorisation for
+//! reuse across steps. faer is built without rayon, so every solve is
+//! sequential and bit-reproducible.
+
+pub mod assembly;
+pub mod cholesky;
+
+pub use assembly::{Dofs, assemble};
+pub use cholesky::{SolveError, SpdSolver};

@@ -1,0 +1,206 @@
+//! The Marshall specimen and its particles (paper §2, §5.2, Figs 2 and 9).
+//!
+//! The cylinder lies on its side as in the Marshall test (Fig 7): its axis is
+//! the y axis (y ∈ [−H/2, H/2]), its circular section is in the x–z plane
+//! centred at the origin, and the load acts along z. Lengths are in metres.
+//!
+//! Two packings, both deterministic for a given seed:
+//! * [`mono`]: the paper's "average particle size" approach — n spheres of
+//!   the mean diameter, no two closer than D;
+//! * [`poly`]: sizes drawn from the sieve curve, placed without overlap to a
+//!   target volume fraction.
+
+pub mod cells;
+pub mod mono;
+pub mod poly;
+pub mod rng;
+
+use serde::{Deserialize, Serialize};
+
+/// Where a particle may sit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Containment {
+    /// Particle centres inside the cylinder (particles may cross its surface).
+    Centres,
+    /// Whole particles inside the cylinder.
+    Whole,
+}
+
+/// Which packing builds the specimen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Packing {
+    /// n spheres of the mean diameter (eqn 24), §5.2.
+    MeanSize,
+    /// Sizes from the sieve curve to a target volume fraction.
+    Polydisperse,
+}
+
+/// Scenario section `specimen`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecimenConfig {
+    /// Cylinder diameter, mm (EN 12697-34: 101.6; the paper rounds to 102).
+    pub diameter_mm: f64,
+    /// Cylinder height (length along its axis), mm (63.5; paper: 64).
+    pub height_mm: f64,
+    /// Seed of all random streams.
+    pub seed: u64,
+    /// Packing mode.
+    pub packing: Packing,
+    /// Number of particles (mean-size mode); paper: 1012.
+    pub particles: usize,
+    /// Where particles may sit.
+    pub containment: Containment,
+    /// Monte Carlo sweeps that randomise the mean-size packing.
+    pub mc_sweeps: usize,
+    /// Target particle volume fraction of the cylinder (polydisperse mode).
+    pub target_volume_fraction: f64,
+    /// Smallest particle drawn (polydisperse mode), mm; `null` → the gradation cut-off.
+    pub min_diameter_mm: Option<f64>,
+    /// Trial positions per particle before the polydisperse packing gives up.
+    pub max_attempts: usize,
+}
+
+/// A cylinder lying along y.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cylinder {
+    /// Radius, m.
+    pub radius: f64,
+    /// Length along y, m.
+    pub height: f64,
+}
+
+impl Cylinder {
+    /// Volume, m³.
+    pub fn volume(&self) -> f64 {
+        std::f64::consts::PI * self.radius * self.radius * self.height
+    }
+
+    /// Is a sphere of radius `r` at `p` admissible under `c`?
+    pub fn admits(&self, p: [f64; 3], r: f64, c: Containment) -> bool {
+        let m = match c {
+            Containment::Centres => 0.0,
+            Containment::Whole => r,
+        };
+        let rr = self.radius - m;
+        p[0] * p[0] + p[2] * p[2] <= rr * rr && p[1].abs() <= 0.5 * self.height - m
+    }
+
+    /// Bounding box of admissible centres.
+    pub fn centre_box(&self, r: f64, c: Containment) -> ([f64; 3], [f64; 3]) {
+        let m = match c {
+            Containment::Centres => 0.0,
+            Containment::Whole => r,
+        };
+        let (a, h) = (self.radius - m, 0.5 * self.height - m);
+        ([-a, -h, -a], [a, h, a])
+    }
+}
+
+/// Particles of a specimen.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Specimen {
+    /// The cylinder.
+    pub cylinder: Cylinder,
+    /// Centres, m.
+    pub centres: Vec<[f64; 3]>,
+    /// Radii, m.
+    pub radii: Vec<f64>,
+}
+
+impl Specimen {
+    /// Particle volume fraction of the cylinder (whole spheres counted).
+    pub fn volume_fraction(&self) -> f64 {
+        let v: f64 = self
+            .radii
+            .iter()
+            .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
+            .sum();
+        v / self.cylinder.volume()
+    }
+}
+
+/// Why a specimen could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SpecimenError {
+    /// A value out of range.
+    #[error(transparent)]
+    Range(#[from] crate::material::RangeError),
+    /// The requested particles cannot fit.
+    #[error(
+        "specimen.particles = {n}: at most {max} spheres of {d_mm} mm fit on the densest lattice in this cylinder (containment {containment:?}); allowed range is [4, {max}]"
+    )]
+    CannotFit {
+        /// Requested.
+        n: usize,
+        /// Lattice capacity.
+        max: usize,
+        /// Diameter, mm.
+        d_mm: f64,
+        /// Containment.
+        containment: Containment,
+    },
+    /// The requested density cannot be reached.
+    #[error("{field} = {value}: unreachable density: {why}")]
+    Unreachable {
+        /// Scenario key.
+        field: &'static str,
+        /// The value given for it.
+        value: String,
+        /// Explanation with the fraction reached.
+        why: String,
+    },
+}
+
+/// Upper bound of random packings of equal spheres (random close packing).
+pub const RANDOM_CLOSE_PACKING: f64 = 0.64;
+
+/// Build the specimen of a scenario.
+pub fn build(
+    cfg: &SpecimenConfig,
+    diameter_m: f64,
+    gradation: &crate::material::Gradation,
+) -> Result<Specimen, SpecimenError> {
+    validate(cfg)?;
+    let cyl = Cylinder {
+        radius: 0.5e-3 * cfg.diameter_mm,
+        height: 1e-3 * cfg.height_mm,
+    };
+    match cfg.packing {
+        Packing::MeanSize => mono::pack(cfg, cyl, diameter_m),
+        Packing::Polydisperse => poly::pack(cfg, cyl, gradation),
+    }
+}
+
+/// Check the section's ranges.
+pub fn validate(cfg: &SpecimenConfig) -> Result<(), SpecimenError> {
+    use crate::material::{RangeError, require_positive};
+    require_positive("specimen.diameter_mm", cfg.diameter_mm)?;
+    require_positive("specimen.height_mm", cfg.height_mm)?;
+    if cfg.packing == Packing::MeanSize && cfg.particles < 4 {
+        return Err(RangeError::new(
+            "specimen.particles",
+            cfg.particles as f64,
+            "[4, lattice capacity]",
+        )
+        .into());
+    }
+    let f = cfg.target_volume_fraction;
+    if !(f.is_finite() && f > 0.0 && f < 0.7405) {
+        return Err(RangeError::new(
+            "specimen.target_volume_fraction",
+            f,
+            "(0, 0.7405) (0.7405 = densest sphere packing)",
+        )
+        .into());
+    }
+    if let Some(d) = cfg.min_diameter_mm {
+        require_positive("specimen.min_diameter_mm", d)?;
+    }
+    if cfg.max_attempts == 0 {
+        return Err(RangeError::new("specimen.max_attempts", 0.0, "[1, +inf)").into());
+    }
+    Ok(())
+}

@@ -1,0 +1,129 @@
+//! The "average particle size" packing (paper §5.2): n spheres of the mean
+//! diameter D, no two centres closer than D.
+//!
+//! Algorithm (deterministic): take the sites of a face-centred cubic lattice
+//! with nearest-neighbour distance D that are admissible in the cylinder;
+//! choose n of them at random (partial Fisher–Yates, stream `LatticeChoice`);
+//! then randomise by `mc_sweeps` sweeps of hard-sphere Monte Carlo moves
+//! (stream `MonteCarlo`): each particle in turn tries a uniform displacement
+//! in a cube of half-width s, accepted when it stays admissible and no closer
+//! than D to any other; s adapts after each sweep toward 30–50 % acceptance.
+//! The density (≈ 37 % for the paper's 1012 spheres of 7.1 mm) is well below
+//! hard-sphere freezing (49 %), so the result is a random, liquid-like packing.
+
+use super::cells::Cells;
+use super::rng::{Random, Stream};
+use super::{Cylinder, RANDOM_CLOSE_PACKING, Specimen, SpecimenConfig, SpecimenError};
+
+/// FCC sites with nearest-neighbour distance `d` admissible for radius `d/2`.
+pub fn lattice_sites(cyl: Cylinder, d: f64, c: super::Containment) -> Vec<[f64; 3]> {
+    let a = d * std::f64::consts::SQRT_2 * (1.0 + 1e-9);
+    let (lo, hi) = cyl.centre_box(0.5 * d, c);
+    let basis = [
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 0.0, 0.5],
+        [0.0, 0.5, 0.5],
+    ];
+    let n = |a0: f64, a1: f64| ((a1 - a0) / a).ceil() as i64 + 1;
+    let mut out = Vec::new();
+    for k in 0..n(lo[2], hi[2]) {
+        for j in 0..n(lo[1], hi[1]) {
+            for i in 0..n(lo[0], hi[0]) {
+                for b in basis {
+                    let p = [
+                        lo[0] + (i as f64 + b[0]) * a,
+                        lo[1] + (j as f64 + b[1]) * a,
+                        lo[2] + (k as f64 + b[2]) * a,
+                    ];
+                    if cyl.admits(p, 0.5 * d, c) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
+/// Build the mean-size packing.
+pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, SpecimenError> {
+    let n = cfg.particles;
+    let r = 0.5 * d;
+    let fraction = n as f64 * std::f64::consts::PI / 6.0 * d * d * d / cyl.volume();
+    if fraction >= RANDOM_CLOSE_PACKING {
+        return Err(SpecimenError::Unreachable {
+            field: "specimen.particles",
+            value: n.to_string(),
+            why: format!(
+                "{n} spheres of {} mm would fill {:.1} % of the cylinder; random packings of equal spheres cannot pass ~64 %; allowed range is [4, {}]",
+                d * 1e3,
+                100.0 * fraction,
+                (RANDOM_CLOSE_PACKING * cyl.volume() / (std::f64::consts::PI / 6.0 * d * d * d))
+                    .floor()
+            ),
+        });
+    }
+    let mut sites = lattice_sites(cyl, d, cfg.containment);
+    if sites.len() < n {
+        return Err(SpecimenError::CannotFit {
+            n,
+            max: sites.len(),
+            d_mm: d * 1e3,
+            containment: cfg.containment,
+        });
+    }
+    let mut pick = Random::new(cfg.seed, Stream::LatticeChoice);
+    for i in 0..n {
+        let j = i + pick.below((sites.len() - i) as u64) as usize;
+        sites.swap(i, j);
+    }
+    sites.truncate(n);
+    let (lo, hi) = cyl.centre_box(r, cfg.containment);
+    let mut cells = Cells::new(lo, hi, d);
+    for (i, p) in sites.iter().enumerate() {
+        cells.insert(i as u32, *p);
+    }
+    let mut mc = Random::new(cfg.seed, Stream::MonteCarlo);
+    let mut step = 0.5 * d;
+    let d2 = d * d;
+    for _ in 0..cfg.mc_sweeps {
+        let mut accepted = 0usize;
+        for i in 0..n {
+            let old = sites[i];
+            let new = [
+                old[0] + mc.range(-step, step),
+                old[1] + mc.range(-step, step),
+                old[2] + mc.range(-step, step),
+            ];
+            if !cyl.admits(new, r, cfg.containment) {
+                continue;
+            }
+            let clash = cells.any_near(new, |j| {
+                j as usize != i && dist2(new, sites[j as usize]) < d2
+            });
+            if clash {
+                continue;
+            }
+            cells.remove(i as u32, old);
+            cells.insert(i as u32, new);
+            sites[i] = new;
+            accepted += 1;
+        }
+        let rate = accepted as f64 / n as f64;
+        if rate < 0.3 {
+            step *= 0.8;
+        } else if rate > 0.5 {
+            step = (step * 1.25).min(d);
+        }
+    }
+    Ok(Specimen {
+        cylinder: cyl,
+        centres: sites,
+        radii: vec![r; n],
+    })
+}
