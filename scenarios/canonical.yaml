@@ -55,3 +55,15 @@ network:                         # §2.1, §5.2, Eqn (5)
   max_gap_mm: 1.0                # gap_cutoff selection only
   stiffness: uniform             # every element gets the two-particle k_total
   min_gap_mm: 0.01               # gap_dependent stiffness only
+marshall:                        # §5, §6; EN 12697-34 / ASTM D6927
+  rate_mm_per_min: 50.8
+  max_displacement_mm: 3.8       # Table 4 reports F at 3.8 mm
+  steps: 190                     # 0.02 mm per step
+  boundary: bands                # nodes near the top/bottom generatrix driven/held
+  band_mm: 7.1                   # one particle diameter
+  modulus: prony                 # eqn (1) in reduced time (eqn 2) at matrix.temperature_c
+  modulus_factor: 0.8705789      # declared Marshall calibration (the mastic factor of §5.2 would be 2)
+  modulus_provenance: "calibrated to Table 4 (no film, 10.99 kN at 3.8 mm) by asphalt-dem calibrate --marshall; tests/marshall_calibration.rs re-derives it"
+  formulation: hereditary
+  stage2_window_mm: [1.0, 3.0]
+  physical_point: [3.8, 9.5]     # §6: physical test, 9.5 kN at 3.8 mm

@@ -25,6 +25,7 @@
 pub mod calibrate;
 pub mod contact;
 pub mod io;
+pub mod marshall;
 pub mod material;
 pub mod network;
 pub mod pipeline;

@@ -6,6 +6,20 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+// Standard output that tolerates a closed pipe (`asphalt-dem … | head`).
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($t)*);
+    }};
+}
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "asphalt-dem",
@@ -44,6 +58,9 @@ enum Command {
         /// Also calibrate every reading combination (the reading matrix).
         #[arg(long)]
         all_readings: bool,
+        /// Calibrate the Marshall modulus factor to Table 4 (no film) instead.
+        #[arg(long)]
+        marshall: bool,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -55,6 +72,17 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+    },
+    /// Virtual Marshall test: curve.csv, summary.json, curve.svg, displacement.vtk.
+    Marshall {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Run this many specimens (seeds s, s+1, ...) and report statistics.
+        #[arg(long)]
+        seeds: Option<usize>,
     },
     /// Fig 5 and Fig 6 data (CSV) and plots (SVG).
     Sweep {
@@ -100,6 +128,17 @@ impl From<asphalt_dem::pipeline::PipelineError> for Failure {
     }
 }
 
+impl From<asphalt_dem::marshall::MarshallError> for Failure {
+    fn from(e: asphalt_dem::marshall::MarshallError) -> Self {
+        use asphalt_dem::marshall::MarshallError as M;
+        match &e {
+            M::Solve(_) => Failure::Other(e.to_string()),
+            M::Pipeline(p) if !p.is_input() => Failure::Other(e.to_string()),
+            _ => Failure::Input(e.to_string()),
+        }
+    }
+}
+
 fn load(a: &ScenarioArgs) -> Result<Scenario, Failure> {
     Ok(Scenario::load(a.scenario.as_deref(), &a.sets)?)
 }
@@ -114,15 +153,37 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let s = load(&sc)?;
             let r = contact::summary::stiffness_report(&s)?;
             if as_json {
-                println!("{}", json(&r)?);
+                outln!("{}", json(&r)?);
             } else {
-                print!("{}", contact::summary::report_text(&r));
+                out!("{}", contact::summary::report_text(&r));
+            }
+        }
+        Command::Calibrate {
+            sc,
+            marshall: true,
+            json: as_json,
+            ..
+        } => {
+            let s = load(&sc)?;
+            let (factor, f) = asphalt_dem::marshall::calibrate_modulus_factor(&s)?;
+            if as_json {
+                outln!(
+                    "{}",
+                    json(
+                        &serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": asphalt_dem::marshall::TABLE4_NO_FILM_KN})
+                    )?
+                );
+            } else {
+                outln!(
+                    "Marshall calibration: marshall.modulus_factor = {factor:.9} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN)"
+                );
             }
         }
         Command::Calibrate {
             sc,
             all_readings,
             json: as_json,
+            ..
         } => {
             let s = load(&sc)?;
             let sum = calibrate::summary(
@@ -131,15 +192,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 all_readings,
             )?;
             if as_json {
-                println!("{}", json(&sum)?);
+                outln!("{}", json(&sum)?);
             } else {
-                print!("{}", calibrate::summary_text(&sum));
+                out!("{}", calibrate::summary_text(&sum));
             }
         }
         Command::Specimen { sc, out } => {
             let s = load(&sc)?;
             let (_, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
-            print!("{}", io::specimen_json::stats_text(&built.stats));
+            out!("{}", io::specimen_json::stats_text(&built.stats));
             let files = vec![
                 (
                     "specimen.json".to_owned(),
@@ -151,7 +212,32 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 ),
             ];
             for p in io::write_atomic(&out, &files)? {
-                println!("wrote {}", p.display());
+                outln!("wrote {}", p.display());
+            }
+        }
+        Command::Marshall { sc, out, seeds } => {
+            let s = load(&sc)?;
+            let files = match seeds {
+                Some(n) => {
+                    let stats = asphalt_dem::marshall::ensemble::ensemble(&s, n.max(1), |k| {
+                        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                            eprint!("\rseed {k}/{n}");
+                        }
+                    })?;
+                    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                        eprintln!();
+                    }
+                    out!("{}", asphalt_dem::marshall::output::ensemble_text(&stats));
+                    vec![("ensemble.json".to_owned(), json(&stats)?.into_bytes())]
+                }
+                None => {
+                    let o = asphalt_dem::marshall::simulate(&s)?;
+                    out!("{}", asphalt_dem::marshall::output::summary_text(&o));
+                    asphalt_dem::marshall::output::files(&s, &o)?
+                }
+            };
+            for p in io::write_atomic(&out, &files)? {
+                outln!("wrote {}", p.display());
             }
         }
         Command::Sweep { sc, out } => {
@@ -178,7 +264,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 ),
             ];
             for p in io::write_atomic(&out, &files)? {
-                println!("wrote {}", p.display());
+                outln!("wrote {}", p.display());
             }
         }
     }

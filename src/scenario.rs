@@ -32,6 +32,8 @@ pub struct Scenario {
     pub specimen: crate::specimen::SpecimenConfig,
     /// The connection-element network.
     pub network: crate::network::NetworkConfig,
+    /// The virtual Marshall test.
+    pub marshall: crate::marshall::MarshallConfig,
 }
 
 /// Particle solid and size.

@@ -154,6 +154,9 @@ pub enum CaseError {
     /// The model failed.
     #[error(transparent)]
     Contact(#[from] ContactError),
+    /// The Marshall run failed.
+    #[error("Marshall run failed: {0}")]
+    Marshall(String),
 }
 
 /// Read one case file.
@@ -226,6 +229,32 @@ fn info(label: &str, computed: f64, unit: &str) -> Computed {
         pass: true,
         informational: true,
     }
+}
+
+/// The scenario with the Marshall test on Table 2's constant interface modulus.
+fn table2_marshall(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.marshall.modulus = crate::marshall::ModulusSource::Table2;
+    s
+}
+
+/// Marshall summaries for (film thickness µm, film modulus Pa) pairs on one network.
+fn marshall_forces(
+    sc: &Scenario,
+    runs: &[(f64, f64)],
+) -> Result<Vec<crate::marshall::summary::Summary>, CaseError> {
+    let (_, built) = crate::pipeline::specimen_and_network(sc)
+        .map_err(|e| CaseError::Marshall(e.to_string()))?;
+    runs.iter()
+        .map(|&(d, ef)| {
+            let mut s = sc.clone();
+            s.film.thickness_um = Some(d);
+            s.film.youngs_modulus_pa = ef;
+            crate::marshall::simulate_on(&s, built.clone())
+                .map(|o| o.summary)
+                .map_err(|e| CaseError::Marshall(e.to_string()))
+        })
+        .collect()
 }
 
 /// Evaluate `case` on scenario `sc` (the canonical one for the paper cases).
@@ -343,6 +372,81 @@ pub fn evaluate(case: &Case, sc: &Scenario) -> Result<Outcome, CaseError> {
                 ));
             }
             rows
+        }
+        "table4_marshall_force" => {
+            let f = marshall_forces(sc, &[(0.0, 4e7), (50.0, 4e6), (50.0, 4e7), (50.0, 4e8)])?;
+            let mut rows: Vec<Computed> = f
+                .iter()
+                .enumerate()
+                .map(|(i, s)| row(case, i, s.force_at_3_8mm_kn))
+                .collect();
+            let t2 = marshall_forces(&table2_marshall(sc), &[(0.0, 4e7)])?;
+            rows.push(info(
+                "no film, with Table 2's element stiffness (modulus: table2)",
+                t2[0].force_at_3_8mm_kn,
+                "kN",
+            ));
+            let mut raw = sc.clone();
+            raw.marshall.modulus_factor = sc.matrix.mastic_factor;
+            let m2 = marshall_forces(&raw, &[(0.0, 4e7)])?;
+            rows.push(info(
+                "no film, eqn (1) x mastic factor 2 (uncalibrated paper inputs)",
+                m2[0].force_at_3_8mm_kn,
+                "kN",
+            ));
+            rows
+        }
+        "table3_tangent_angles" => {
+            let f = marshall_forces(sc, &[(0.0, 4e7), (50.0, 4e7)])?;
+            let p = sc.marshall.physical_point;
+            vec![
+                row(case, 0, f[0].tangent_angle_deg),
+                row(case, 1, f[1].tangent_angle_deg),
+                row(case, 2, libm::atan(p[1] / p[0]).to_degrees()),
+                info(
+                    "slope implied by alpha_1 = 71.92 deg: tan(71.92 deg) (kN/mm)",
+                    libm::tan(71.92f64.to_radians()),
+                    "kN/mm",
+                ),
+                info(
+                    "model stage-II slope, no film (kN/mm)",
+                    f[0].stage2_slope_kn_per_mm,
+                    "kN/mm",
+                ),
+            ]
+        }
+        "text_marshall_percentages" => {
+            let f = marshall_forces(sc, &[(0.0, 4e7), (4.0, 4e7), (50.0, 4e7), (50.0, 4e8)])?;
+            let (f0, f4, f50, f50s) = (
+                f[0].force_at_3_8mm_kn,
+                f[1].force_at_3_8mm_kn,
+                f[2].force_at_3_8mm_kn,
+                f[3].force_at_3_8mm_kn,
+            );
+            let phys = sc.marshall.physical_point[1];
+            vec![
+                row(case, 0, 100.0 * (f4 - f0) / f0),
+                row(case, 1, 100.0 * (f50 - f0) / f0),
+                row(case, 2, 100.0 * (f0 - phys) / f0),
+                row(case, 3, f0),
+                info(
+                    "(F50 - F0)/F0 at E_f = 4e8 Pa",
+                    100.0 * (f50s - f0) / f0,
+                    "%",
+                ),
+                info(
+                    "paper's own numbers: (10.9 - 9.5)/10.9",
+                    100.0 * (10.9 - 9.5) / 10.9,
+                    "%",
+                ),
+            ]
+        }
+        "fig12_physical_curve" => {
+            let f = marshall_forces(sc, &[(0.0, 4e7)])?;
+            vec![
+                condition(case, 0, f[0].force_at_3_8mm_kn, false),
+                condition(case, 1, f[0].secant_kn_per_mm, false),
+            ]
         }
         other => return Err(CaseError::Unknown(other.to_owned())),
     };

@@ -92,7 +92,13 @@ pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
                 cc.configure_mesh()
                     .x_desc(chart.x_label.as_str())
                     .y_desc(chart.y_label.as_str())
-                    .y_label_formatter(&|v| format!("{v:.3e}"))
+                    .y_label_formatter(&|v| {
+                        if (y1 - y0).abs() < 1e3 {
+                            format!("{v:.2}")
+                        } else {
+                            format!("{v:.3e}")
+                        }
+                    })
                     .x_label_formatter(&|v| {
                         if chart.log_x {
                             format!("{v:.0e}")

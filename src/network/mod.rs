@@ -115,7 +115,7 @@ pub struct Built {
 }
 
 /// Element stiffness under the chosen rule.
-fn element_k(
+pub fn element_k(
     cfg: &NetworkConfig,
     base: &crate::contact::ContactInput,
     uniform_k: f64,

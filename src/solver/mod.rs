@@ -5,6 +5,7 @@
 
 pub mod assembly;
 pub mod cholesky;
+pub mod viscoelastic;
 
 pub use assembly::{Dofs, assemble};
 pub use cholesky::{SolveError, SpdSolver};

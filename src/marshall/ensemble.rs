@@ -1,0 +1,81 @@
+//! Seed ensembles: the same scenario on N specimens (seeds s, s+1, …),
+//! with mean, sample standard deviation and a 95 % confidence interval of the
+//! mean (Student t) of every summary value.
+
+use super::{MarshallError, simulate};
+use crate::scenario::Scenario;
+use serde::Serialize;
+
+/// Statistics of one value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stat {
+    /// Name.
+    pub name: &'static str,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub sd: f64,
+    /// 95 % interval of the mean, lower.
+    pub ci95_low: f64,
+    /// 95 % interval of the mean, upper.
+    pub ci95_high: f64,
+    /// Values per seed.
+    pub values: Vec<f64>,
+}
+
+/// Two-sided 97.5 % Student t quantiles for 1 … 30 degrees of freedom.
+const T975: [f64; 30] = [
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+    2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+    2.052, 2.048, 2.045, 2.042,
+];
+
+/// Mean, sd and 95 % interval.
+pub fn stat(name: &'static str, v: Vec<f64>) -> Stat {
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let sd = if v.len() > 1 {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        0.0
+    };
+    let t = if v.len() > 1 {
+        T975.get(v.len() - 2).copied().unwrap_or(1.960)
+    } else {
+        0.0
+    };
+    let h = t * sd / n.sqrt();
+    Stat {
+        name,
+        mean,
+        sd,
+        ci95_low: mean - h,
+        ci95_high: mean + h,
+        values: v,
+    }
+}
+
+/// Run `n` seeds starting at the scenario's seed; `progress(k)` is called after each.
+pub fn ensemble(
+    sc: &Scenario,
+    n: usize,
+    mut progress: impl FnMut(usize),
+) -> Result<Vec<Stat>, MarshallError> {
+    let mut f38 = Vec::new();
+    let mut slope = Vec::new();
+    let mut angle = Vec::new();
+    for k in 0..n {
+        let mut s = sc.clone();
+        s.specimen.seed = sc.specimen.seed.wrapping_add(k as u64);
+        let o = simulate(&s)?;
+        f38.push(o.summary.force_at_3_8mm_kn);
+        slope.push(o.summary.stage2_slope_kn_per_mm);
+        angle.push(o.summary.tangent_angle_deg);
+        progress(k + 1);
+    }
+    Ok(vec![
+        stat("force_at_3_8mm_kn", f38),
+        stat("stage2_slope_kn_per_mm", slope),
+        stat("tangent_angle_deg", angle),
+    ])
+}

@@ -1,0 +1,266 @@
+//! The virtual Marshall test (paper §5, §6; Figs 7, 8, 11–13; Tables 3, 4):
+//! diametral compression of the specimen network between two loading heads
+//! at a constant rate, at the test temperature, giving the force–displacement
+//! curve, the force at 3.8 mm, the stage-II slope and tangential angle.
+//!
+//! | file | what |
+//! |---|---|
+//! | [`loading`] | which nodes the heads drive (boundary options) |
+//! | [`run`] | time stepping: hereditary (recursive Prony) or secant (Eqn 4) |
+//! | [`summary`] | F(3.8 mm), stage-II slope, angle α, peak/flow |
+//! | [`ensemble`] | statistics over seeds |
+
+pub mod ensemble;
+pub mod loading;
+pub mod output;
+pub mod run;
+pub mod summary;
+
+use serde::{Deserialize, Serialize};
+
+/// How the loading heads act on the specimen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Boundary {
+    /// Paper-like: nodes within `band_mm` of the top generatrix get the head's
+    /// vertical displacement (all components prescribed: bonded head), nodes
+    /// within `band_mm` of the bottom generatrix are held.
+    Bands,
+}
+
+/// Where the matrix modulus of the connection elements comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModulusSource {
+    /// The Table 2 interface modulus (`interface.youngs_modulus_pa`), constant in time.
+    Table2,
+    /// Eqn (1) (form: `readings.prony_form`) in reduced time t / a_T (eqn 2)
+    /// at `matrix.temperature_c`, times `marshall.modulus_factor`.
+    Prony,
+}
+
+/// How the time dependence enters the element force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Linear viscoelastic hereditary integral per element (recursive Prony update).
+    Hereditary,
+    /// The paper's secant form f = k_n(t) u (Eqn 4), k_n(t) from the two-particle model.
+    Secant,
+}
+
+/// Scenario section `marshall`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarshallConfig {
+    /// Head speed, mm/min (EN 12697-34: 50.8).
+    pub rate_mm_per_min: f64,
+    /// Displacement at the end of the curve, mm.
+    pub max_displacement_mm: f64,
+    /// Number of equal time steps.
+    pub steps: usize,
+    /// Boundary option.
+    pub boundary: Boundary,
+    /// Depth of the loaded band below the top (and above the bottom) generatrix, mm.
+    pub band_mm: f64,
+    /// Matrix modulus source.
+    pub modulus: ModulusSource,
+    /// Multiplier of eqn (1) for `modulus: prony` (the mastic factor 2 of §5.2 if uncalibrated).
+    pub modulus_factor: f64,
+    /// Where `modulus_factor` comes from.
+    pub modulus_provenance: String,
+    /// Formulation.
+    pub formulation: Formulation,
+    /// Displacement window of the stage-II least-squares slope, mm.
+    pub stage2_window_mm: [f64; 2],
+    /// The physical test point of §6 (displacement mm, force kN) shown on the plot.
+    pub physical_point: [f64; 2],
+}
+
+/// Why a Marshall run failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MarshallError {
+    /// A value out of range.
+    #[error(transparent)]
+    Range(#[from] crate::material::RangeError),
+    /// No node under a head.
+    #[error(
+        "marshall.band_mm = {band_mm}: no nodes under the {head} head; allowed range: a band deep enough to hold particle centres (e.g. >= one particle radius)"
+    )]
+    NoNodes {
+        /// Band depth, mm.
+        band_mm: f64,
+        /// "top" or "bottom".
+        head: &'static str,
+    },
+    /// The model failed.
+    #[error(transparent)]
+    Contact(#[from] crate::contact::ContactError),
+    /// The specimen or network failed.
+    #[error(transparent)]
+    Pipeline(#[from] crate::pipeline::PipelineError),
+    /// The linear system failed.
+    #[error(transparent)]
+    Solve(#[from] crate::solver::SolveError),
+}
+
+/// Check the section against the specimen size.
+pub fn validate(
+    cfg: &MarshallConfig,
+    specimen_diameter_mm: f64,
+) -> Result<(), crate::material::RangeError> {
+    use crate::material::{RangeError, require_positive};
+    require_positive("marshall.rate_mm_per_min", cfg.rate_mm_per_min)?;
+    require_positive("marshall.max_displacement_mm", cfg.max_displacement_mm)?;
+    if cfg.max_displacement_mm >= 0.5 * specimen_diameter_mm {
+        return Err(RangeError::new(
+            "marshall.max_displacement_mm",
+            cfg.max_displacement_mm,
+            "(0, specimen radius): the heads cannot pass the specimen's centre",
+        ));
+    }
+    if cfg.steps == 0 {
+        return Err(RangeError::new("marshall.steps", 0.0, "[1, +inf)"));
+    }
+    require_positive("marshall.band_mm", cfg.band_mm)?;
+    require_positive("marshall.modulus_factor", cfg.modulus_factor)?;
+    let [a, b] = cfg.stage2_window_mm;
+    if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b && b <= cfg.max_displacement_mm) {
+        return Err(RangeError::new(
+            "marshall.stage2_window_mm",
+            b,
+            "[a, b] with 0 <= a < b <= max_displacement_mm",
+        ));
+    }
+    Ok(())
+}
+
+use crate::network::Built;
+use crate::scenario::Scenario;
+use crate::solver::viscoelastic::Relaxation;
+
+/// A whole Marshall run.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Summary values.
+    pub summary: summary::Summary,
+    /// The curve.
+    pub curve: run::Curve,
+    /// The network used.
+    pub built: Built,
+    /// Head nodes.
+    pub heads: loading::Heads,
+    /// Matrix modulus at the end of the curve, Pa.
+    pub final_modulus_pa: f64,
+}
+
+/// The matrix modulus history of the scenario (physical time).
+pub fn relaxation(sc: &Scenario) -> Relaxation {
+    match sc.marshall.modulus {
+        ModulusSource::Table2 => Relaxation {
+            e_inf: sc.interface.youngs_modulus_pa,
+            terms: Vec::new(),
+        },
+        ModulusSource::Prony => Relaxation::from_prony(
+            &sc.matrix.binder,
+            sc.readings.prony_form,
+            sc.marshall.modulus_factor,
+            sc.matrix.wlf.shift(sc.matrix.temperature_c),
+        ),
+    }
+}
+
+/// Run the Marshall test of a scenario on an already built network.
+pub fn simulate_on(sc: &Scenario, built: Built) -> Result<Outcome, MarshallError> {
+    validate(&sc.marshall, sc.specimen.diameter_mm)?;
+    let radius = 0.5e-3 * sc.specimen.diameter_mm;
+    let hd = loading::heads(
+        &built.network.nodes,
+        radius,
+        sc.marshall.band_mm * 1e-3,
+        sc.marshall.band_mm,
+    )?;
+    let base = sc.contact_input();
+    let net = &built.network;
+    let cache = std::cell::Cell::new((f64::NAN, 0.0));
+    let k_of_eb = |e: usize, eb: f64| -> Result<f64, crate::contact::ContactError> {
+        let mut c = base;
+        c.bond.youngs_modulus_pa = eb;
+        match sc.network.stiffness {
+            crate::network::StiffnessRule::Uniform => {
+                let (last, k) = cache.get();
+                if last == eb {
+                    return Ok(k);
+                }
+                let k = crate::contact::element_stiffness(&c)?.k_total;
+                cache.set((eb, k));
+                Ok(k)
+            }
+            crate::network::StiffnessRule::GapDependent => {
+                let el = &net.elements[e];
+                let (ri, rj) = (net.radii[el.i as usize], net.radii[el.j as usize]);
+                crate::network::element_k(&sc.network, &c, f64::NAN, ri, rj, el.gap).map_err(|e| {
+                    match e {
+                        crate::network::NetworkError::Contact(c) => c,
+                        other => crate::contact::ContactError::Quadrature(other.to_string()),
+                    }
+                })
+            }
+        }
+    };
+    let rel = relaxation(sc);
+    let problem = run::Problem {
+        network: net,
+        heads: &hd,
+        k_of_eb: &k_of_eb,
+        relaxation: rel.clone(),
+        formulation: sc.marshall.formulation,
+        rate: sc.marshall.rate_mm_per_min * 1e-3 / 60.0,
+        max_u: sc.marshall.max_displacement_mm * 1e-3,
+        steps: sc.marshall.steps,
+        extra_fixed: Vec::new(),
+    };
+    let curve = run::run(&problem)?;
+    let summary = summary::summarize(&curve, sc.marshall.stage2_window_mm);
+    let t_end = *curve.t.last().unwrap_or(&0.0);
+    Ok(Outcome {
+        summary,
+        final_modulus_pa: rel.at(t_end),
+        curve,
+        built,
+        heads: hd,
+    })
+}
+
+/// Build the specimen and network, then run the Marshall test.
+pub fn simulate(sc: &Scenario) -> Result<Outcome, MarshallError> {
+    validate(&sc.marshall, sc.specimen.diameter_mm)?;
+    let (_, built) = crate::pipeline::specimen_and_network(sc)?;
+    simulate_on(sc, built)
+}
+
+/// Table 4, no film: F(3.8 mm) = 10.99 kN.
+pub const TABLE4_NO_FILM_KN: f64 = 10.99;
+
+/// The declared Marshall calibration: the multiplier s of eqn (1) for which
+/// the no-film specimen gives Table 4's 10.99 kN at 3.8 mm (fixed point on
+/// s ← s · 10.99 / F(s); F is nearly proportional to s).
+pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), MarshallError> {
+    let mut s = sc.clone();
+    s.marshall.modulus = ModulusSource::Prony;
+    s.film.thickness_um = Some(0.0);
+    let (_, built) = crate::pipeline::specimen_and_network(&s)?;
+    let mut factor = 1.0;
+    let mut f = 0.0;
+    for _ in 0..50 {
+        s.marshall.modulus_factor = factor;
+        f = simulate_on(&s, built.clone())?.summary.force_at_3_8mm_kn;
+        let next = factor * TABLE4_NO_FILM_KN / f;
+        let done = ((next - factor) / factor).abs() < 1e-13;
+        factor = next;
+        if done {
+            break;
+        }
+    }
+    Ok((factor, f))
+}

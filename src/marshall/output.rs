@@ -1,0 +1,80 @@
+//! Output files of a Marshall run: curve.csv, summary.json, curve.svg
+//! (Fig 12 style, with the physical test point) and displacement.vtk (Fig 11).
+
+use super::{Outcome, ensemble::Stat};
+use crate::io::{self, IoError};
+use crate::scenario::Scenario;
+
+/// Text summary.
+pub fn summary_text(o: &Outcome) -> String {
+    let s = &o.summary;
+    format!(
+        "nodes {}, elements {}, top head {} nodes, bottom head {} nodes\nF(3.8 mm) = {:.4} kN\nstage-II slope ({}-{} mm) = {:.4} kN/mm, tangential angle = {:.3} deg\nsecant F(3.8)/3.8 = {:.4} kN/mm\nmatrix modulus at the end = {:.6e} Pa\npeak force: {}\nhead force mismatch (equilibrium) = {:.2e}\n",
+        o.built.stats.nodes,
+        o.built.stats.elements,
+        o.heads.top.len(),
+        o.heads.bottom.len(),
+        s.force_at_3_8mm_kn,
+        s.stage2_window_mm[0],
+        s.stage2_window_mm[1],
+        s.stage2_slope_kn_per_mm,
+        s.tangent_angle_deg,
+        s.secant_kn_per_mm,
+        o.final_modulus_pa,
+        s.peak_force_kn
+            .map(|f| format!("{f:.4} kN at {:.3} mm", s.flow_mm.unwrap_or(f64::NAN)))
+            .unwrap_or_else(|| "none (no maximum on the curve: the model has no stage III)".into()),
+        s.head_force_mismatch
+    )
+}
+
+/// Text table of an ensemble.
+pub fn ensemble_text(st: &[Stat]) -> String {
+    let mut o = format!(
+        "{:<26} {:>12} {:>12} {:>26}\n",
+        "value", "mean", "sd", "95% interval of the mean"
+    );
+    for s in st {
+        o.push_str(&format!(
+            "{:<26} {:>12.5} {:>12.5} {:>12.5} .. {:<12.5}\n",
+            s.name, s.mean, s.sd, s.ci95_low, s.ci95_high
+        ));
+    }
+    o.push_str(&format!(
+        "seeds: {}\n",
+        st.first().map(|s| s.values.len()).unwrap_or(0)
+    ));
+    o
+}
+
+/// All output files, prepared in memory.
+pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoError> {
+    let c = &o.curve;
+    let rows: Vec<Vec<f64>> = (0..c.t.len())
+        .map(|k| vec![c.t[k], c.u[k] * 1e3, c.f_top[k] * 1e-3])
+        .collect();
+    let csv = io::csv::table(&["t_s", "displacement_mm", "force_kn"], &rows);
+    let summary = serde_json::to_string_pretty(&o.summary).unwrap_or_default();
+    let chart = io::svg::Chart {
+        title: "Marshall test: force vs displacement (Fig 12 style)".into(),
+        x_label: "displacement (mm)".into(),
+        y_label: "force (kN)".into(),
+        log_x: false,
+        series: vec![io::svg::Series {
+            name: format!("DE model, {}", sc.film_thickness_um()) + " um film",
+            points: (0..c.t.len())
+                .map(|k| (c.u[k] * 1e3, c.f_top[k] * 1e-3))
+                .collect(),
+        }],
+        markers: vec![(sc.marshall.physical_point[0], sc.marshall.physical_point[1])],
+        marker_label: "physical test (paper, 9.5 kN at 3.8 mm)".into(),
+    };
+    let svg = io::svg::line_chart("curve.svg", &chart)?;
+    let vtk = io::vtk::network_vtk(&sc.name, &o.built.network, Some(&c.displacement));
+    Ok(vec![
+        ("curve.csv".into(), csv.into_bytes()),
+        ("summary.json".into(), summary.into_bytes()),
+        ("curve.svg".into(), svg.into_bytes()),
+        ("displacement.vtk".into(), vtk.into_bytes()),
+    ])
+}

@@ -1,0 +1,96 @@
+//! `asphalt-dem marshall` writes curve.csv, summary.json, curve.svg and
+//! displacement.vtk, byte-identical across runs and thread counts; a seed
+//! ensemble reports mean, sd and 95 % interval; bad input exits 2 with the
+//! key named and nothing written.
+mod common;
+
+use std::process::Command;
+
+fn run(args: &[&str], threads: &str) -> std::process::Output {
+    Command::new(common::bin())
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn marshall_outputs_are_complete_and_deterministic() {
+    let base = std::env::temp_dir().join(format!("asphalt-dem-marshall-{}", std::process::id()));
+    let names = ["curve.csv", "summary.json", "curve.svg", "displacement.vtk"];
+    let mut all = Vec::new();
+    for (k, th) in ["1", "2"].iter().enumerate() {
+        let d = base.join(format!("r{k}"));
+        let o = run(&["marshall", "--out", d.to_str().unwrap()], th);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        all.push(
+            names
+                .iter()
+                .map(|n| std::fs::read(d.join(n)).unwrap())
+                .collect::<Vec<_>>(),
+        );
+    }
+    assert_eq!(all[0], all[1]);
+    let csv = String::from_utf8(all[0][0].clone()).unwrap();
+    assert!(csv.starts_with("t_s,displacement_mm,force_kn"));
+    assert_eq!(csv.lines().count(), 1 + 191);
+    let s: serde_json::Value = serde_json::from_slice(&all[0][1]).unwrap();
+    assert!((s["force_at_3_8mm_kn"].as_f64().unwrap() - 10.99).abs() < 0.005);
+    let svg = String::from_utf8(all[0][2].clone()).unwrap();
+    assert!(
+        svg.contains("displacement (mm)")
+            && svg.contains("force (kN)")
+            && svg.contains("physical test")
+    );
+    let vtk = String::from_utf8(all[0][3].clone()).unwrap();
+    assert!(vtk.contains("VECTORS displacement double"));
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
+#[test]
+fn seed_ensemble_reports_statistics() {
+    let d = std::env::temp_dir().join(format!("asphalt-dem-ens-{}", std::process::id()));
+    let o = run(
+        &["marshall", "--seeds", "3", "--out", d.to_str().unwrap()],
+        "1",
+    );
+    assert!(o.status.success());
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("ensemble.json")).unwrap()).unwrap();
+    let f = &v[0];
+    assert_eq!(f["name"], "force_at_3_8mm_kn");
+    assert_eq!(f["values"].as_array().unwrap().len(), 3);
+    assert!(f["ci95_low"].as_f64().unwrap() < f["mean"].as_f64().unwrap());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bad_marshall_input() {
+    for (set, needle) in [
+        ("marshall.band_mm=0.001", "no nodes under the"),
+        ("marshall.rate_mm_per_min=0", "marshall.rate_mm_per_min"),
+        (
+            "marshall.max_displacement_mm=60",
+            "cannot pass the specimen's centre",
+        ),
+        (
+            "marshall.boundary=rigid_heads",
+            "unknown variant `rigid_heads`",
+        ),
+        ("marshall.steps=0", "marshall.steps"),
+    ] {
+        let d = std::env::temp_dir().join(format!(
+            "asphalt-dem-mbad-{}-{}",
+            std::process::id(),
+            set.len()
+        ));
+        let o = run(
+            &["marshall", "--set", set, "--out", d.to_str().unwrap()],
+            "1",
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{set}: {err}");
+        assert!(err.contains(needle), "{set}: {err}");
+        assert!(!d.exists());
+    }
+}
