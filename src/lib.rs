@@ -29,6 +29,7 @@ pub mod marshall;
 pub mod material;
 pub mod network;
 pub mod pipeline;
+pub mod report;
 pub mod scenario;
 pub mod solver;
 pub mod specimen;

@@ -84,6 +84,15 @@ enum Command {
         #[arg(long)]
         seeds: Option<usize>,
     },
+    /// Regenerate the verification report (REPORT.md and its figures).
+    Report {
+        /// Output directory.
+        #[arg(long, default_value = "docs/verification")]
+        out: PathBuf,
+        /// Directory of the verification cases.
+        #[arg(long, default_value = "verification")]
+        cases: PathBuf,
+    },
     /// Fig 5 and Fig 6 data (CSV) and plots (SVG).
     Sweep {
         #[command(flatten)]
@@ -236,6 +245,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     asphalt_dem::marshall::output::files(&s, &o)?
                 }
             };
+            for p in io::write_atomic(&out, &files)? {
+                outln!("wrote {}", p.display());
+            }
+        }
+        Command::Report { out, cases } => {
+            let files =
+                asphalt_dem::report::build(&cases).map_err(|e| Failure::Other(e.to_string()))?;
             for p in io::write_atomic(&out, &files)? {
                 outln!("wrote {}", p.display());
             }

@@ -2,8 +2,8 @@ id: fig12_physical_curve
 requirement: "Fig 12 / §6 / Conclusions: the largest difference between the physical and the DE curves is ~9 % at 0.8 s; the secant stiffness differs by only 0.9 % in the viscoelastic stage."
 source: "§6 ('at 0.8 seconds exceeding ~9%'), Conclusions ('the difference exceeds only 0.9%')"
 paper:
-  - { label: "max difference physical vs DE at 0.8 s (model F(3.8 mm) shown, kN)", value: 9.0, unit: "%" }
-  - { label: "secant stiffness difference (model secant shown, kN/mm)", value: 0.9, unit: "%" }
+  - { label: "max difference physical vs DE at 0.8 s (computed column: model F(3.8 mm) in kN, for reference)", value: 9.0, unit: "% (paper)" }
+  - { label: "secant stiffness difference (computed column: model secant in kN/mm, for reference)", value: 0.9, unit: "% (paper)" }
 tolerance: { kind: condition, description: "needs the physical force-displacement curve of Fig 12" }
 reading: "canonical"
 calibrated: true

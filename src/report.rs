@@ -1,0 +1,268 @@
+//! The verification report: one command (`asphalt-dem report`) runs every
+//! case in `verification/` and writes `REPORT.md` with its figures (SVG).
+//! The text holds no dates or timings, so the same inputs give the same bytes.
+
+use crate::io::{self, svg};
+use crate::scenario::Scenario;
+use crate::verification::{self, Case, Outcome, Verdict};
+use std::fmt::Write;
+use std::path::Path;
+
+/// Why the report could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A case failed.
+    #[error(transparent)]
+    Case(#[from] verification::CaseError),
+    /// A figure failed.
+    #[error(transparent)]
+    Io(#[from] io::IoError),
+    /// A model run failed.
+    #[error("{0}")]
+    Model(String),
+}
+
+fn verdict_name(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Reproduced => "reproduced",
+        Verdict::ReproducedWithCalibration => "reproduced with calibration",
+        Verdict::NotReproducible => "not reproducible",
+    }
+}
+
+/// Escape a table cell.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+fn num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1e4 || x.abs() < 1e-2 {
+        format!("{x:.4e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+fn tol_text(t: &verification::Tolerance) -> String {
+    match t {
+        verification::Tolerance::SignificantFigures { digits } => format!("{digits} s.f."),
+        verification::Tolerance::Decimals { decimals } => format!("{decimals} decimals"),
+        verification::Tolerance::Relative { rel } => format!("rel {rel:e}"),
+        verification::Tolerance::Condition { description } => description.clone(),
+    }
+}
+
+/// Build the report files (name, bytes) for the cases in `cases_dir`.
+pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
+    let sc = Scenario::canonical();
+    let cases = verification::load_all(cases_dir)?;
+    let outcomes: Vec<(Case, Outcome)> = cases
+        .into_iter()
+        .map(|c| verification::evaluate(&c, &sc).map(|o| (c, o)))
+        .collect::<Result<_, _>>()?;
+    let mut md = String::new();
+    let count = |v: Verdict| outcomes.iter().filter(|(_, o)| o.verdict == v).count();
+    let _ = writeln!(
+        md,
+        "# Verification report — asphalt-dem {}",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Rimša, Kačianauskas & Sivilevičius (2014), J. Civil Eng. Manag. 20(4):570–580, against this implementation. \
+         Regenerate with `cargo run --release -- report` (writes `docs/verification/`); `tests/report_is_current.rs` fails when this file is stale."
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "**{} cases: {} reproduced, {} reproduced with calibration, {} not reproducible.**",
+        outcomes.len(),
+        count(Verdict::Reproduced),
+        count(Verdict::ReproducedWithCalibration),
+        count(Verdict::NotReproducible)
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Summary");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "| case | source | value | paper | computed | tolerance | verdict | test |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    for (c, o) in &outcomes {
+        for (k, r) in o.computed.iter().enumerate() {
+            let first = k == 0;
+            let _ = writeln!(
+                md,
+                "| {} | {} | {}{} | {} | {} {} | {} | {} | {} |",
+                if first { c.id.as_str() } else { "" },
+                if first {
+                    cell(&c.source)
+                } else {
+                    String::new()
+                },
+                cell(&r.label),
+                if r.informational {
+                    " *(information)*"
+                } else {
+                    ""
+                },
+                r.paper.map(num).unwrap_or_else(|| "—".into()),
+                num(r.computed),
+                r.unit,
+                if first {
+                    cell(&tol_text(&c.tolerance))
+                } else {
+                    String::new()
+                },
+                if first {
+                    verdict_name(o.verdict)
+                } else if r.informational {
+                    ""
+                } else if r.pass {
+                    "within"
+                } else {
+                    "outside"
+                },
+                if first { c.test.as_str() } else { "" },
+            );
+        }
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Readings, calibrations, reasons");
+    let _ = writeln!(md);
+    for (c, o) in &outcomes {
+        let _ = writeln!(
+            md,
+            "* **{}** ({}): {} — reading: {}.",
+            c.id,
+            verdict_name(o.verdict),
+            c.requirement,
+            c.reading
+        );
+        if let Some(r) = &c.reason {
+            let _ = writeln!(md, "  Why: {r}");
+        }
+    }
+    // Calibration.
+    let base = sc.contact_input();
+    let cal = crate::calibrate::table2(&base).map_err(|e| ReportError::Model(e.to_string()))?;
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Calibrations");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "* Table 2 (two parameters fitted to four numbers): Lg0 = {:.6} mm, Eb = {:.6e} Pa; residuals {}.",
+        cal.gap0_m * 1e3,
+        cal.eb_pa,
+        cal.residuals
+            .iter()
+            .map(|r| format!("{r:+.2e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if let Some(f) = cal.feasible {
+        let _ = writeln!(
+            md,
+            "  Feasible set (all four round to Table 2): Lg0 ∈ [{:.4}, {:.4}] mm, Eb ∈ [{:.4e}, {:.4e}] Pa. Predicted rather than fitted: two of the four values, and the gap 2h = {:.4} mm of eqn (25) lies inside.",
+            f.gap0_min_m * 1e3,
+            f.gap0_max_m * 1e3,
+            f.eb_min_pa,
+            f.eb_max_pa,
+            2.0 * sc.matrix_thickness_mm()
+        );
+    }
+    let _ = writeln!(
+        md,
+        "* Marshall test (one parameter fitted to one number): matrix modulus factor {} × eqn (1), {}. Predicted: Table 4's three film columns, Table 3, the text's percentages.",
+        sc.marshall.modulus_factor, sc.marshall.modulus_provenance
+    );
+    // Figures.
+    let f5 = crate::sweep::fig5(&base).map_err(|e| ReportError::Model(e.to_string()))?;
+    let f6 = crate::sweep::fig6(&base).map_err(|e| ReportError::Model(e.to_string()))?;
+    let mut files = vec![
+        (
+            "fig5_k_vs_delta.svg".to_owned(),
+            svg::line_chart("fig5", &crate::sweep::fig5_chart(&f5))?.into_bytes(),
+        ),
+        (
+            "fig6_k_vs_ef.svg".to_owned(),
+            svg::line_chart("fig6", &crate::sweep::fig6_chart(&f6))?.into_bytes(),
+        ),
+    ];
+    let (_, built) = crate::pipeline::specimen_and_network(&sc)
+        .map_err(|e| ReportError::Model(e.to_string()))?;
+    let mut series = Vec::new();
+    for (label, d) in [
+        ("I - no film", 0.0),
+        ("II - 4 um", 4.0),
+        ("III - 12 um", 12.0),
+        ("IV - 50 um", 50.0),
+    ] {
+        let mut s = sc.clone();
+        s.film.thickness_um = Some(d);
+        let o = crate::marshall::simulate_on(&s, built.clone())
+            .map_err(|e| ReportError::Model(e.to_string()))?;
+        series.push(svg::Series {
+            name: format!("{label} (E_f = 4e7 Pa)"),
+            points: o
+                .curve
+                .u
+                .iter()
+                .zip(&o.curve.f_top)
+                .map(|(u, f)| (u * 1e3, f * 1e-3))
+                .collect(),
+        });
+    }
+    let chart = svg::Chart {
+        title: "Fig 12 equivalent: Marshall force vs displacement".into(),
+        x_label: "displacement (mm)".into(),
+        y_label: "force (kN)".into(),
+        log_x: false,
+        series,
+        markers: vec![(sc.marshall.physical_point[0], sc.marshall.physical_point[1])],
+        marker_label: "physical test (paper): 9.5 kN at 3.8 mm".into(),
+    };
+    files.push((
+        "fig12_marshall_curves.svg".to_owned(),
+        svg::line_chart("fig12", &chart)?.into_bytes(),
+    ));
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Figures");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "* Fig 5 equivalent, with Table 2's points: ![fig5](fig5_k_vs_delta.svg)"
+    );
+    let _ = writeln!(md, "* Fig 6 equivalent: ![fig6](fig6_k_vs_ef.svg)");
+    let _ = writeln!(
+        md,
+        "* Fig 12 equivalent (calibrated model, 4 film thicknesses) with the physical point: ![fig12](fig12_marshall_curves.svg)"
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Errata");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Every inconsistency found, with the two readings and the numbers each gives: [docs/errata.md](../errata.md)."
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Cross-check with LAMMPS and YADE");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Not run: the engine cross-check harness is not implemented yet (issue: cross-validation harness), so no engine agreement is claimed."
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Limitations");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "No tangential interaction, no plasticity or stage III, small strain only, bonded band heads only: [docs/limitations.md](../limitations.md)."
+    );
+    files.insert(0, ("REPORT.md".to_owned(), md.into_bytes()));
+    Ok(files)
+}
