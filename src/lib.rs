@@ -24,6 +24,8 @@
 
 pub mod calibrate;
 pub mod contact;
+pub mod crosscheck;
+pub mod decks;
 pub mod io;
 pub mod marshall;
 pub mod material;

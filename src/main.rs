@@ -84,6 +84,33 @@ enum Command {
         #[arg(long)]
         seeds: Option<usize>,
     },
+    /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m).
+    Deck {
+        /// lammps or yade.
+        engine: String,
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Output directory.
+        #[arg(long, default_value = "out/deck")]
+        out: PathBuf,
+    },
+    /// Run the real engines on the same network and compare with this solver.
+    Crosscheck {
+        /// lammps, yade or all.
+        #[arg(long, default_value = "all")]
+        engine: String,
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Work directory for decks and logs.
+        #[arg(long, default_value = "out/crosscheck")]
+        out: PathBuf,
+        /// Also run LAMMPS under mpirun with this many processes.
+        #[arg(long)]
+        mpi: Option<usize>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Regenerate the verification report (REPORT.md and its figures).
     Report {
         /// Output directory.
@@ -247,6 +274,113 @@ fn run(cli: Cli) -> Result<(), Failure> {
             };
             for p in io::write_atomic(&out, &files)? {
                 outln!("wrote {}", p.display());
+            }
+        }
+        Command::Deck { engine, sc, out } => {
+            let s = load(&sc)?;
+            let case = asphalt_dem::crosscheck::default_case(&s)
+                .map_err(|e| Failure::Other(e.to_string()))?;
+            let files = match engine.as_str() {
+                "lammps" => vec![
+                    (
+                        "network.data".to_owned(),
+                        asphalt_dem::decks::lammps::data_file(&case).into_bytes(),
+                    ),
+                    (
+                        "in.network".to_owned(),
+                        asphalt_dem::decks::lammps::input_script(&case).into_bytes(),
+                    ),
+                ],
+                other => {
+                    return Err(Failure::Input(format!(
+                        "deck engine `{other}`: allowed values are lammps (yade: not implemented yet)"
+                    )));
+                }
+            };
+            for p in io::write_atomic(&out, &files)? {
+                outln!("wrote {}", p.display());
+            }
+        }
+        Command::Crosscheck {
+            engine,
+            sc,
+            out,
+            mpi,
+            json: as_json,
+        } => {
+            use asphalt_dem::crosscheck as cc;
+            let s = load(&sc)?;
+            if !matches!(engine.as_str(), "lammps" | "all") {
+                return Err(Failure::Input(format!(
+                    "--engine {engine}: allowed values are lammps, all (yade: not implemented yet)"
+                )));
+            }
+            let limit = std::time::Duration::from_secs(600);
+            let mut rows = Vec::new();
+            let cases = vec![
+                (
+                    "default specimen".to_owned(),
+                    cc::default_case(&s).map_err(|e| Failure::Other(e.to_string()))?,
+                ),
+                (
+                    "fcc lattice 3x3x3".to_owned(),
+                    cc::fcc_case(3, 10e-3, 7.15e4, 1e-5),
+                ),
+            ];
+            for (k, (name, case)) in cases.iter().enumerate() {
+                let ours = cc::ours(case).map_err(|e| Failure::Other(e.to_string()))?;
+                let mut nps = vec![1];
+                if let Some(n) = mpi {
+                    nps.push(n);
+                }
+                for np in nps {
+                    let dir = out.join(format!("lammps-case{k}"));
+                    let r = cc::run_lammps(case, &dir, np, limit)
+                        .map_err(|e| Failure::Other(e.to_string()))?;
+                    rows.push(cc::compare(
+                        &format!("lammps np={np}"),
+                        name,
+                        case,
+                        &ours,
+                        &r,
+                        1e-6,
+                        &dir.join(format!("run-np{np}.log")),
+                    ));
+                }
+            }
+            if as_json {
+                outln!("{}", json(&rows)?);
+            } else {
+                outln!(
+                    "{:<14} {:<20} {:>22} {:>22} {:>10} {:>10} {:>9} {:>6}",
+                    "engine",
+                    "case",
+                    "ours F_top N",
+                    "engine F_top N",
+                    "rel F",
+                    "rel u",
+                    "converged",
+                    "pass"
+                );
+                for r in &rows {
+                    outln!(
+                        "{:<14} {:<20} {:>22.15e} {:>22.15e} {:>10.2e} {:>10.2e} {:>9} {:>6}",
+                        r.engine,
+                        r.case,
+                        r.ours_force,
+                        r.engine_force,
+                        r.rel_force,
+                        r.rel_displacement,
+                        r.converged,
+                        r.pass
+                    );
+                }
+            }
+            if rows.iter().any(|r| !r.pass) {
+                return Err(Failure::Other(
+                    "cross-check failed: a comparison is outside its tolerance or did not converge"
+                        .into(),
+                ));
             }
         }
         Command::Report { out, cases } => {

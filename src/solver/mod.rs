@@ -5,6 +5,7 @@
 
 pub mod assembly;
 pub mod cholesky;
+pub mod corotational;
 pub mod viscoelastic;
 
 pub use assembly::{Dofs, assemble};

@@ -1,0 +1,386 @@
+//! Cross-check with the real engines: write the decks, run LAMMPS (and, in a
+//! later step, YADE) as subprocesses with a time limit, check their own
+//! convergence, parse their reaction force and final positions, and compare
+//! with this crate's geometrically nonlinear solve of the same network.
+
+use crate::decks::{self, LoadCase};
+use crate::network::Network;
+use crate::solver::corotational;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Why a cross-check could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum CrossError {
+    /// The engine is not installed.
+    #[error(
+        "engine {engine} not found (looked for `{program}` on PATH); install it, e.g. `apt-get install -y --no-install-recommends lammps yade`"
+    )]
+    Missing {
+        /// Engine name.
+        engine: &'static str,
+        /// Program looked for.
+        program: String,
+    },
+    /// The engine failed or timed out.
+    #[error("engine {engine} failed: {why} (log: {log})")]
+    Failed {
+        /// Engine.
+        engine: &'static str,
+        /// What happened.
+        why: String,
+        /// Log file.
+        log: String,
+    },
+    /// Writing the deck failed.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+    /// Our solve failed.
+    #[error("asphalt-dem solve failed: {0}")]
+    Ours(String),
+}
+
+/// One engine's answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EngineResult {
+    /// Force on the upper head, z, N.
+    pub force_top: f64,
+    /// Force on the lower head, z, N.
+    pub force_bottom: f64,
+    /// Final node positions, m.
+    #[serde(skip)]
+    pub positions: Vec<[f64; 3]>,
+    /// The engine's own convergence criterion was met.
+    pub converged: bool,
+    /// Wall time, s.
+    #[serde(skip)]
+    pub seconds: f64,
+}
+
+/// A comparison row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    /// Engine (and process count).
+    pub engine: String,
+    /// Case name.
+    pub case: String,
+    /// Our upper-head force, N.
+    pub ours_force: f64,
+    /// The engine's, N.
+    pub engine_force: f64,
+    /// |Δ force| / |ours|.
+    pub rel_force: f64,
+    /// max |Δ displacement| / max |our displacement|.
+    pub rel_displacement: f64,
+    /// The engine converged.
+    pub converged: bool,
+    /// Required relative agreement.
+    pub tolerance: f64,
+    /// Agreement within the tolerance and converged.
+    pub pass: bool,
+    /// Engine log file.
+    pub log: String,
+}
+
+/// Find a program on PATH.
+pub fn which(program: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join(program))
+        .find(|p| p.is_file())
+}
+
+fn run_with_timeout(
+    mut cmd: Command,
+    limit: Duration,
+    engine: &'static str,
+    log: &Path,
+) -> Result<(), CrossError> {
+    let fail = |why: String| CrossError::Failed {
+        engine,
+        why,
+        log: log.display().to_string(),
+    };
+    let logf = std::fs::File::create(log).map_err(|e| fail(e.to_string()))?;
+    let errf = logf.try_clone().map_err(|e| fail(e.to_string()))?;
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(Stdio::from(logf))
+        .stderr(Stdio::from(errf))
+        .spawn()
+        .map_err(|e| fail(format!("cannot start: {e}")))?;
+    let t0 = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(status)) if status.success() => return Ok(()),
+            Ok(Some(status)) => return Err(fail(format!("exited with {status}"))),
+            Ok(None) if t0.elapsed() > limit => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(fail(format!(
+                    "time limit of {} s exceeded",
+                    limit.as_secs()
+                )));
+            }
+            Ok(None) => std::thread::sleep(Duration::from_millis(20)),
+            Err(e) => return Err(fail(e.to_string())),
+        }
+    }
+}
+
+/// Run LAMMPS on `case` in `dir` with `np` MPI processes (1: no mpirun).
+pub fn run_lammps(
+    case: &LoadCase,
+    dir: &Path,
+    np: usize,
+    limit: Duration,
+) -> Result<EngineResult, CrossError> {
+    let lmp = which("lmp").ok_or(CrossError::Missing {
+        engine: "lammps",
+        program: "lmp".into(),
+    })?;
+    crate::io::write_atomic(
+        dir,
+        &[
+            (
+                "network.data".into(),
+                decks::lammps::data_file(case).into_bytes(),
+            ),
+            (
+                "in.network".into(),
+                decks::lammps::input_script(case).into_bytes(),
+            ),
+        ],
+    )?;
+    let log = dir.join(format!("run-np{np}.log"));
+    let mut cmd = if np > 1 {
+        let mpirun = which("mpirun").ok_or(CrossError::Missing {
+            engine: "lammps",
+            program: "mpirun".into(),
+        })?;
+        let mut c = Command::new(mpirun);
+        c.args(["--oversubscribe", "-np", &np.to_string()])
+            .arg(&lmp);
+        c.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+            .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+        c
+    } else {
+        Command::new(&lmp)
+    };
+    cmd.args([
+        "-in",
+        "in.network",
+        "-log",
+        &format!("log-np{np}.lammps"),
+        "-nocite",
+    ])
+    .current_dir(dir);
+    let t0 = Instant::now();
+    run_with_timeout(cmd, limit, "lammps", &log)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let fail = |why: String| CrossError::Failed {
+        engine: "lammps",
+        why,
+        log: log.display().to_string(),
+    };
+    let text = std::fs::read_to_string(&log).map_err(|e| fail(e.to_string()))?;
+    let grab = |key: &str| -> Result<f64, CrossError> {
+        text.lines()
+            .filter_map(|l| l.trim().strip_prefix(key))
+            .filter_map(|v| v.trim().parse::<f64>().ok())
+            .next_back()
+            .ok_or_else(|| fail(format!("no `{key}` line in the output")))
+    };
+    let force_top = grab("ASPHALT_DEM_REACTION_TOP_Z")?;
+    let force_bottom = grab("ASPHALT_DEM_REACTION_BOTTOM_Z")?;
+    let converged = text.contains("Stopping criterion = force tolerance");
+    let dump = std::fs::read_to_string(dir.join("final.dump"))
+        .map_err(|e| fail(format!("final.dump: {e}")))?;
+    let mut positions = vec![[f64::NAN; 3]; case.network.nodes.len()];
+    let mut in_atoms = false;
+    for l in dump.lines() {
+        if l.starts_with("ITEM: ATOMS") {
+            in_atoms = true;
+            continue;
+        }
+        if in_atoms {
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            if v.len() == 4 {
+                let id = v[0] as usize;
+                if (1..=positions.len()).contains(&id) {
+                    positions[id - 1] = [v[1], v[2], v[3]];
+                }
+            }
+        }
+    }
+    if positions.iter().any(|p| p[0].is_nan()) {
+        return Err(fail("final.dump lacks some atoms".into()));
+    }
+    Ok(EngineResult {
+        force_top,
+        force_bottom,
+        positions,
+        converged,
+        seconds,
+    })
+}
+
+/// Our geometrically nonlinear answer: (upper-head force, displacements, seconds).
+pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
+    let net = &case.network;
+    let n = net.nodes.len();
+    let mut pres = vec![false; 3 * n];
+    let mut u0 = vec![0.0; 3 * n];
+    for &i in case.top.iter().chain(&case.bottom) {
+        for a in 0..3 {
+            pres[3 * i as usize + a] = true;
+        }
+    }
+    for &i in &case.top {
+        u0[3 * i as usize + 2] = -case.u;
+    }
+    let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * case.u;
+    let t0 = Instant::now();
+    let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)
+        .map_err(|e| CrossError::Ours(e.to_string()))?;
+    let secs = t0.elapsed().as_secs_f64();
+    let mut fz = vec![0.0; n];
+    for (e, f) in net.elements.iter().zip(&eq.force) {
+        let (i, j) = (e.i as usize, e.j as usize);
+        let mut d = [0.0; 3];
+        for a in 0..3 {
+            d[a] = net.nodes[j][a] + eq.u[3 * j + a] - net.nodes[i][a] - eq.u[3 * i + a];
+        }
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        fz[i] += f * d[2] / l;
+        fz[j] -= f * d[2] / l;
+    }
+    let top: f64 = case.top.iter().map(|&i| fz[i as usize]).sum();
+    Ok((top, eq.u, secs))
+}
+
+/// Compare an engine's answer with ours.
+pub fn compare(
+    engine: &str,
+    name: &str,
+    case: &LoadCase,
+    ours: &(f64, Vec<f64>, f64),
+    r: &EngineResult,
+    tol: f64,
+    log: &Path,
+) -> Comparison {
+    let (f, u, _) = ours;
+    let mut max_u: f64 = 0.0;
+    let mut max_d: f64 = 0.0;
+    for (i, p) in r.positions.iter().enumerate() {
+        for a in 0..3 {
+            let ue = p[a] - case.network.nodes[i][a];
+            max_u = max_u.max(u[3 * i + a].abs());
+            max_d = max_d.max((ue - u[3 * i + a]).abs());
+        }
+    }
+    let rel_force = ((r.force_top - f) / f).abs();
+    let rel_displacement = max_d / max_u;
+    Comparison {
+        engine: engine.to_owned(),
+        case: name.to_owned(),
+        ours_force: *f,
+        engine_force: r.force_top,
+        rel_force,
+        rel_displacement,
+        converged: r.converged,
+        tolerance: tol,
+        pass: r.converged && rel_force <= tol && rel_displacement <= tol,
+        log: log.display().to_string(),
+    }
+}
+
+/// The default specimen's load case: the canonical network with its Table 2
+/// element stiffness, the Marshall heads, u = 1e-5 m (an elastic step).
+pub fn default_case(sc: &crate::scenario::Scenario) -> Result<LoadCase, CrossError> {
+    let (_, built) =
+        crate::pipeline::specimen_and_network(sc).map_err(|e| CrossError::Ours(e.to_string()))?;
+    let radius = 0.5e-3 * sc.specimen.diameter_mm;
+    let hd = crate::marshall::loading::heads(
+        &built.network.nodes,
+        radius,
+        sc.marshall.band_mm * 1e-3,
+        sc.marshall.band_mm,
+    )
+    .map_err(|e| CrossError::Ours(e.to_string()))?;
+    Ok(LoadCase {
+        network: built.network,
+        top: hd.top,
+        bottom: hd.bottom,
+        u: 1e-5,
+    })
+}
+
+/// An FCC nearest-neighbour lattice block (n × n × n cubic cells, lattice
+/// constant a, bar stiffness k) compressed by u between its top and bottom
+/// layers.
+pub fn fcc_case(n: usize, a: f64, k: f64, u: f64) -> LoadCase {
+    let mut nodes = Vec::new();
+    let basis = [
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 0.0, 0.5],
+        [0.0, 0.5, 0.5],
+    ];
+    for i in 0..=n {
+        for j in 0..=n {
+            for l in 0..=n {
+                for b in basis {
+                    let p = [
+                        (i as f64 + b[0]) * a,
+                        (j as f64 + b[1]) * a,
+                        (l as f64 + b[2]) * a,
+                    ];
+                    if p.iter().all(|&x| x <= n as f64 * a + 1e-12) {
+                        nodes.push(p);
+                    }
+                }
+            }
+        }
+    }
+    let radii = vec![0.25 * a; nodes.len()];
+    let nn = a / std::f64::consts::SQRT_2;
+    let mut elements = Vec::new();
+    for i in 0..nodes.len() {
+        for j in i + 1..nodes.len() {
+            let d: f64 = (0..3)
+                .map(|c| (nodes[i][c] - nodes[j][c]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if (d - nn).abs() < 1e-9 * a {
+                elements.push(crate::network::Element::new(
+                    i as u32, j as u32, &nodes, &radii, k,
+                ));
+            }
+        }
+    }
+    let zmax = n as f64 * a;
+    let top = (0..nodes.len())
+        .filter(|&i| nodes[i][2] > zmax - 1e-9 * a)
+        .map(|i| i as u32)
+        .collect();
+    let bottom = (0..nodes.len())
+        .filter(|&i| nodes[i][2] < 1e-9 * a)
+        .map(|i| i as u32)
+        .collect();
+    LoadCase {
+        network: Network {
+            nodes,
+            radii,
+            elements,
+        },
+        top,
+        bottom,
+        u,
+    }
+}

@@ -1,0 +1,120 @@
+//! LAMMPS deck (tested with Debian's "29 Sep 2021 - Update 2"): `atom_style
+//! bond`, `bond_style harmonic` with one bond type per element (harmonic
+//! energy is K (r − r0)², so K = k_n / 2, and r0 is per type), `special_bonds
+//! lj/coul 0 1 1` and `bond_style` before `read_data`, `pair_style none`,
+//! `comm_modify cutoff` above the longest element (MPI runs otherwise lose
+//! bond atoms). The upper head is applied with `displace_atoms` (a `fix move`
+//! is ignored by `minimize`), both heads are held by `fix setforce 0 0 0`,
+//! and the reaction is the setforce fix's global vector (the force on the
+//! group before it is zeroed). `min_style hftn` converges to ~1e-11
+//! relative. Run by hand: `lmp -in in.network` (or `mpirun -np 2 lmp -in in.network`).
+
+use super::{LoadCase, f};
+use std::fmt::Write;
+
+/// Force tolerance of the minimisation, N (above the round-off floor of the
+/// force norm, ~1e-11 N for the default network).
+pub const FTOL: f64 = 1e-10;
+
+/// The data file `network.data`.
+pub fn data_file(c: &LoadCase) -> String {
+    let net = &c.network;
+    let mut s = String::new();
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in &net.nodes {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let _ = writeln!(
+        s,
+        "LAMMPS data file written by asphalt-dem (connection-element network)"
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(s, "{} atoms", net.nodes.len());
+    let _ = writeln!(s, "{} bonds", net.elements.len());
+    let _ = writeln!(s, "1 atom types");
+    let _ = writeln!(s, "{} bond types", net.elements.len());
+    let _ = writeln!(s);
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        let m = 0.1 * (hi[a] - lo[a]) + 1e-3;
+        let _ = writeln!(s, "{} {} {name}lo {name}hi", f(lo[a] - m), f(hi[a] + m));
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "Masses");
+    let _ = writeln!(s);
+    let _ = writeln!(s, "1 1.0");
+    let _ = writeln!(s);
+    let _ = writeln!(s, "Bond Coeffs # harmonic");
+    let _ = writeln!(s);
+    for (k, e) in net.elements.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {}", k + 1, f(0.5 * e.k_n), f(e.length));
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "Atoms # bond");
+    let _ = writeln!(s);
+    for (i, p) in net.nodes.iter().enumerate() {
+        let _ = writeln!(s, "{} 1 1 {} {} {}", i + 1, f(p[0]), f(p[1]), f(p[2]));
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "Bonds");
+    let _ = writeln!(s);
+    for (k, e) in net.elements.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {} {}", k + 1, k + 1, e.i + 1, e.j + 1);
+    }
+    s
+}
+
+fn id_list(ids: &[u32]) -> String {
+    ids.iter()
+        .map(|i| (i + 1).to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The input script `in.network`.
+pub fn input_script(c: &LoadCase) -> String {
+    let longest = c
+        .network
+        .elements
+        .iter()
+        .map(|e| e.length)
+        .fold(0.0, f64::max);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# asphalt-dem network: quasi-static diametral compression, one load step"
+    );
+    let _ = writeln!(s, "units si");
+    let _ = writeln!(s, "dimension 3");
+    let _ = writeln!(s, "boundary f f f");
+    let _ = writeln!(s, "atom_style bond");
+    let _ = writeln!(s, "atom_modify map array");
+    let _ = writeln!(s, "bond_style harmonic");
+    let _ = writeln!(s, "special_bonds lj/coul 0 1 1");
+    let _ = writeln!(s, "read_data network.data");
+    let _ = writeln!(s, "pair_style none");
+    let _ = writeln!(s, "comm_modify cutoff {}", f(2.0 * longest));
+    let _ = writeln!(s, "group top id {}", id_list(&c.top));
+    let _ = writeln!(s, "group bottom id {}", id_list(&c.bottom));
+    let _ = writeln!(s, "displace_atoms top move 0 0 {} units box", f(-c.u));
+    let _ = writeln!(s, "fix holdtop top setforce 0.0 0.0 0.0");
+    let _ = writeln!(s, "fix holdbottom bottom setforce 0.0 0.0 0.0");
+    let _ = writeln!(s, "thermo_modify norm no");
+    let _ = writeln!(s, "min_style hftn");
+    let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(FTOL));
+    let _ = writeln!(s, "variable ftx equal f_holdtop[1]");
+    let _ = writeln!(s, "variable fty equal f_holdtop[2]");
+    let _ = writeln!(s, "variable ftz equal f_holdtop[3]");
+    let _ = writeln!(s, "variable fbz equal f_holdbottom[3]");
+    let _ = writeln!(s, "variable sftz format ftz %.17g");
+    let _ = writeln!(s, "variable sfbz format fbz %.17g");
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_TOP_Z ${{sftz}}\"");
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
+    let _ = writeln!(
+        s,
+        "write_dump all custom final.dump id x y z modify sort id format float %.17g"
+    );
+    s
+}

@@ -1,0 +1,29 @@
+//! Engine decks describing the same network and load case: LAMMPS (a data
+//! file and an input script) and YADE (a Python script and a JSON network). Decks carry only
+//! numbers (written with 17 significant digits) and integer ids; no text from
+//! a scenario is ever written into them, so a scenario cannot inject commands
+//! (the YADE deck is Python).
+
+pub mod lammps;
+pub mod yade;
+
+use crate::network::Network;
+
+/// The load case every code solves: the upper-head nodes displaced by
+/// (0, 0, −u), the lower-head nodes held, all other nodes free.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadCase {
+    /// The network (element k_n and initial lengths are the springs).
+    pub network: Network,
+    /// Upper-head node ids.
+    pub top: Vec<u32>,
+    /// Lower-head node ids.
+    pub bottom: Vec<u32>,
+    /// Head displacement, m (downwards).
+    pub u: f64,
+}
+
+/// 17 significant digits.
+pub(crate) fn f(x: f64) -> String {
+    crate::io::f17(x)
+}

@@ -1,0 +1,1 @@
+//! YADE deck (not implemented yet): the cross-check issue's YADE part.

@@ -1,0 +1,113 @@
+//! Geometrically nonlinear (co-rotational) static solve of a bar network,
+//! as the real engines compute it: each element is a spring of stiffness k_n
+//! and rest length L0 (its initial length), force f = k_n (L − L0) along the
+//! current direction n = (x_j − x_i)/L. Newton's method on the free nodes with
+//! the consistent tangent k n nᵀ + (f/L)(I − n nᵀ) per element block, the
+//! sparse pattern and symbolic factorisation reused across iterations.
+
+use super::{Dofs, SolveError, SpdSolver};
+use crate::network::Element;
+
+/// Result of a nonlinear solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equilibrium {
+    /// Node displacements, m (3 per node).
+    pub u: Vec<f64>,
+    /// Element forces (tension > 0), N.
+    pub force: Vec<f64>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Final ‖residual‖∞ over the free dofs, N.
+    pub residual: f64,
+}
+
+fn geometry(nodes: &[[f64; 3]], u: &[f64], e: &Element) -> ([f64; 3], f64) {
+    let (i, j) = (e.i as usize, e.j as usize);
+    let mut d = [0.0; 3];
+    for a in 0..3 {
+        d[a] = (nodes[j][a] + u[3 * j + a]) - (nodes[i][a] + u[3 * i + a]);
+    }
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    ([d[0] / l, d[1] / l, d[2] / l], l)
+}
+
+/// Solve for equilibrium with the dofs marked in `prescribed` (3 per node) held at
+/// the values of `u0`; free dofs start from `u0` too. Stops when the largest
+/// free-dof residual is below `tol` (N) or after `max_iter` iterations.
+pub fn solve(
+    nodes: &[[f64; 3]],
+    elements: &[Element],
+    prescribed: &[bool],
+    u0: &[f64],
+    tol: f64,
+    max_iter: usize,
+) -> Result<Equilibrium, SolveError> {
+    let dofs = Dofs::new(prescribed);
+    let rest: Vec<f64> = elements.iter().map(|e| e.length).collect();
+    let mut u = u0.to_vec();
+    let mut solver: Option<SpdSolver> = None;
+    let mut iterations = 0;
+    loop {
+        // Forces and residual.
+        let mut r = vec![0.0; dofs.n_free];
+        let mut lower = Vec::with_capacity(elements.len() * 21);
+        let mut force = vec![0.0; elements.len()];
+        for (k, e) in elements.iter().enumerate() {
+            let (n, l) = geometry(nodes, &u, e);
+            let f = e.k_n * (l - rest[k]);
+            force[k] = f;
+            // Resisting force: node i gets −f n, node j +f n (internal force vector).
+            for (node, sign) in [(e.i, -1.0), (e.j, 1.0)] {
+                for a in 0..3 {
+                    if let Some(q) = dofs.eq[3 * node as usize + a] {
+                        r[q] += sign * f * n[a];
+                    }
+                }
+            }
+            let g = f / l;
+            let mut b = [[0.0; 3]; 3];
+            for p in 0..3 {
+                for q in 0..3 {
+                    let id = if p == q { 1.0 } else { 0.0 };
+                    b[p][q] = e.k_n * n[p] * n[q] + g * (id - n[p] * n[q]);
+                }
+            }
+            let nd = [e.i as usize, e.j as usize];
+            for (x, &na) in nd.iter().enumerate() {
+                for (y, &nb) in nd.iter().enumerate() {
+                    let s = if x == y { 1.0 } else { -1.0 };
+                    for p in 0..3 {
+                        for q in 0..3 {
+                            if let (Some(ep), Some(eq)) = (dofs.eq[3 * na + p], dofs.eq[3 * nb + q])
+                            {
+                                if ep >= eq {
+                                    lower.push((ep, eq, s * b[p][q]));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let res = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if res <= tol || iterations >= max_iter || dofs.n_free == 0 {
+            return Ok(Equilibrium {
+                u,
+                force,
+                iterations,
+                residual: res,
+            });
+        }
+        match solver.as_mut() {
+            None => solver = Some(SpdSolver::new(dofs.n_free, &lower)?),
+            Some(s) => s.refactor(&lower)?,
+        }
+        let dx = solver.as_ref().map(|s| s.solve(&r)).unwrap_or_default();
+        for (d, eq) in dofs.eq.iter().enumerate() {
+            if let Some(q) = eq {
+                u[d] -= dx[*q];
+            }
+        }
+        iterations += 1;
+    }
+}

@@ -1,0 +1,93 @@
+//! Cross-check with LAMMPS (Debian's `lammps`, "29 Sep 2021 - Update 2"):
+//! the same network and load case (upper head −1e-5 m, lower head held),
+//! solved by LAMMPS' energy minimisation (hftn, force tolerance) and by our
+//! co-rotational Newton solve. Requirements: relative agreement ≤ 1e-6 in the
+//! upper-head force and in the node displacements, LAMMPS converged on its
+//! force tolerance; the same deck under `mpirun -np 2` agrees with the serial
+//! run to 1e-9. Cases: the default Marshall specimen (1012 nodes, 4812
+//! elements) and an FCC nearest-neighbour lattice (3 × 3 × 3 cells).
+//!
+//! When `lmp` is missing the tests say so and pass, unless REQUIRE_ENGINES=1
+//! (set by .ci/run), where a missing engine fails.
+use asphalt_dem::crosscheck::{self, compare, default_case, fcc_case, ours, run_lammps};
+use asphalt_dem::scenario::Scenario;
+use std::time::Duration;
+
+fn engine_available() -> bool {
+    if crosscheck::which("lmp").is_some() {
+        return true;
+    }
+    if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
+        panic!(
+            "REQUIRE_ENGINES=1 but LAMMPS (`lmp`) is not installed: apt-get install -y --no-install-recommends lammps"
+        );
+    }
+    eprintln!(
+        "SKIPPED: LAMMPS (`lmp`) not installed; set REQUIRE_ENGINES=1 to make this a failure"
+    );
+    false
+}
+
+fn dir(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("asphalt-dem-lammps-{name}-{}", std::process::id()))
+}
+
+#[test]
+fn lammps_agrees_on_the_default_specimen_and_under_mpi() {
+    if !engine_available() {
+        return;
+    }
+    let case = default_case(&Scenario::canonical()).unwrap();
+    let o = ours(&case).unwrap();
+    let d = dir("default");
+    let r1 = run_lammps(&case, &d, 1, Duration::from_secs(600)).unwrap();
+    let c = compare("lammps", "default", &case, &o, &r1, 1e-6, &d);
+    eprintln!(
+        "default specimen: ours {} N, lammps {} N, rel F {:e}, rel u {:e}",
+        c.ours_force, c.engine_force, c.rel_force, c.rel_displacement
+    );
+    assert!(c.converged, "LAMMPS did not stop on its force tolerance");
+    assert!(c.pass, "{c:?}");
+    assert!(
+        ((r1.force_top + r1.force_bottom) / r1.force_top).abs() < 1e-9,
+        "heads out of balance"
+    );
+    if crosscheck::which("mpirun").is_some() {
+        let r2 = run_lammps(&case, &d, 2, Duration::from_secs(600)).unwrap();
+        let rel = ((r2.force_top - r1.force_top) / r1.force_top).abs();
+        eprintln!("mpirun -np 2 vs serial: rel {rel:e}");
+        assert!(rel <= 1e-9, "MPI run differs by {rel:e}");
+    } else if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
+        panic!("REQUIRE_ENGINES=1 but mpirun is not installed");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn lammps_agrees_on_an_fcc_lattice() {
+    if !engine_available() {
+        return;
+    }
+    let case = fcc_case(3, 10e-3, 7.15e4, 1e-5);
+    let o = ours(&case).unwrap();
+    let d = dir("fcc");
+    let r = run_lammps(&case, &d, 1, Duration::from_secs(600)).unwrap();
+    let c = compare("lammps", "fcc", &case, &o, &r, 1e-6, &d);
+    eprintln!(
+        "fcc: ours {} N, lammps {} N, rel F {:e}, rel u {:e}",
+        c.ours_force, c.engine_force, c.rel_force, c.rel_displacement
+    );
+    assert!(c.pass, "{c:?}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn missing_engine_is_a_clear_error() {
+    assert!(crosscheck::which("lmp-definitely-not-installed").is_none());
+    let e = crosscheck::CrossError::Missing {
+        engine: "lammps",
+        program: "lmp".into(),
+    };
+    let m = e.to_string();
+    assert!(m.contains("lammps") && m.contains("apt-get install"), "{m}");
+}
