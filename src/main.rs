@@ -317,7 +317,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
             let limit = std::time::Duration::from_secs(600);
             let mut rows = Vec::new();
-            let cases = vec![
+            let cases = [
                 (
                     "default specimen".to_owned(),
                     cc::default_case(&s).map_err(|e| Failure::Other(e.to_string()))?,
