@@ -230,6 +230,73 @@ pub fn run_lammps(
     })
 }
 
+/// Run YADE (`yade -n -x run.py`) on `case` in `dir`.
+pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineResult, CrossError> {
+    let yade = which("yade").ok_or(CrossError::Missing {
+        engine: "yade",
+        program: "yade".into(),
+    })?;
+    crate::io::write_atomic(
+        dir,
+        &[
+            (
+                "network.json".into(),
+                decks::yade::network_json(case).into_bytes(),
+            ),
+            ("run.py".into(), decks::yade::RUN_PY.as_bytes().to_vec()),
+        ],
+    )?;
+    let log = dir.join("run.log");
+    let mut cmd = Command::new(yade);
+    cmd.args(["-n", "-x", "run.py"]).current_dir(dir);
+    let t0 = Instant::now();
+    let status = run_with_timeout(cmd, limit, "yade", &log);
+    let seconds = t0.elapsed().as_secs_f64();
+    let fail = |why: String| CrossError::Failed {
+        engine: "yade",
+        why,
+        log: log.display().to_string(),
+    };
+    let text = std::fs::read_to_string(&log).map_err(|e| fail(e.to_string()))?;
+    let converged = match status {
+        Ok(()) => true,
+        Err(CrossError::Failed { why, .. }) if why.contains("exit status: 3") => false,
+        Err(e) => return Err(e),
+    };
+    let grab = |key: &str| -> Result<f64, CrossError> {
+        text.lines()
+            .filter_map(|l| l.trim().strip_prefix(key))
+            .filter_map(|v| v.trim().parse::<f64>().ok())
+            .next_back()
+            .ok_or_else(|| fail(format!("no `{key}` line in the output")))
+    };
+    let force_top = grab("ASPHALT_DEM_REACTION_TOP_Z")?;
+    let force_bottom = grab("ASPHALT_DEM_REACTION_BOTTOM_Z")?;
+    let unbalanced = grab("ASPHALT_DEM_UNBALANCED")?;
+    let pos = std::fs::read_to_string(dir.join("final_positions.txt"))
+        .map_err(|e| fail(format!("final_positions.txt: {e}")))?;
+    let mut positions = vec![[f64::NAN; 3]; case.network.nodes.len()];
+    for l in pos.lines() {
+        let v: Vec<f64> = l
+            .split_whitespace()
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        if v.len() == 4 && (v[0] as usize) < positions.len() {
+            positions[v[0] as usize] = [v[1], v[2], v[3]];
+        }
+    }
+    if positions.iter().any(|p| p[0].is_nan()) {
+        return Err(fail("final_positions.txt lacks some bodies".into()));
+    }
+    Ok(EngineResult {
+        force_top,
+        force_bottom,
+        positions,
+        converged: converged && unbalanced < decks::yade::UNBALANCED_TOL,
+        seconds,
+    })
+}
+
 /// Our geometrically nonlinear answer: (upper-head force, displacements, seconds).
 pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
     let net = &case.network;

@@ -291,9 +291,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         asphalt_dem::decks::lammps::input_script(&case).into_bytes(),
                     ),
                 ],
+                "yade" => vec![
+                    (
+                        "network.json".to_owned(),
+                        asphalt_dem::decks::yade::network_json(&case).into_bytes(),
+                    ),
+                    (
+                        "run.py".to_owned(),
+                        asphalt_dem::decks::yade::RUN_PY.as_bytes().to_vec(),
+                    ),
+                ],
                 other => {
                     return Err(Failure::Input(format!(
-                        "deck engine `{other}`: allowed values are lammps (yade: not implemented yet)"
+                        "deck engine `{other}`: allowed values are lammps, yade"
                     )));
                 }
             };
@@ -310,11 +320,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
         } => {
             use asphalt_dem::crosscheck as cc;
             let s = load(&sc)?;
-            if !matches!(engine.as_str(), "lammps" | "all") {
+            if !matches!(engine.as_str(), "lammps" | "yade" | "all") {
                 return Err(Failure::Input(format!(
-                    "--engine {engine}: allowed values are lammps, all (yade: not implemented yet)"
+                    "--engine {engine}: allowed values are lammps, yade, all"
                 )));
             }
+            let (do_lammps, do_yade) = (engine != "yade", engine != "lammps");
             let limit = std::time::Duration::from_secs(600);
             let mut rows = Vec::new();
             let cases = [
@@ -329,22 +340,38 @@ fn run(cli: Cli) -> Result<(), Failure> {
             ];
             for (k, (name, case)) in cases.iter().enumerate() {
                 let ours = cc::ours(case).map_err(|e| Failure::Other(e.to_string()))?;
-                let mut nps = vec![1];
-                if let Some(n) = mpi {
-                    nps.push(n);
+                if do_lammps {
+                    let mut nps = vec![1];
+                    if let Some(n) = mpi {
+                        nps.push(n);
+                    }
+                    for np in nps {
+                        let dir = out.join(format!("lammps-case{k}"));
+                        let r = cc::run_lammps(case, &dir, np, limit)
+                            .map_err(|e| Failure::Other(e.to_string()))?;
+                        rows.push(cc::compare(
+                            &format!("lammps np={np}"),
+                            name,
+                            case,
+                            &ours,
+                            &r,
+                            1e-6,
+                            &dir.join(format!("run-np{np}.log")),
+                        ));
+                    }
                 }
-                for np in nps {
-                    let dir = out.join(format!("lammps-case{k}"));
-                    let r = cc::run_lammps(case, &dir, np, limit)
+                if do_yade {
+                    let dir = out.join(format!("yade-case{k}"));
+                    let r = cc::run_yade(case, &dir, limit)
                         .map_err(|e| Failure::Other(e.to_string()))?;
                     rows.push(cc::compare(
-                        &format!("lammps np={np}"),
+                        "yade",
                         name,
                         case,
                         &ours,
                         &r,
-                        1e-6,
-                        &dir.join(format!("run-np{np}.log")),
+                        1e-5,
+                        &dir.join("run.log"),
                     ));
                 }
             }

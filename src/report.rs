@@ -254,7 +254,9 @@ pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "Not run: the engine cross-check harness is not implemented yet (issue: cross-validation harness), so no engine agreement is claimed."
+        "The engines are not run by this command (the report must not depend on what is installed). \
+         `tests/crosscheck_lammps.rs` (required agreement 1e-6, MPI 1e-9) and `tests/crosscheck_yade.rs` (1e-5) run them on every CI run \
+         with `REQUIRE_ENGINES=1`; the measured agreement table (LAMMPS 29 Sep 2021 - Update 2, YADE 2023.02a) is in [docs/crosscheck.md](../crosscheck.md)."
     );
     let _ = writeln!(md);
     let _ = writeln!(md, "## Limitations");

@@ -22,8 +22,12 @@ fn engine_available() -> bool {
             "REQUIRE_ENGINES=1 but LAMMPS (`lmp`) is not installed: apt-get install -y --no-install-recommends lammps"
         );
     }
-    eprintln!(
-        "SKIPPED: LAMMPS (`lmp`) not installed; set REQUIRE_ENGINES=1 to make this a failure"
+    // Written to the stderr handle directly: the test harness captures only the
+    // print macros, so the notice shows in a plain `cargo test`.
+    let _ = std::io::Write::write_all(
+        &mut std::io::stderr(),
+        b"SKIPPED: LAMMPS (lmp) not installed; this engine cross-check did not run (REQUIRE_ENGINES=1 makes it a failure)
+",
     );
     false
 }

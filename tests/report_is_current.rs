@@ -25,5 +25,5 @@ fn committed_report_equals_regenerated() {
             c.id
         );
     }
-    assert!(report.contains("Not run: the engine cross-check harness is not implemented yet"));
+    assert!(report.contains("tests/crosscheck_lammps.rs") && report.contains("docs/crosscheck.md"));
 }

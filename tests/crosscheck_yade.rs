@@ -1,0 +1,59 @@
+//! Cross-check with YADE (Debian's yade 2023.02a): the same network and load
+//! case solved by YADE's damped dynamic relaxation (CohFrictMat bonds with
+//! ks = 0, rest length fixed through `unp`, unbalanced force below 1e-9) and
+//! by our co-rotational Newton solve. Requirement: relative agreement ≤ 1e-5
+//! in the upper-head force and the node displacements, on the default
+//! Marshall specimen and on an FCC lattice.
+//!
+//! When `yade` is missing the tests say so and pass, unless REQUIRE_ENGINES=1
+//! (set by .ci/run), where a missing engine fails.
+use asphalt_dem::crosscheck::{self, compare, default_case, fcc_case, ours, run_yade};
+use asphalt_dem::scenario::Scenario;
+use std::time::Duration;
+
+fn engine_available() -> bool {
+    if crosscheck::which("yade").is_some() {
+        return true;
+    }
+    if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
+        panic!(
+            "REQUIRE_ENGINES=1 but YADE (`yade`) is not installed: apt-get install -y --no-install-recommends yade"
+        );
+    }
+    // Written to the stderr handle directly: the test harness captures only the
+    // print macros, so the notice shows in a plain `cargo test`.
+    let _ = std::io::Write::write_all(
+        &mut std::io::stderr(),
+        b"SKIPPED: YADE (yade) not installed; this engine cross-check did not run (REQUIRE_ENGINES=1 makes it a failure)
+",
+    );
+    false
+}
+
+#[test]
+fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
+    if !engine_available() {
+        return;
+    }
+    for (name, case) in [
+        ("default", default_case(&Scenario::canonical()).unwrap()),
+        ("fcc", fcc_case(3, 10e-3, 7.15e4, 1e-5)),
+    ] {
+        let o = ours(&case).unwrap();
+        let d =
+            std::env::temp_dir().join(format!("asphalt-dem-yade-{name}-{}", std::process::id()));
+        let r = run_yade(&case, &d, Duration::from_secs(900)).unwrap();
+        let c = compare("yade", name, &case, &o, &r, 1e-5, &d);
+        eprintln!(
+            "{name}: ours {} N, yade {} N, rel F {:e}, rel u {:e}",
+            c.ours_force, c.engine_force, c.rel_force, c.rel_displacement
+        );
+        assert!(
+            c.converged,
+            "YADE did not reach its unbalanced-force tolerance (log {})",
+            c.log
+        );
+        assert!(c.pass, "{c:?}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}
