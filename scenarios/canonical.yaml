@@ -65,5 +65,6 @@ marshall:                        # §5, §6; EN 12697-34 / ASTM D6927
   modulus_factor: 0.8705789      # declared Marshall calibration (the mastic factor of §5.2 would be 2)
   modulus_provenance: "calibrated to Table 4 (no film, 10.99 kN at 3.8 mm) by asphalt-dem calibrate --marshall; tests/marshall_calibration.rs re-derives it"
   formulation: hereditary
+  geometry: small_strain         # corotational: geometrically nonlinear (secant formulation)
   stage2_window_mm: [1.0, 3.0]
   physical_point: [3.8, 9.5]     # §6: physical test, 9.5 kN at 3.8 mm

@@ -39,3 +39,33 @@ fn hereditary_and_secant_agree_at_60c_and_heads_balance() {
     assert!(h.summary.head_force_mismatch < 1e-10);
     assert!(h.summary.peak_force_kn.is_none());
 }
+
+#[test]
+fn corotational_geometry_tends_to_small_strain_as_u_vanishes() {
+    // The small-strain solution is the tangent of the co-rotational one at u = 0:
+    // their relative difference must vanish linearly with the head displacement
+    // (first order: the specimen and heads are not symmetric enough to cancel it).
+    let diff = |u_mm: f64| {
+        let mut sc = Scenario::canonical();
+        sc.marshall.formulation = marshall::Formulation::Secant;
+        sc.marshall.steps = 1;
+        sc.marshall.max_displacement_mm = u_mm;
+        sc.marshall.stage2_window_mm = [0.0, u_mm];
+        let lin = marshall::simulate(&sc).unwrap();
+        sc.marshall.geometry = marshall::Geometry::Corotational;
+        let nl = marshall::simulate(&sc).unwrap();
+        assert!(nl.summary.head_force_mismatch < 1e-9);
+        let (a, b) = (lin.curve.f_top[1], nl.curve.f_top[1]);
+        ((a - b) / a).abs()
+    };
+    let (d1, d2) = (diff(0.02), diff(0.2));
+    eprintln!(
+        "relative difference corotational vs small strain: {d1:e} at 0.02 mm, {d2:e} at 0.2 mm"
+    );
+    assert!(d1 < 1e-3);
+    assert!(
+        d2 / d1 > 7.0 && d2 / d1 < 13.0,
+        "not first order: ratio {}",
+        d2 / d1
+    );
+}

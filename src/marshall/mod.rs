@@ -49,6 +49,17 @@ pub enum Formulation {
     Secant,
 }
 
+/// Kinematics of the solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Geometry {
+    /// Small strain (eqn 9), one factorisation for the whole curve.
+    SmallStrain,
+    /// Geometrically nonlinear (co-rotational Newton each step), as the real
+    /// engines compute; with the secant formulation only.
+    Corotational,
+}
+
 /// Scenario section `marshall`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -71,6 +82,8 @@ pub struct MarshallConfig {
     pub modulus_provenance: String,
     /// Formulation.
     pub formulation: Formulation,
+    /// Kinematics.
+    pub geometry: Geometry,
     /// Displacement window of the stage-II least-squares slope, mm.
     pub stage2_window_mm: [f64; 2],
     /// The physical test point of §6 (displacement mm, force kN) shown on the plot.
@@ -123,6 +136,13 @@ pub fn validate(
         return Err(RangeError::new("marshall.steps", 0.0, "[1, +inf)"));
     }
     require_positive("marshall.band_mm", cfg.band_mm)?;
+    if cfg.geometry == Geometry::Corotational && cfg.formulation == Formulation::Hereditary {
+        return Err(RangeError::new(
+            "marshall.geometry",
+            f64::NAN,
+            "small_strain with formulation hereditary (corotational needs formulation: secant)",
+        ));
+    }
     require_positive("marshall.modulus_factor", cfg.modulus_factor)?;
     let [a, b] = cfg.stage2_window_mm;
     if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b && b <= cfg.max_displacement_mm) {
@@ -220,7 +240,10 @@ pub fn simulate_on(sc: &Scenario, built: Built) -> Result<Outcome, MarshallError
         steps: sc.marshall.steps,
         extra_fixed: Vec::new(),
     };
-    let curve = run::run(&problem)?;
+    let curve = match sc.marshall.geometry {
+        Geometry::SmallStrain => run::run(&problem)?,
+        Geometry::Corotational => run::run_corotational(&problem)?,
+    };
     let summary = summary::summarize(&curve, sc.marshall.stage2_window_mm);
     let t_end = *curve.t.last().unwrap_or(&0.0);
     Ok(Outcome {

@@ -268,3 +268,71 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
     }
     Ok(curve)
 }
+
+/// Geometrically nonlinear run (secant form): at each step every element is a
+/// spring k_n(t) with its initial length as rest length, solved by
+/// co-rotational Newton from the previous step's state.
+pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
+    let s = setup(p);
+    let els = &p.network.elements;
+    let n_nodes = p.network.nodes.len();
+    let dt = p.max_u / p.rate / p.steps as f64;
+    let du = p.rate * dt;
+    let mut prescribed = vec![false; 3 * n_nodes];
+    for (d, eq) in s.dofs.eq.iter().enumerate() {
+        prescribed[d] = eq.is_none();
+    }
+    let mut curve = Curve {
+        t: vec![0.0],
+        u: vec![0.0],
+        f_top: vec![0.0],
+        f_bottom: vec![0.0],
+        displacement: vec![[0.0; 3]; n_nodes],
+        timing: [0.0; 3],
+    };
+    let mut u = vec![0.0; 3 * n_nodes];
+    for n in 1..=p.steps {
+        let t = n as f64 * dt;
+        let un = n as f64 * du;
+        let eb = p.relaxation.at(t);
+        let k_now: Vec<f64> = (0..els.len())
+            .map(|e| (p.k_of_eb)(e, eb))
+            .collect::<Result<_, _>>()?;
+        let kels = with_k(els, &k_now);
+        for &d in &s.top_dof {
+            u[d] = -un;
+        }
+        let scale = k_now.iter().cloned().fold(0.0, f64::max) * p.max_u;
+        let eq = crate::solver::corotational::solve(
+            &p.network.nodes,
+            &kels,
+            &prescribed,
+            &u,
+            1e-12 * scale,
+            50,
+        )?;
+        u = eq.u;
+        // Element forces along the current directions.
+        let mut fz = vec![0.0; n_nodes];
+        for (e, f) in els.iter().zip(&eq.force) {
+            let (i, j) = (e.i as usize, e.j as usize);
+            let mut d = [0.0; 3];
+            for a in 0..3 {
+                d[a] = p.network.nodes[j][a] + u[3 * j + a] - p.network.nodes[i][a] - u[3 * i + a];
+            }
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            fz[i] += f * d[2] / l;
+            fz[j] -= f * d[2] / l;
+        }
+        curve.t.push(t);
+        curve.u.push(un);
+        curve.f_top.push(s.top_dof.iter().map(|&d| fz[d / 3]).sum());
+        curve
+            .f_bottom
+            .push(-s.bottom_dof.iter().map(|&d| fz[d / 3]).sum::<f64>());
+    }
+    for i in 0..n_nodes {
+        curve.displacement[i] = [u[3 * i], u[3 * i + 1], u[3 * i + 2]];
+    }
+    Ok(curve)
+}
