@@ -311,6 +311,10 @@ pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
     for &i in &case.top {
         u0[3 * i as usize + 2] = -case.u;
     }
+    for &i in &case.rollers {
+        pres[3 * i as usize] = true;
+        pres[3 * i as usize + 1] = true;
+    }
     let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * case.u;
     let t0 = Instant::now();
     let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)
@@ -385,6 +389,7 @@ pub fn default_case(sc: &crate::scenario::Scenario) -> Result<LoadCase, CrossErr
         top: hd.top,
         bottom: hd.bottom,
         u: 1e-5,
+        rollers: Vec::new(),
     })
 }
 
@@ -449,5 +454,80 @@ pub fn fcc_case(n: usize, a: f64, k: f64, u: f64) -> LoadCase {
         top,
         bottom,
         u,
+        rollers: Vec::new(),
     }
+}
+
+/// A simple cubic lattice of `side` × `side` columns and `layers` layers
+/// (spacing a, bar stiffness k; vertical and horizontal bars), compressed by u
+/// between its top and bottom layers. Closed form (columns in series; the
+/// horizontal bars stay unstretched even geometrically nonlinearly):
+/// F = side² k u / (layers − 1). Laterally it is a mechanism, so our solver
+/// holds the free nodes' x and y (`rollers`); the engines need no constraint.
+pub fn cubic_columns_case(side: usize, layers: usize, a: f64, k: f64, u: f64) -> (LoadCase, f64) {
+    let mut nodes = Vec::new();
+    for l in 0..layers {
+        for y in 0..side {
+            for x in 0..side {
+                nodes.push([x as f64 * a, y as f64 * a, l as f64 * a]);
+            }
+        }
+    }
+    let id = |x: usize, y: usize, l: usize| (l * side * side + y * side + x) as u32;
+    let radii = vec![0.25 * a; nodes.len()];
+    let mut elements = Vec::new();
+    for l in 0..layers {
+        for y in 0..side {
+            for x in 0..side {
+                if l + 1 < layers {
+                    elements.push(crate::network::Element::new(
+                        id(x, y, l),
+                        id(x, y, l + 1),
+                        &nodes,
+                        &radii,
+                        k,
+                    ));
+                }
+                if x + 1 < side {
+                    elements.push(crate::network::Element::new(
+                        id(x, y, l),
+                        id(x + 1, y, l),
+                        &nodes,
+                        &radii,
+                        k,
+                    ));
+                }
+                if y + 1 < side {
+                    elements.push(crate::network::Element::new(
+                        id(x, y, l),
+                        id(x, y + 1, l),
+                        &nodes,
+                        &radii,
+                        k,
+                    ));
+                }
+            }
+        }
+    }
+    let per = side * side;
+    let top: Vec<u32> = ((layers - 1) * per..layers * per)
+        .map(|i| i as u32)
+        .collect();
+    let bottom: Vec<u32> = (0..per).map(|i| i as u32).collect();
+    let rollers: Vec<u32> = (per..(layers - 1) * per).map(|i| i as u32).collect();
+    let exact = per as f64 * k * u / (layers - 1) as f64;
+    (
+        LoadCase {
+            network: Network {
+                nodes,
+                radii,
+                elements,
+            },
+            top,
+            bottom,
+            u,
+            rollers,
+        },
+        exact,
+    )
 }

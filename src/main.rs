@@ -337,6 +337,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     "fcc lattice 3x3x3".to_owned(),
                     cc::fcc_case(3, 10e-3, 7.15e4, 1e-5),
                 ),
+                (
+                    "cubic columns 4x4x6".to_owned(),
+                    cc::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5).0,
+                ),
             ];
             for (k, (name, case)) in cases.iter().enumerate() {
                 let ours = cc::ours(case).map_err(|e| Failure::Other(e.to_string()))?;

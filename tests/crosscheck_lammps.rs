@@ -95,3 +95,27 @@ fn missing_engine_is_a_clear_error() {
     let m = e.to_string();
     assert!(m.contains("lammps") && m.contains("apt-get install"), "{m}");
 }
+
+#[test]
+fn lammps_and_ours_reproduce_columns_in_series() {
+    // Simple cubic lattice 4 × 4 columns, 6 layers: F = 16 k u / 5 exactly.
+    let (case, exact) = crosscheck::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5);
+    let o = ours(&case).unwrap();
+    assert!(
+        ((o.0 - exact) / exact).abs() < 1e-10,
+        "ours {} vs {exact}",
+        o.0
+    );
+    if !engine_available() {
+        return;
+    }
+    let d = dir("cubic");
+    let r = run_lammps(&case, &d, 1, Duration::from_secs(600)).unwrap();
+    eprintln!(
+        "columns: exact {exact} N, ours {} N, lammps {} N",
+        o.0, r.force_top
+    );
+    assert!(r.converged);
+    assert!(((r.force_top - exact) / exact).abs() < 1e-6);
+    std::fs::remove_dir_all(&d).unwrap();
+}

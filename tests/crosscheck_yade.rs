@@ -57,3 +57,17 @@ fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
         std::fs::remove_dir_all(&d).unwrap();
     }
 }
+
+#[test]
+fn yade_reproduces_columns_in_series() {
+    let (case, exact) = crosscheck::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5);
+    if !engine_available() {
+        return;
+    }
+    let d = std::env::temp_dir().join(format!("asphalt-dem-yade-cubic-{}", std::process::id()));
+    let r = run_yade(&case, &d, Duration::from_secs(900)).unwrap();
+    eprintln!("columns: exact {exact} N, yade {} N", r.force_top);
+    assert!(r.converged);
+    assert!(((r.force_top - exact) / exact).abs() < 1e-5);
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -21,6 +21,10 @@ pub struct LoadCase {
     pub bottom: Vec<u32>,
     /// Head displacement, m (downwards).
     pub u: f64,
+    /// Nodes whose lateral (x, y) motion our direct solver holds, for lattices
+    /// that are mechanisms laterally (the engines' minimisers need no such
+    /// constraint: no lateral force arises). Empty for real networks.
+    pub rollers: Vec<u32>,
 }
 
 /// 17 significant digits.
