@@ -2,8 +2,10 @@
 //! same load case (upper head −1e-5 m) for the default specimen and a scaled
 //! 10^4-node specimen; prints wall times and ratios. Needs `lmp` and `yade`.
 //! Run: `cargo bench --bench crosscheck`.
+
+mod common;
+
 use asphalt_dem::crosscheck::{default_case, ours, run_lammps, run_yade};
-use asphalt_dem::scenario::Scenario;
 use std::time::Duration;
 
 fn main() {
@@ -12,17 +14,7 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|");
     for n in [1012usize, 10_000] {
-        let scale = (n as f64 / 1012.0).cbrt();
-        let sets = vec![
-            format!("specimen.particles={n}"),
-            format!("specimen.diameter_mm={}", 101.6 * scale),
-            format!("specimen.height_mm={}", 63.5 * scale),
-            format!(
-                "network.target_elements={}",
-                (4812.0 / 1012.0 * n as f64).round() as usize
-            ),
-        ];
-        let sc = Scenario::from_yaml("bench", "", &sets).expect("scenario");
+        let sc = common::scaled(n);
         let case = default_case(&sc).expect("case");
         let (_, _, t_ours) = ours(&case).expect("ours");
         let dir = std::env::temp_dir().join(format!("asphalt-dem-bench-cc-{n}"));

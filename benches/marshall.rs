@@ -2,38 +2,14 @@
 //! scaled specimens of 10^4 and 10^5 nodes; time of network build and of the
 //! curve, with the curve's share in assembly, factorisation and solves.
 //! Each size runs in its own process. Run: `cargo bench --bench marshall`.
+
+mod common;
+
 use asphalt_dem::marshall;
-use asphalt_dem::scenario::Scenario;
 use std::time::Instant;
 
-fn peak_rss_mib() -> f64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            s.lines().find(|l| l.starts_with("VmHWM:")).map(|l| {
-                l.split_whitespace()
-                    .nth(1)
-                    .unwrap_or("0")
-                    .parse::<f64>()
-                    .unwrap_or(0.0)
-            })
-        })
-        .unwrap_or(0.0)
-        / 1024.0
-}
-
 fn one(n: usize) {
-    let scale = (n as f64 / 1012.0).cbrt();
-    let sets = vec![
-        format!("specimen.particles={n}"),
-        format!("specimen.diameter_mm={}", 101.6 * scale),
-        format!("specimen.height_mm={}", 63.5 * scale),
-        format!(
-            "network.target_elements={}",
-            (4812.0 / 1012.0 * n as f64).round() as usize
-        ),
-    ];
-    let sc = Scenario::from_yaml("bench", "", &sets).expect("scenario");
+    let sc = common::scaled(n);
     let t0 = Instant::now();
     let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).expect("network");
     let t_net = t0.elapsed().as_secs_f64();
@@ -58,7 +34,7 @@ fn one(n: usize) {
         100.0 * f / best,
         100.0 * s / best,
         o.summary.force_at_3_8mm_kn,
-        peak_rss_mib()
+        common::peak_rss_mib()
     );
 }
 

@@ -3,39 +3,15 @@
 //! (the default mean-size specimen scaled at constant density, 4.755
 //! elements per node as in the paper's 4812/1012). Each size runs in its own
 //! process so its peak memory is its own. Run: `cargo bench --bench network`.
+
+mod common;
+
 use asphalt_dem::network::{self, delaunay, rigidity, select};
-use asphalt_dem::scenario::Scenario;
 use asphalt_dem::specimen;
 use std::time::Instant;
 
-fn peak_rss_mib() -> f64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            s.lines().find(|l| l.starts_with("VmHWM:")).map(|l| {
-                l.split_whitespace()
-                    .nth(1)
-                    .unwrap_or("0")
-                    .parse::<f64>()
-                    .unwrap_or(0.0)
-            })
-        })
-        .unwrap_or(0.0)
-        / 1024.0
-}
-
 fn one(n: usize) {
-    let scale = (n as f64 / 1012.0).cbrt();
-    let sets = vec![
-        format!("specimen.particles={n}"),
-        format!("specimen.diameter_mm={}", 101.6 * scale),
-        format!("specimen.height_mm={}", 63.5 * scale),
-        format!(
-            "network.target_elements={}",
-            (4812.0 / 1012.0 * n as f64).round() as usize
-        ),
-    ];
-    let sc = Scenario::from_yaml("bench", "", &sets).expect("scenario");
+    let sc = common::scaled(n);
     let t0 = Instant::now();
     let sp =
         specimen::build(&sc.specimen, sc.diameter_mm() * 1e-3, &sc.gradation).expect("packing");
@@ -58,7 +34,7 @@ fn one(n: usize) {
         "| {n} | {} | {} | {pack:.3} | {del:.3} | {sel:.3} | {rig:.3} | {:.1} | {} |",
         tri.tets.len(),
         els.len(),
-        peak_rss_mib(),
+        common::peak_rss_mib(),
         rig.zero_modes,
         pack = t_pack,
         del = t_del,

@@ -130,6 +130,14 @@ fn run_with_timeout(
     }
 }
 
+/// The number after the last line starting with `key` in an engine's output.
+fn last_value(text: &str, key: &str) -> Option<f64> {
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix(key))
+        .filter_map(|v| v.trim().parse::<f64>().ok())
+        .next_back()
+}
+
 /// Run LAMMPS on `case` in `dir` with `np` MPI processes (1: no mpirun).
 pub fn run_lammps(
     case: &LoadCase,
@@ -186,12 +194,8 @@ pub fn run_lammps(
         log: log.display().to_string(),
     };
     let text = std::fs::read_to_string(&log).map_err(|e| fail(e.to_string()))?;
-    let grab = |key: &str| -> Result<f64, CrossError> {
-        text.lines()
-            .filter_map(|l| l.trim().strip_prefix(key))
-            .filter_map(|v| v.trim().parse::<f64>().ok())
-            .next_back()
-            .ok_or_else(|| fail(format!("no `{key}` line in the output")))
+    let grab = |key: &str| {
+        last_value(&text, key).ok_or_else(|| fail(format!("no `{key}` line in the output")))
     };
     let force_top = grab("ASPHALT_DEM_REACTION_TOP_Z")?;
     let force_bottom = grab("ASPHALT_DEM_REACTION_BOTTOM_Z")?;
@@ -263,12 +267,8 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
         Err(CrossError::Failed { why, .. }) if why.contains("exit status: 3") => false,
         Err(e) => return Err(e),
     };
-    let grab = |key: &str| -> Result<f64, CrossError> {
-        text.lines()
-            .filter_map(|l| l.trim().strip_prefix(key))
-            .filter_map(|v| v.trim().parse::<f64>().ok())
-            .next_back()
-            .ok_or_else(|| fail(format!("no `{key}` line in the output")))
+    let grab = |key: &str| {
+        last_value(&text, key).ok_or_else(|| fail(format!("no `{key}` line in the output")))
     };
     let force_top = grab("ASPHALT_DEM_REACTION_TOP_Z")?;
     let force_bottom = grab("ASPHALT_DEM_REACTION_BOTTOM_Z")?;
@@ -320,17 +320,7 @@ pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
     let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)
         .map_err(|e| CrossError::Ours(e.to_string()))?;
     let secs = t0.elapsed().as_secs_f64();
-    let mut fz = vec![0.0; n];
-    for (e, f) in net.elements.iter().zip(&eq.force) {
-        let (i, j) = (e.i as usize, e.j as usize);
-        let mut d = [0.0; 3];
-        for a in 0..3 {
-            d[a] = net.nodes[j][a] + eq.u[3 * j + a] - net.nodes[i][a] - eq.u[3 * i + a];
-        }
-        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        fz[i] += f * d[2] / l;
-        fz[j] -= f * d[2] / l;
-    }
+    let fz = corotational::node_forces_z(&net.nodes, &eq.u, &net.elements, &eq.force);
     let top: f64 = case.top.iter().map(|&i| fz[i as usize]).sum();
     Ok((top, eq.u, secs))
 }

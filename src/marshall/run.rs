@@ -312,18 +312,7 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
             50,
         )?;
         u = eq.u;
-        // Element forces along the current directions.
-        let mut fz = vec![0.0; n_nodes];
-        for (e, f) in els.iter().zip(&eq.force) {
-            let (i, j) = (e.i as usize, e.j as usize);
-            let mut d = [0.0; 3];
-            for a in 0..3 {
-                d[a] = p.network.nodes[j][a] + u[3 * j + a] - p.network.nodes[i][a] - u[3 * i + a];
-            }
-            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            fz[i] += f * d[2] / l;
-            fz[j] -= f * d[2] / l;
-        }
+        let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, &u, els, &eq.force);
         curve.t.push(t);
         curve.u.push(un);
         curve.f_top.push(s.top_dof.iter().map(|&d| fz[d / 3]).sum());

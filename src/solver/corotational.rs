@@ -111,3 +111,20 @@ pub fn solve(
         iterations += 1;
     }
 }
+
+/// z component of the element forces on each node in the current geometry
+/// (tension pulls node i toward j): the head reactions are sums of these.
+pub fn node_forces_z(
+    nodes: &[[f64; 3]],
+    u: &[f64],
+    elements: &[Element],
+    force: &[f64],
+) -> Vec<f64> {
+    let mut fz = vec![0.0; nodes.len()];
+    for (e, f) in elements.iter().zip(force) {
+        let (n, _) = geometry(nodes, u, e);
+        fz[e.i as usize] += f * n[2];
+        fz[e.j as usize] -= f * n[2];
+    }
+    fz
+}
