@@ -255,14 +255,17 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let s = load(&sc)?;
             let files = match seeds {
                 Some(n) => {
+                    // A progress bar on a terminal only (indicatif draws nothing otherwise).
+                    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                        indicatif::ProgressBar::new(n.max(1) as u64)
+                    } else {
+                        indicatif::ProgressBar::hidden()
+                    };
+                    bar.set_message("specimens");
                     let stats = asphalt_dem::marshall::ensemble::ensemble(&s, n.max(1), |k| {
-                        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-                            eprint!("\rseed {k}/{n}");
-                        }
+                        bar.set_position(k as u64)
                     })?;
-                    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-                        eprintln!();
-                    }
+                    bar.finish_and_clear();
                     out!("{}", asphalt_dem::marshall::output::ensemble_text(&stats));
                     vec![("ensemble.json".to_owned(), json(&stats)?.into_bytes())]
                 }

@@ -230,6 +230,160 @@ pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         "fig12_marshall_curves.svg".to_owned(),
         svg::line_chart("fig12", &chart)?.into_bytes(),
     ));
+    // Fig 13 equivalent: no film and 50 um with their stage-II tangents and Table 3's slopes.
+    let mut t_series = Vec::new();
+    for (label, d, alpha) in [
+        ("I - no film", 0.0, 71.92f64),
+        ("IV - 50 um", 50.0, 73.09f64),
+    ] {
+        let mut s = sc.clone();
+        s.film.thickness_um = Some(d);
+        let o = crate::marshall::simulate_on(&s, built.clone())
+            .map_err(|e| ReportError::Model(e.to_string()))?;
+        let pts: Vec<(f64, f64)> = o
+            .curve
+            .u
+            .iter()
+            .zip(&o.curve.f_top)
+            .map(|(u, f)| (u * 1e3, f * 1e-3))
+            .collect();
+        let w = sc.marshall.stage2_window_mm;
+        let inw: Vec<&(f64, f64)> = pts
+            .iter()
+            .filter(|p| p.0 >= w[0] - 1e-12 && p.0 <= w[1] + 1e-12)
+            .collect();
+        let n = inw.len() as f64;
+        let (sx, sy) = (
+            inw.iter().map(|p| p.0).sum::<f64>(),
+            inw.iter().map(|p| p.1).sum::<f64>(),
+        );
+        let slope = o.summary.stage2_slope_kn_per_mm;
+        let icpt = (sy - slope * sx) / n;
+        let umax = sc.marshall.max_displacement_mm;
+        t_series.push(svg::Series {
+            name: format!("{label}: model curve"),
+            points: pts,
+        });
+        t_series.push(svg::Series {
+            name: format!(
+                "{label}: model stage-II tangent, {:.2} deg",
+                o.summary.tangent_angle_deg
+            ),
+            points: vec![(0.0, icpt), (umax, icpt + slope * umax)],
+        });
+        let ps = libm::tan(alpha.to_radians());
+        t_series.push(svg::Series {
+            name: format!("{label}: Table 3 slope {alpha} deg (through 0)"),
+            points: vec![(0.0, 0.0), (umax, ps * umax)],
+        });
+    }
+    let chart13 = svg::Chart {
+        title: "Fig 13 equivalent: stage-II tangents, model vs Table 3".into(),
+        x_label: "displacement (mm)".into(),
+        y_label: "force (kN)".into(),
+        log_x: false,
+        series: t_series,
+        markers: vec![],
+        marker_label: String::new(),
+    };
+    files.push((
+        "fig13_tangents.svg".to_owned(),
+        svg::line_chart("fig13", &chart13)?.into_bytes(),
+    ));
+    // Film-modulus influence at 50 um (Table 4) with the paper's values.
+    let mut pts = Vec::new();
+    for ef in [4e6, 1e7, 4e7, 1e8, 4e8, 1e9] {
+        let mut s = sc.clone();
+        s.film.thickness_um = Some(50.0);
+        s.film.youngs_modulus_pa = ef;
+        let o = crate::marshall::simulate_on(&s, built.clone())
+            .map_err(|e| ReportError::Model(e.to_string()))?;
+        pts.push((ef, o.summary.force_at_3_8mm_kn));
+    }
+    let chart4 = svg::Chart {
+        title: "Table 4: Marshall force at 3.8 mm vs film modulus (50 um film)".into(),
+        x_label: "film modulus E_f (Pa, log scale)".into(),
+        y_label: "force at 3.8 mm (kN)".into(),
+        log_x: true,
+        series: vec![svg::Series {
+            name: "model (calibrated at no film: 10.99 kN)".into(),
+            points: pts,
+        }],
+        markers: vec![(4e6, 11.11), (4e7, 11.73), (4e8, 11.75)],
+        marker_label: "Table 4 (paper)".into(),
+    };
+    files.push((
+        "table4_film_modulus.svg".to_owned(),
+        svg::line_chart("table4", &chart4)?.into_bytes(),
+    ));
+    // Seed ensemble.
+    let stats = crate::marshall::ensemble::ensemble(&sc, 5, |_| {})
+        .map_err(|e| ReportError::Model(e.to_string()))?;
+    let f = &stats[0];
+    let chart_e = svg::Chart {
+        title: "Seed ensemble: force at 3.8 mm of 5 specimens (no film)".into(),
+        x_label: "specimen seed".into(),
+        y_label: "force at 3.8 mm (kN)".into(),
+        log_x: false,
+        series: vec![
+            svg::Series {
+                name: format!("mean {:.3} kN", f.mean),
+                points: vec![
+                    (sc.specimen.seed as f64, f.mean),
+                    (sc.specimen.seed as f64 + 4.0, f.mean),
+                ],
+            },
+            svg::Series {
+                name: format!("95 % interval of the mean, low {:.3} kN", f.ci95_low),
+                points: vec![
+                    (sc.specimen.seed as f64, f.ci95_low),
+                    (sc.specimen.seed as f64 + 4.0, f.ci95_low),
+                ],
+            },
+            svg::Series {
+                name: format!("95 % interval of the mean, high {:.3} kN", f.ci95_high),
+                points: vec![
+                    (sc.specimen.seed as f64, f.ci95_high),
+                    (sc.specimen.seed as f64 + 4.0, f.ci95_high),
+                ],
+            },
+        ],
+        markers: f
+            .values
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (sc.specimen.seed as f64 + k as f64, *v))
+            .collect(),
+        marker_label: "one specimen".into(),
+    };
+    files.push((
+        "ensemble_spread.svg".to_owned(),
+        svg::line_chart("ensemble", &chart_e)?.into_bytes(),
+    ));
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Seed ensemble");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "| value | mean | sd | 95 % interval of the mean | per seed |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    for st in &stats {
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} | {:.4} | {:.4} – {:.4} | {} |",
+            st.name,
+            st.mean,
+            st.sd,
+            st.ci95_low,
+            st.ci95_high,
+            st.values
+                .iter()
+                .map(|v| format!("{v:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     let _ = writeln!(md);
     let _ = writeln!(md, "## Figures");
     let _ = writeln!(md);
@@ -242,13 +396,36 @@ pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         md,
         "* Fig 12 equivalent (calibrated model, 4 film thicknesses) with the physical point: ![fig12](fig12_marshall_curves.svg)"
     );
+    let _ = writeln!(
+        md,
+        "* Fig 13 equivalent, stage-II tangents of the model and Table 3's slopes: ![fig13](fig13_tangents.svg)"
+    );
+    let _ = writeln!(
+        md,
+        "* Film-modulus influence (Table 4) with the paper's values: ![table4](table4_film_modulus.svg)"
+    );
+    let _ = writeln!(
+        md,
+        "* Seed-ensemble spread of the force at 3.8 mm: ![ensemble](ensemble_spread.svg)"
+    );
     let _ = writeln!(md);
     let _ = writeln!(md, "## Errata");
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "Every inconsistency found, with the two readings and the numbers each gives: [docs/errata.md](../errata.md)."
+        "From [docs/errata.md](../errata.md), each with its evidence:"
     );
+    let _ = writeln!(md);
+    let root = cases_dir.parent().unwrap_or(Path::new("."));
+    let errata = std::fs::read_to_string(root.join("docs").join("errata.md"))
+        .map_err(|e| ReportError::Model(format!("docs/errata.md: {e}")))?;
+    for line in errata.lines().skip_while(|l| !l.starts_with("## ")) {
+        if let Some(h) = line.strip_prefix("## ") {
+            let _ = writeln!(md, "### {h}");
+        } else {
+            let _ = writeln!(md, "{line}");
+        }
+    }
     let _ = writeln!(md);
     let _ = writeln!(md, "## Cross-check with LAMMPS and YADE");
     let _ = writeln!(md);
