@@ -54,6 +54,8 @@ pub struct EngineResult {
     pub positions: Vec<[f64; 3]>,
     /// The engine's own convergence criterion was met.
     pub converged: bool,
+    /// The engine's version as it prints it.
+    pub version: String,
     /// Wall time, s.
     #[serde(skip)]
     pub seconds: f64,
@@ -80,6 +82,8 @@ pub struct Comparison {
     pub tolerance: f64,
     /// Agreement within the tolerance and converged.
     pub pass: bool,
+    /// Engine version.
+    pub version: String,
     /// Engine log file.
     pub log: String,
 }
@@ -200,6 +204,11 @@ pub fn run_lammps(
     let force_top = grab("ASPHALT_DEM_REACTION_TOP_Z")?;
     let force_bottom = grab("ASPHALT_DEM_REACTION_BOTTOM_Z")?;
     let converged = text.contains("Stopping criterion = force tolerance");
+    let version = text
+        .lines()
+        .find_map(|l| l.strip_prefix("LAMMPS (").and_then(|v| v.strip_suffix(')')))
+        .unwrap_or("unknown")
+        .to_owned();
     let dump = std::fs::read_to_string(dir.join("final.dump"))
         .map_err(|e| fail(format!("final.dump: {e}")))?;
     let mut positions = vec![[f64::NAN; 3]; case.network.nodes.len()];
@@ -230,6 +239,7 @@ pub fn run_lammps(
         force_bottom,
         positions,
         converged,
+        version,
         seconds,
     })
 }
@@ -273,6 +283,12 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
     let force_top = grab("ASPHALT_DEM_REACTION_TOP_Z")?;
     let force_bottom = grab("ASPHALT_DEM_REACTION_BOTTOM_Z")?;
     let unbalanced = grab("ASPHALT_DEM_UNBALANCED")?;
+    let version = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("Welcome to Yade "))
+        .unwrap_or("unknown")
+        .trim()
+        .to_owned();
     let pos = std::fs::read_to_string(dir.join("final_positions.txt"))
         .map_err(|e| fail(format!("final_positions.txt: {e}")))?;
     let mut positions = vec![[f64::NAN; 3]; case.network.nodes.len()];
@@ -293,6 +309,7 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
         force_bottom,
         positions,
         converged: converged && unbalanced < decks::yade::UNBALANCED_TOL,
+        version,
         seconds,
     })
 }
@@ -357,6 +374,7 @@ pub fn compare(
         converged: r.converged,
         tolerance: tol,
         pass: r.converged && rel_force <= tol && rel_displacement <= tol,
+        version: r.version.clone(),
         log: log.display().to_string(),
     }
 }

@@ -431,11 +431,49 @@ pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "The engines are not run by this command (the report must not depend on what is installed). \
-         `tests/crosscheck_lammps.rs` (required agreement 1e-6, MPI 1e-9) and `tests/crosscheck_yade.rs` (1e-5) run them on every CI run \
-         with `REQUIRE_ENGINES=1`; the measured agreement table (LAMMPS 29 Sep 2021 - Update 2, YADE 2023.02a) is in [docs/crosscheck.md](../crosscheck.md)."
+        "The report does not run the engines (its bytes must not depend on what is installed); it reads the results file \
+         `docs/crosscheck.json` written by `asphalt-dem crosscheck --engine all --mpi 2 --json > docs/crosscheck.json`. \
+         `tests/crosscheck_lammps.rs` (required agreement 1e-6, MPI 1e-9) and `tests/crosscheck_yade.rs` (1e-5) re-run the engines on every CI run \
+         with `REQUIRE_ENGINES=1`. Details: [docs/crosscheck.md](../crosscheck.md)."
     );
     let _ = writeln!(md);
+    match std::fs::read_to_string(root.join("docs").join("crosscheck.json")) {
+        Ok(text) => {
+            let rows: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| ReportError::Model(format!("docs/crosscheck.json: {e}")))?;
+            let _ = writeln!(
+                md,
+                "| engine | version | case | ours F_top (N) | engine F_top (N) | rel. force | rel. displacement | required | pass |"
+            );
+            let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+            for r in rows.as_array().map(Vec::as_slice).unwrap_or(&[]) {
+                let g = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | {} | {:.15e} | {:.15e} | {:.2e} | {:.2e} | {:e} | {} |",
+                    r["engine"].as_str().unwrap_or("?"),
+                    r["version"].as_str().unwrap_or("?"),
+                    r["case"].as_str().unwrap_or("?"),
+                    g("ours_force"),
+                    g("engine_force"),
+                    g("rel_force"),
+                    g("rel_displacement"),
+                    g("tolerance"),
+                    if r["pass"].as_bool() == Some(true) {
+                        "yes"
+                    } else {
+                        "NO"
+                    }
+                );
+            }
+        }
+        Err(_) => {
+            let _ = writeln!(
+                md,
+                "**Not run: engine missing** — no results file `docs/crosscheck.json`; no engine agreement is claimed."
+            );
+        }
+    }
     let _ = writeln!(md, "## Limitations");
     let _ = writeln!(md);
     let _ = writeln!(
