@@ -332,6 +332,14 @@ pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
         pres[3 * i as usize] = true;
         pres[3 * i as usize + 1] = true;
     }
+    if let Some((eps, z0, ids)) = &case.affine {
+        for &i in ids {
+            for a in 0..3 {
+                pres[3 * i as usize + a] = true;
+            }
+            u0[3 * i as usize + 2] = -eps * (net.nodes[i as usize][2] - z0);
+        }
+    }
     let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * case.u;
     let t0 = Instant::now();
     let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)
@@ -398,6 +406,7 @@ pub fn default_case(sc: &crate::scenario::Scenario) -> Result<LoadCase, CrossErr
         bottom: hd.bottom,
         u: 1e-5,
         rollers: Vec::new(),
+        affine: None,
     })
 }
 
@@ -463,6 +472,7 @@ pub fn fcc_case(n: usize, a: f64, k: f64, u: f64) -> LoadCase {
         bottom,
         u,
         rollers: Vec::new(),
+        affine: None,
     }
 }
 
@@ -535,7 +545,63 @@ pub fn cubic_columns_case(side: usize, layers: usize, a: f64, k: f64, u: f64) ->
             bottom,
             u,
             rollers,
+            affine: None,
         },
         exact,
     )
+}
+
+/// An FCC nearest-neighbour block (n³ cubic cells, lattice constant a, bar
+/// stiffness k) under homogeneous uniaxial strain ε_zz: every surface node is
+/// displaced affinely (u_z = ε z, ε < 0 in compression) and held; interior nodes
+/// are free. FCC is centrosymmetric, so the affine field is the equilibrium and
+/// the virial stress of an interior atom is σ_zz = C11 ε_zz, σ_xx = C12 ε_zz
+/// with C11 = 2k/a, C12 = k/a (small strain).
+pub fn fcc_uniaxial_case(n: usize, a: f64, k: f64, eps_zz: f64) -> LoadCase {
+    let mut c = fcc_case(n, a, k, 0.0);
+    let lim = n as f64 * a;
+    let on_surface = |p: &[f64; 3]| p.iter().any(|&x| x < 1e-9 * a || x > lim - 1e-9 * a);
+    let surface: Vec<u32> = (0..c.network.nodes.len())
+        .filter(|&i| on_surface(&c.network.nodes[i]))
+        .map(|i| i as u32)
+        .collect();
+    // Keep one node in each head group (both are also strained, with u = 0 the
+    // head moves add nothing) so the decks' head commands stay valid.
+    c.top.truncate(1);
+    c.bottom.truncate(1);
+    // LoadCase::affine holds u_z = −ε (z − z0); here u_z = eps_zz · z.
+    c.affine = Some((-eps_zz, 0.0, surface));
+    c
+}
+
+/// Virial stress (σ_xx, σ_zz) of the node nearest the block centre from final
+/// positions: σ = (1/Ω) Σ over its bonds of ½ f l n nᵀ, Ω = a³/4, f = k (l − l0)
+/// (tension positive).
+pub fn central_virial(case: &LoadCase, positions: &[[f64; 3]], a: f64) -> (f64, f64) {
+    let net = &case.network;
+    let mut c = [0.0; 3];
+    for p in &net.nodes {
+        for q in 0..3 {
+            c[q] += p[q] / net.nodes.len() as f64;
+        }
+    }
+    let d2 = |p: &[f64; 3]| (0..3).map(|q| (p[q] - c[q]).powi(2)).sum::<f64>();
+    let centre = (0..net.nodes.len())
+        .min_by(|&x, &y| d2(&net.nodes[x]).total_cmp(&d2(&net.nodes[y])))
+        .unwrap_or(0) as u32;
+    let (mut sxx, mut szz) = (0.0, 0.0);
+    for e in net
+        .elements
+        .iter()
+        .filter(|e| e.i == centre || e.j == centre)
+    {
+        let (pi, pj) = (positions[e.i as usize], positions[e.j as usize]);
+        let d = [pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2]];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let f = e.k_n * (l - e.length);
+        sxx += 0.5 * f * d[0] * d[0] / l;
+        szz += 0.5 * f * d[2] * d[2] / l;
+    }
+    let omega = a * a * a / 4.0;
+    (sxx / omega, szz / omega)
 }

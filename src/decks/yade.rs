@@ -56,11 +56,15 @@ pub fn network_json(c: &LoadCase) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    let (eps, z0, strained) = c.affine.clone().unwrap_or((0.0, 0.0, Vec::new()));
     let _ = write!(
         s,
-        "], \"top\": [{}], \"bottom\": [{}]}}",
+        "], \"top\": [{}], \"bottom\": [{}], \"strain\": {}, \"z0\": {}, \"strained\": [{}]}}",
         ids(&c.top),
-        ids(&c.bottom)
+        ids(&c.bottom),
+        f(eps),
+        f(z0),
+        ids(&strained)
     );
     s
 }
@@ -103,6 +107,10 @@ for i in d['top'] + d['bottom']:
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
 for i in d['top']:
     O.bodies[i].state.pos = O.bodies[i].state.pos + (0.0, 0.0, -d['u'])
+for i in d['strained']:
+    b = O.bodies[i]
+    b.state.blockedDOFs = 'xyzXYZ'
+    b.state.pos = b.state.pos + (0.0, 0.0, -d['strain'] * (b.state.pos[2] - d['z0']))
 O.dt = 0.2 * min(math.sqrt(b.state.mass / max(ksum[b.id], 1e-300)) for b in O.bodies)
 converged = False
 for chunk in range(4000):
