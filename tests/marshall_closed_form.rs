@@ -19,66 +19,20 @@ fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
 }
 
+/// The simple cubic lattice of the cross-check (vertical and horizontal bars),
+/// as a network, its heads and the lateral dofs held on rollers.
 fn lattice(nc_side: usize, nl: usize, a: f64) -> (Network, Heads, Vec<usize>) {
-    let mut nodes = Vec::new();
-    for l in 0..nl {
-        for y in 0..nc_side {
-            for x in 0..nc_side {
-                nodes.push([x as f64 * a, y as f64 * a, l as f64 * a]);
-            }
-        }
-    }
-    let id = |x: usize, y: usize, l: usize| (l * nc_side * nc_side + y * nc_side + x) as u32;
-    let radii = vec![0.4 * a; nodes.len()];
-    let mut el = Vec::new();
-    for l in 0..nl {
-        for y in 0..nc_side {
-            for x in 0..nc_side {
-                if l + 1 < nl {
-                    el.push(Element::new(
-                        id(x, y, l),
-                        id(x, y, l + 1),
-                        &nodes,
-                        &radii,
-                        1.0,
-                    ));
-                }
-                if x + 1 < nc_side {
-                    el.push(Element::new(
-                        id(x, y, l),
-                        id(x + 1, y, l),
-                        &nodes,
-                        &radii,
-                        1.0,
-                    ));
-                }
-                if y + 1 < nc_side {
-                    el.push(Element::new(
-                        id(x, y, l),
-                        id(x, y + 1, l),
-                        &nodes,
-                        &radii,
-                        1.0,
-                    ));
-                }
-            }
-        }
-    }
-    let per = nc_side * nc_side;
+    let (case, _) = asphalt_dem::crosscheck::cubic_columns_case(nc_side, nl, a, 1.0, 0.0);
+    let rollers: Vec<usize> = case
+        .rollers
+        .iter()
+        .flat_map(|&i| [3 * i as usize, 3 * i as usize + 1])
+        .collect();
     let heads = Heads {
-        top: ((nl - 1) * per..nl * per).map(|i| i as u32).collect(),
-        bottom: (0..per).map(|i| i as u32).collect(),
+        top: case.top,
+        bottom: case.bottom,
     };
-    let rollers: Vec<usize> = (0..nodes.len()).flat_map(|i| [3 * i, 3 * i + 1]).collect();
-    (
-        Network {
-            nodes,
-            radii,
-            elements: el,
-        },
-        heads,
-        rollers,
-    )
+    (case.network, heads, rollers)
 }
 
 fn elastic(k: f64) -> Relaxation {
