@@ -332,15 +332,17 @@ pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
         pres[3 * i as usize] = true;
         pres[3 * i as usize + 1] = true;
     }
-    if let Some((eps, z0, ids)) = &case.affine {
+    if let Some((h, ids)) = &case.affine {
         for &i in ids {
+            let x = net.nodes[i as usize];
             for a in 0..3 {
                 pres[3 * i as usize + a] = true;
+                u0[3 * i as usize + a] = h[a][0] * x[0] + h[a][1] * x[1] + h[a][2] * x[2];
             }
-            u0[3 * i as usize + 2] = -eps * (net.nodes[i as usize][2] - z0);
         }
     }
-    let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * case.u;
+    let umax = u0.iter().fold(case.u, |m, v| m.max(v.abs()));
+    let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * umax;
     let t0 = Instant::now();
     let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)
         .map_err(|e| CrossError::Ours(e.to_string()))?;
@@ -552,12 +554,12 @@ pub fn cubic_columns_case(side: usize, layers: usize, a: f64, k: f64, u: f64) ->
 }
 
 /// An FCC nearest-neighbour block (n³ cubic cells, lattice constant a, bar
-/// stiffness k) under homogeneous uniaxial strain ε_zz: every surface node is
-/// displaced affinely (u_z = ε z, ε < 0 in compression) and held; interior nodes
-/// are free. FCC is centrosymmetric, so the affine field is the equilibrium and
-/// the virial stress of an interior atom is σ_zz = C11 ε_zz, σ_xx = C12 ε_zz
-/// with C11 = 2k/a, C12 = k/a (small strain).
-pub fn fcc_uniaxial_case(n: usize, a: f64, k: f64, eps_zz: f64) -> LoadCase {
+/// stiffness k) under a homogeneous deformation u = H x: every surface node is
+/// displaced affinely and held; interior nodes are free. FCC is
+/// centrosymmetric, so the affine field is the equilibrium (also geometrically
+/// nonlinearly) and an interior atom's virial stress has a closed form; its
+/// small-strain limit gives C11 = 2k/a, C12 = C44 = k/a.
+pub fn fcc_affine_case(n: usize, a: f64, k: f64, h: [[f64; 3]; 3]) -> LoadCase {
     let mut c = fcc_case(n, a, k, 0.0);
     let lim = n as f64 * a;
     let on_surface = |p: &[f64; 3]| p.iter().any(|&x| x < 1e-9 * a || x > lim - 1e-9 * a);
@@ -565,19 +567,18 @@ pub fn fcc_uniaxial_case(n: usize, a: f64, k: f64, eps_zz: f64) -> LoadCase {
         .filter(|&i| on_surface(&c.network.nodes[i]))
         .map(|i| i as u32)
         .collect();
-    // Keep one node in each head group (both are also strained, with u = 0 the
-    // head moves add nothing) so the decks' head commands stay valid.
+    // One node stays in each head group (u = 0, so the head moves add nothing;
+    // both are also strained) so the decks' head commands stay valid.
     c.top.truncate(1);
     c.bottom.truncate(1);
-    // LoadCase::affine holds u_z = −ε (z − z0); here u_z = eps_zz · z.
-    c.affine = Some((-eps_zz, 0.0, surface));
+    c.affine = Some((h, surface));
     c
 }
 
-/// Virial stress (σ_xx, σ_zz) of the node nearest the block centre from final
-/// positions: σ = (1/Ω) Σ over its bonds of ½ f l n nᵀ, Ω = a³/4, f = k (l − l0)
-/// (tension positive).
-pub fn central_virial(case: &LoadCase, positions: &[[f64; 3]], a: f64) -> (f64, f64) {
+/// Virial stress tensor of the node nearest the block centre from final
+/// positions: σ = (1/Ω) Σ over its bonds of ½ f l lᵀ / l, Ω = a³/4,
+/// f = k (l − l0) (tension positive).
+pub fn central_virial(case: &LoadCase, positions: &[[f64; 3]], a: f64) -> [[f64; 3]; 3] {
     let net = &case.network;
     let mut c = [0.0; 3];
     for p in &net.nodes {
@@ -589,7 +590,8 @@ pub fn central_virial(case: &LoadCase, positions: &[[f64; 3]], a: f64) -> (f64, 
     let centre = (0..net.nodes.len())
         .min_by(|&x, &y| d2(&net.nodes[x]).total_cmp(&d2(&net.nodes[y])))
         .unwrap_or(0) as u32;
-    let (mut sxx, mut szz) = (0.0, 0.0);
+    let omega = a * a * a / 4.0;
+    let mut s = [[0.0; 3]; 3];
     for e in net
         .elements
         .iter()
@@ -599,9 +601,11 @@ pub fn central_virial(case: &LoadCase, positions: &[[f64; 3]], a: f64) -> (f64, 
         let d = [pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2]];
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let f = e.k_n * (l - e.length);
-        sxx += 0.5 * f * d[0] * d[0] / l;
-        szz += 0.5 * f * d[2] * d[2] / l;
+        for r in 0..3 {
+            for q in 0..3 {
+                s[r][q] += 0.5 * f * d[r] * d[q] / l / omega;
+            }
+        }
     }
-    let omega = a * a * a / 4.0;
-    (sxx / omega, szz / omega)
+    s
 }

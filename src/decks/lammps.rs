@@ -101,10 +101,18 @@ pub fn input_script(c: &LoadCase) -> String {
     let _ = writeln!(s, "displace_atoms top move 0 0 {} units box", f(-c.u));
     let _ = writeln!(s, "fix holdtop top setforce 0.0 0.0 0.0");
     let _ = writeln!(s, "fix holdbottom bottom setforce 0.0 0.0 0.0");
-    if let Some((eps, z0, ids)) = &c.affine {
+    if let Some((h, ids)) = &c.affine {
         let _ = writeln!(s, "group strained id {}", id_list(ids));
-        let _ = writeln!(s, "variable dz atom {}*(z-{})", f(-eps), f(*z0));
-        let _ = writeln!(s, "displace_atoms strained move 0 0 v_dz units box");
+        for (r, name) in ["dx", "dy", "dz"].iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "variable {name} atom {}*x+{}*y+{}*z",
+                f(h[r][0]),
+                f(h[r][1]),
+                f(h[r][2])
+            );
+        }
+        let _ = writeln!(s, "displace_atoms strained move v_dx v_dy v_dz units box");
         let _ = writeln!(s, "fix holdstrained strained setforce 0.0 0.0 0.0");
     }
     let _ = writeln!(s, "thermo_modify norm no");

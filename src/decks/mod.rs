@@ -25,9 +25,9 @@ pub struct LoadCase {
     /// that are mechanisms laterally (the engines' minimisers need no such
     /// constraint: no lateral force arises). Empty for real networks.
     pub rollers: Vec<u32>,
-    /// Optional homogeneous uniaxial strain ε_zz imposed on further nodes
-    /// (displacement u_z = −ε (z − z0), held there): (ε, z0, node ids).
-    pub affine: Option<(f64, f64, Vec<u32>)>,
+    /// Optional homogeneous deformation imposed on further nodes, which are
+    /// then held: displacement u = H x with the displacement gradient H.
+    pub affine: Option<([[f64; 3]; 3], Vec<u32>)>,
 }
 
 /// 17 significant digits.

@@ -56,14 +56,17 @@ pub fn network_json(c: &LoadCase) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let (eps, z0, strained) = c.affine.clone().unwrap_or((0.0, 0.0, Vec::new()));
+    let (h, strained) = c.affine.clone().unwrap_or(([[0.0; 3]; 3], Vec::new()));
+    let hs: Vec<String> = h
+        .iter()
+        .map(|r| format!("[{}, {}, {}]", f(r[0]), f(r[1]), f(r[2])))
+        .collect();
     let _ = write!(
         s,
-        "], \"top\": [{}], \"bottom\": [{}], \"strain\": {}, \"z0\": {}, \"strained\": [{}]}}",
+        "], \"top\": [{}], \"bottom\": [{}], \"gradient\": [{}], \"strained\": [{}]}}",
         ids(&c.top),
         ids(&c.bottom),
-        f(eps),
-        f(z0),
+        hs.join(", "),
         ids(&strained)
     );
     s
@@ -110,7 +113,9 @@ for i in d['top']:
 for i in d['strained']:
     b = O.bodies[i]
     b.state.blockedDOFs = 'xyzXYZ'
-    b.state.pos = b.state.pos + (0.0, 0.0, -d['strain'] * (b.state.pos[2] - d['z0']))
+    x = b.state.pos
+    h = d['gradient']
+    b.state.pos = x + tuple(h[r][0] * x[0] + h[r][1] * x[1] + h[r][2] * x[2] for r in range(3))
 O.dt = 0.2 * min(math.sqrt(b.state.mass / max(ksum[b.id], 1e-300)) for b in O.bodies)
 converged = False
 for chunk in range(4000):
