@@ -142,6 +142,32 @@ fn last_value(text: &str, key: &str) -> Option<f64> {
         .next_back()
 }
 
+/// Positions from `id x y z` lines (ids start at `first_id`); `None` unless
+/// every one of the `n` nodes is present.
+fn read_positions<'a>(
+    lines: impl Iterator<Item = &'a str>,
+    n: usize,
+    first_id: usize,
+) -> Option<Vec<[f64; 3]>> {
+    let mut positions = vec![[f64::NAN; 3]; n];
+    for l in lines {
+        let v: Vec<f64> = l
+            .split_whitespace()
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        if v.len() == 4 && v[0] >= first_id as f64 {
+            let id = v[0] as usize - first_id;
+            if id < n {
+                positions[id] = [v[1], v[2], v[3]];
+            }
+        }
+    }
+    positions
+        .iter()
+        .all(|p| !p[0].is_nan())
+        .then_some(positions)
+}
+
 /// Run LAMMPS on `case` in `dir` with `np` MPI processes (1: no mpirun).
 pub fn run_lammps(
     case: &LoadCase,
@@ -211,29 +237,10 @@ pub fn run_lammps(
         .to_owned();
     let dump = std::fs::read_to_string(dir.join("final.dump"))
         .map_err(|e| fail(format!("final.dump: {e}")))?;
-    let mut positions = vec![[f64::NAN; 3]; case.network.nodes.len()];
-    let mut in_atoms = false;
-    for l in dump.lines() {
-        if l.starts_with("ITEM: ATOMS") {
-            in_atoms = true;
-            continue;
-        }
-        if in_atoms {
-            let v: Vec<f64> = l
-                .split_whitespace()
-                .filter_map(|x| x.parse().ok())
-                .collect();
-            if v.len() == 4 {
-                let id = v[0] as usize;
-                if (1..=positions.len()).contains(&id) {
-                    positions[id - 1] = [v[1], v[2], v[3]];
-                }
-            }
-        }
-    }
-    if positions.iter().any(|p| p[0].is_nan()) {
-        return Err(fail("final.dump lacks some atoms".into()));
-    }
+    // The dump's atom lines follow "ITEM: ATOMS"; LAMMPS ids start at 1.
+    let atoms = dump.split("ITEM: ATOMS").nth(1).unwrap_or("");
+    let positions = read_positions(atoms.lines().skip(1), case.network.nodes.len(), 1)
+        .ok_or_else(|| fail("final.dump lacks some atoms".into()))?;
     Ok(EngineResult {
         force_top,
         force_bottom,
@@ -291,19 +298,8 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
         .to_owned();
     let pos = std::fs::read_to_string(dir.join("final_positions.txt"))
         .map_err(|e| fail(format!("final_positions.txt: {e}")))?;
-    let mut positions = vec![[f64::NAN; 3]; case.network.nodes.len()];
-    for l in pos.lines() {
-        let v: Vec<f64> = l
-            .split_whitespace()
-            .filter_map(|x| x.parse().ok())
-            .collect();
-        if v.len() == 4 && (v[0] as usize) < positions.len() {
-            positions[v[0] as usize] = [v[1], v[2], v[3]];
-        }
-    }
-    if positions.iter().any(|p| p[0].is_nan()) {
-        return Err(fail("final_positions.txt lacks some bodies".into()));
-    }
+    let positions = read_positions(pos.lines(), case.network.nodes.len(), 0)
+        .ok_or_else(|| fail("final_positions.txt lacks some bodies".into()))?;
     Ok(EngineResult {
         force_top,
         force_bottom,

@@ -38,6 +38,27 @@ pub struct Curve {
     pub timing: [f64; 3],
 }
 
+impl Curve {
+    /// The unloaded state at t = 0.
+    fn start(n_nodes: usize) -> Self {
+        Self {
+            t: vec![0.0],
+            u: vec![0.0],
+            f_top: vec![0.0],
+            f_bottom: vec![0.0],
+            displacement: vec![[0.0; 3]; n_nodes],
+            timing: [0.0; 3],
+        }
+    }
+
+    /// Store the final displacement field (3 per node).
+    fn set_displacement(&mut self, u: &[f64]) {
+        for (i, d) in self.displacement.iter_mut().enumerate() {
+            *d = [u[3 * i], u[3 * i + 1], u[3 * i + 2]];
+        }
+    }
+}
+
 /// The problem of one run.
 pub struct Problem<'a> {
     /// Nodes and elements (their `k_n` is ignored; stiffness comes from `k_of_eb`).
@@ -126,14 +147,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
     let k_ref: Vec<f64> = (0..els.len())
         .map(|e| (p.k_of_eb)(e, e_ref))
         .collect::<Result<_, _>>()?;
-    let mut curve = Curve {
-        t: vec![0.0],
-        u: vec![0.0],
-        f_top: vec![0.0],
-        f_bottom: vec![0.0],
-        displacement: vec![[0.0; 3]; n_nodes],
-        timing: [0.0; 3],
-    };
+    let mut curve = Curve::start(n_nodes);
     let clock = std::time::Instant::now;
     let mut u = vec![0.0; 3 * n_nodes];
     // Prescribed increment per step.
@@ -263,9 +277,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
             }
         }
     }
-    for i in 0..n_nodes {
-        curve.displacement[i] = [u[3 * i], u[3 * i + 1], u[3 * i + 2]];
-    }
+    curve.set_displacement(&u);
     Ok(curve)
 }
 
@@ -282,14 +294,7 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
     for (d, eq) in s.dofs.eq.iter().enumerate() {
         prescribed[d] = eq.is_none();
     }
-    let mut curve = Curve {
-        t: vec![0.0],
-        u: vec![0.0],
-        f_top: vec![0.0],
-        f_bottom: vec![0.0],
-        displacement: vec![[0.0; 3]; n_nodes],
-        timing: [0.0; 3],
-    };
+    let mut curve = Curve::start(n_nodes);
     let mut u = vec![0.0; 3 * n_nodes];
     for n in 1..=p.steps {
         let t = n as f64 * dt;
@@ -320,8 +325,6 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
             .f_bottom
             .push(-s.bottom_dof.iter().map(|&d| fz[d / 3]).sum::<f64>());
     }
-    for i in 0..n_nodes {
-        curve.displacement[i] = [u[3 * i], u[3 * i + 1], u[3 * i + 2]];
-    }
+    curve.set_displacement(&u);
     Ok(curve)
 }
