@@ -52,15 +52,5 @@ fn main() {
         "| nodes | elements | steps | network build s | curve s | assembly | factorisation | solves | F(3.8 mm) kN | peak MiB |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
-    let exe = std::env::current_exe().expect("exe");
-    for n in sizes {
-        let o = std::process::Command::new(&exe)
-            .args(["--size", &n.to_string()])
-            .output()
-            .expect("run");
-        print!("{}", String::from_utf8_lossy(&o.stdout));
-        if !o.status.success() {
-            eprintln!("size {n} failed: {}", String::from_utf8_lossy(&o.stderr));
-        }
-    }
+    common::run_each_size(&sizes);
 }

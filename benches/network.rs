@@ -59,15 +59,5 @@ fn main() {
         "| particles | tetrahedra | elements | packing s | Delaunay s | selection s | rigidity s | peak MiB | zero modes |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
-    let exe = std::env::current_exe().expect("exe");
-    for n in [1_000usize, 10_000, 100_000] {
-        let o = std::process::Command::new(&exe)
-            .args(["--size", &n.to_string()])
-            .output()
-            .expect("run");
-        print!("{}", String::from_utf8_lossy(&o.stdout));
-        if !o.status.success() {
-            eprintln!("size {n} failed: {}", String::from_utf8_lossy(&o.stderr));
-        }
-    }
+    common::run_each_size(&[1_000, 10_000, 100_000]);
 }

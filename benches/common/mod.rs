@@ -35,3 +35,19 @@ pub fn scaled(n: usize) -> Scenario {
     ];
     Scenario::from_yaml("bench", "", &sets).expect("scenario")
 }
+
+/// Run this bench binary once per size (`--size N`) so each size's peak
+/// memory is its own; print each child's table row.
+pub fn run_each_size(sizes: &[usize]) {
+    let exe = std::env::current_exe().expect("exe");
+    for n in sizes {
+        let o = std::process::Command::new(&exe)
+            .args(["--size", &n.to_string()])
+            .output()
+            .expect("run");
+        print!("{}", String::from_utf8_lossy(&o.stdout));
+        if !o.status.success() {
+            eprintln!("size {n} failed: {}", String::from_utf8_lossy(&o.stderr));
+        }
+    }
+}
