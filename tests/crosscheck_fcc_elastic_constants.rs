@@ -10,7 +10,9 @@
 //! (σ_xz = C44 γ). Requirements: each code within 1e-6 (YADE 1e-5) of the
 //! affine closed form, and the closed form within 1e-3 (O(strain)) of the
 //! elastic constants. Engines skipped visibly without them unless REQUIRE_ENGINES=1.
-use asphalt_dem::crosscheck::{self, central_virial, fcc_affine_case, ours, run_lammps, run_yade};
+mod common;
+
+use asphalt_dem::crosscheck::{central_virial, fcc_affine_case, ours, run_lammps, run_yade};
 use asphalt_dem::decks::LoadCase;
 use std::time::Duration;
 
@@ -44,21 +46,6 @@ fn affine_closed_form(h: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     s
 }
 
-fn have(program: &str) -> bool {
-    if crosscheck::which(program).is_some() {
-        return true;
-    }
-    if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
-        panic!("REQUIRE_ENGINES=1 but `{program}` is not installed");
-    }
-    let _ = std::io::Write::write_all(
-        &mut std::io::stderr(),
-        format!("SKIPPED: `{program}` not installed; its FCC elastic-constant check did not run\n")
-            .as_bytes(),
-    );
-    false
-}
-
 /// Run all codes on `case`; compare component (r, c) with the closed form
 /// and the closed form with `constant · strain`.
 fn run_case(name: &str, h: [[f64; 3]; 3], comps: &[((usize, usize), f64, &str)]) {
@@ -83,12 +70,12 @@ fn run_case(name: &str, h: [[f64; 3]; 3], comps: &[((usize, usize), f64, &str)])
         .collect();
     results.push(("asphalt-dem".into(), pos, 1e-6));
     let d = std::env::temp_dir().join(format!("asphalt-dem-fcc-{name}-{}", std::process::id()));
-    if have("lmp") {
+    if common::engine_available("lmp", "lammps") {
         let r = run_lammps(&case, &d.join("lammps"), 1, Duration::from_secs(600)).unwrap();
         assert!(r.converged, "LAMMPS did not converge");
         results.push(("lammps".into(), r.positions, 1e-6));
     }
-    if have("yade") {
+    if common::engine_available("yade", "yade") {
         let r = run_yade(&case, &d.join("yade"), Duration::from_secs(600)).unwrap();
         assert!(r.converged, "YADE did not converge");
         results.push(("yade".into(), r.positions, 1e-5));

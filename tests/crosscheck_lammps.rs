@@ -9,28 +9,11 @@
 //!
 //! When `lmp` is missing the tests say so and pass, unless REQUIRE_ENGINES=1
 //! (set by .ci/run), where a missing engine fails.
+mod common;
+
 use asphalt_dem::crosscheck::{self, compare, default_case, fcc_case, ours, run_lammps};
 use asphalt_dem::scenario::Scenario;
 use std::time::Duration;
-
-fn engine_available() -> bool {
-    if crosscheck::which("lmp").is_some() {
-        return true;
-    }
-    if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
-        panic!(
-            "REQUIRE_ENGINES=1 but LAMMPS (`lmp`) is not installed: apt-get install -y --no-install-recommends lammps"
-        );
-    }
-    // Written to the stderr handle directly: the test harness captures only the
-    // print macros, so the notice shows in a plain `cargo test`.
-    let _ = std::io::Write::write_all(
-        &mut std::io::stderr(),
-        b"SKIPPED: LAMMPS (lmp) not installed; this engine cross-check did not run (REQUIRE_ENGINES=1 makes it a failure)
-",
-    );
-    false
-}
 
 fn dir(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("asphalt-dem-lammps-{name}-{}", std::process::id()))
@@ -38,7 +21,7 @@ fn dir(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn lammps_agrees_on_the_default_specimen_and_under_mpi() {
-    if !engine_available() {
+    if !common::engine_available("lmp", "lammps") {
         return;
     }
     let case = default_case(&Scenario::canonical()).unwrap();
@@ -69,7 +52,7 @@ fn lammps_agrees_on_the_default_specimen_and_under_mpi() {
 
 #[test]
 fn lammps_agrees_on_an_fcc_lattice() {
-    if !engine_available() {
+    if !common::engine_available("lmp", "lammps") {
         return;
     }
     let case = fcc_case(3, 10e-3, 7.15e4, 1e-5);
@@ -106,7 +89,7 @@ fn lammps_and_ours_reproduce_columns_in_series() {
         "ours {} vs {exact}",
         o.0
     );
-    if !engine_available() {
+    if !common::engine_available("lmp", "lammps") {
         return;
     }
     let d = dir("cubic");

@@ -7,32 +7,15 @@
 //!
 //! When `yade` is missing the tests say so and pass, unless REQUIRE_ENGINES=1
 //! (set by .ci/run), where a missing engine fails.
+mod common;
+
 use asphalt_dem::crosscheck::{self, compare, default_case, fcc_case, ours, run_yade};
 use asphalt_dem::scenario::Scenario;
 use std::time::Duration;
 
-fn engine_available() -> bool {
-    if crosscheck::which("yade").is_some() {
-        return true;
-    }
-    if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
-        panic!(
-            "REQUIRE_ENGINES=1 but YADE (`yade`) is not installed: apt-get install -y --no-install-recommends yade"
-        );
-    }
-    // Written to the stderr handle directly: the test harness captures only the
-    // print macros, so the notice shows in a plain `cargo test`.
-    let _ = std::io::Write::write_all(
-        &mut std::io::stderr(),
-        b"SKIPPED: YADE (yade) not installed; this engine cross-check did not run (REQUIRE_ENGINES=1 makes it a failure)
-",
-    );
-    false
-}
-
 #[test]
 fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
-    if !engine_available() {
+    if !common::engine_available("yade", "yade") {
         return;
     }
     for (name, case) in [
@@ -61,7 +44,7 @@ fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
 #[test]
 fn yade_reproduces_columns_in_series() {
     let (case, exact) = crosscheck::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5);
-    if !engine_available() {
+    if !common::engine_available("yade", "yade") {
         return;
     }
     let d = std::env::temp_dir().join(format!("asphalt-dem-yade-cubic-{}", std::process::id()));

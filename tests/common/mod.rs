@@ -53,3 +53,22 @@ pub fn check_case(id: &str) -> Outcome {
 pub fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_asphalt-dem")
 }
+
+/// Is the engine program installed? Without it: panic under REQUIRE_ENGINES=1
+/// (CI), otherwise say SKIPPED on the stderr handle itself (the harness
+/// captures only the print macros, so the notice shows in a plain `cargo test`).
+pub fn engine_available(program: &str, package: &str) -> bool {
+    if asphalt_dem::crosscheck::which(program).is_some() {
+        return true;
+    }
+    if std::env::var("REQUIRE_ENGINES").as_deref() == Ok("1") {
+        panic!(
+            "REQUIRE_ENGINES=1 but `{program}` is not installed: apt-get install -y --no-install-recommends {package}"
+        );
+    }
+    let _ = std::io::Write::write_all(
+        &mut std::io::stderr(),
+        format!("SKIPPED: `{program}` not installed; this engine cross-check did not run (REQUIRE_ENGINES=1 makes it a failure)\n").as_bytes(),
+    );
+    false
+}
