@@ -52,7 +52,7 @@ fn one(n: usize) {
         100.0 * a / best,
         100.0 * f / best,
         100.0 * s / best,
-        o.summary.force_at_3_8mm_kn,
+        o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
         common::peak_rss_mib()
     );
 }
@@ -87,7 +87,7 @@ fn paths() {
             100.0 * a / t,
             100.0 * f / t,
             100.0 * v / t,
-            o.summary.force_at_3_8mm_kn
+            o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN)
         );
     }
 }

@@ -37,9 +37,29 @@ pub enum CrossError {
     /// Writing the deck failed.
     #[error(transparent)]
     Io(#[from] crate::io::IoError),
-    /// Our solve failed.
-    #[error("asphalt-dem solve failed: {0}")]
-    Ours(String),
+    /// Building our network failed.
+    #[error(transparent)]
+    Pipeline(#[from] crate::pipeline::PipelineError),
+    /// The heads could not be placed.
+    #[error(transparent)]
+    Marshall(#[from] crate::marshall::MarshallError),
+    /// Our co-rotational solve failed.
+    #[error("asphalt-dem's own solve of the load case failed: {0}")]
+    Ours(#[from] crate::solver::SolveError),
+}
+
+impl CrossError {
+    /// Is this the user's input or environment (exit code 2: a missing
+    /// engine, a bad scenario) rather than a failure of the tool or an engine?
+    pub fn is_input(&self) -> bool {
+        match self {
+            CrossError::Missing { .. } => true,
+            CrossError::Failed { .. } | CrossError::Ours(_) => false,
+            CrossError::Io(e) => e.is_input(),
+            CrossError::Pipeline(e) => e.is_input(),
+            CrossError::Marshall(e) => e.is_input(),
+        }
+    }
 }
 
 /// One engine's answer.
@@ -340,12 +360,67 @@ pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
     let umax = u0.iter().fold(case.u, |m, v| m.max(v.abs()));
     let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * umax;
     let t0 = Instant::now();
-    let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)
-        .map_err(|e| CrossError::Ours(e.to_string()))?;
+    let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)?;
     let secs = t0.elapsed().as_secs_f64();
     let fz = corotational::node_forces_z(&net.nodes, &eq.u, &net.elements, &eq.force);
     let top: f64 = case.top.iter().map(|&i| fz[i as usize]).sum();
     Ok((top, eq.u, secs))
+}
+
+/// Required relative agreement with LAMMPS (force and displacements).
+pub const LAMMPS_TOL: f64 = 1e-6;
+/// Required relative agreement with YADE (its damped relaxation stops at an
+/// unbalanced-force ratio of 1e-9).
+pub const YADE_TOL: f64 = 1e-5;
+/// Bar stiffness of the lattice cases, N/m (Table 2, no film).
+pub const LATTICE_K: f64 = 7.15e4;
+/// Lattice constant of the lattice cases, m.
+pub const LATTICE_A: f64 = 10e-3;
+/// Displacement of the upper head in every standard case, m (an elastic step).
+pub const STEP_U: f64 = 1e-5;
+
+/// The FCC block of the standard cases (3 × 3 × 3 cells).
+pub fn standard_fcc() -> LoadCase {
+    fcc_case(3, LATTICE_A, LATTICE_K, STEP_U)
+}
+
+/// The simple cubic columns of the standard cases (4 × 4 × 6) with their closed form.
+pub fn standard_columns() -> (LoadCase, f64) {
+    cubic_columns_case(4, 6, LATTICE_A, LATTICE_K, STEP_U)
+}
+
+/// The cross-check's load cases, defined once for the CLI, the tests and the
+/// bench: the scenario's specimen, an FCC block, simple cubic columns.
+pub fn standard_cases(
+    sc: &crate::scenario::Scenario,
+) -> Result<Vec<(String, LoadCase)>, CrossError> {
+    Ok(vec![
+        ("default specimen".to_owned(), default_case(sc)?),
+        ("fcc lattice 3x3x3".to_owned(), standard_fcc()),
+        ("cubic columns 4x4x6".to_owned(), standard_columns().0),
+    ])
+}
+
+/// The comparison rows as a text table.
+pub fn rows_text(rows: &[Comparison]) -> String {
+    let mut o = format!(
+        "{:<14} {:<20} {:>22} {:>22} {:>10} {:>10} {:>9} {:>6}\n",
+        "engine", "case", "ours F_top N", "engine F_top N", "rel F", "rel u", "converged", "pass"
+    );
+    for r in rows {
+        o.push_str(&format!(
+            "{:<14} {:<20} {:>22.15e} {:>22.15e} {:>10.2e} {:>10.2e} {:>9} {:>6}\n",
+            r.engine,
+            r.case,
+            r.ours_force,
+            r.engine_force,
+            r.rel_force,
+            r.rel_displacement,
+            r.converged,
+            r.pass
+        ));
+    }
+    o
 }
 
 /// Compare an engine's answer with ours.
@@ -388,16 +463,14 @@ pub fn compare(
 /// The default specimen's load case: the canonical network with its Table 2
 /// element stiffness, the Marshall heads, u = 1e-5 m (an elastic step).
 pub fn default_case(sc: &crate::scenario::Scenario) -> Result<LoadCase, CrossError> {
-    let (_, built) =
-        crate::pipeline::specimen_and_network(sc).map_err(|e| CrossError::Ours(e.to_string()))?;
+    let (_, built) = crate::pipeline::specimen_and_network(sc)?;
     let radius = 0.5e-3 * sc.specimen.diameter_mm;
     let hd = crate::marshall::loading::heads(
         &built.network.nodes,
         radius,
         sc.marshall.band_mm * 1e-3,
         sc.marshall.band_mm,
-    )
-    .map_err(|e| CrossError::Ours(e.to_string()))?;
+    )?;
     Ok(LoadCase {
         network: built.network,
         top: hd.top,

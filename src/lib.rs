@@ -22,6 +22,7 @@
 // Index loops mirror the equations (i, j, axis) and stay as written.
 #![allow(clippy::needless_range_loop)]
 
+pub mod budget;
 pub mod calibrate;
 pub mod contact;
 pub mod crosscheck;
@@ -30,7 +31,9 @@ pub mod io;
 pub mod marshall;
 pub mod material;
 pub mod network;
+pub mod numfmt;
 pub mod pipeline;
+pub mod progress;
 pub mod report;
 pub mod scenario;
 pub mod solver;

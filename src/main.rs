@@ -1,9 +1,13 @@
-//! Command-line interface: parses arguments and calls the library.
-//! Exit codes: 0 success, 2 bad input (scenario, `--set`, arguments), 1 other failures.
+//! Command-line interface: parses arguments and calls the library, one
+//! function per subcommand.
+//!
+//! Exit codes: 0 success; 2 the user's input (scenario, `--set`, arguments,
+//! `--out`, a missing engine, a run that cannot fit in memory); 1 a failure
+//! of the tool or an engine, with its cause.
 
-use asphalt_dem::{calibrate, contact, io, scenario::Scenario, sweep};
-use clap::{Args, Parser, Subcommand};
-use std::path::PathBuf;
+use asphalt_dem::{calibrate, contact, crosscheck as cc, io, marshall, scenario::Scenario, sweep};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 // Standard output that tolerates a closed pipe (`asphalt-dem … | head`).
@@ -39,6 +43,21 @@ struct ScenarioArgs {
     /// Override a scenario key, e.g. --set film.thickness_um=12 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
+}
+
+/// An engine with a deck writer.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Engine {
+    Lammps,
+    Yade,
+}
+
+/// Which engines a cross-check runs.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Engines {
+    Lammps,
+    Yade,
+    All,
 }
 
 #[derive(Subcommand)]
@@ -81,13 +100,14 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
         /// Run this many specimens (seeds s, s+1, ...) and report statistics.
-        #[arg(long)]
-        seeds: Option<usize>,
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        seeds: Option<u32>,
     },
     /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m).
     Deck {
-        /// lammps or yade.
-        engine: String,
+        /// The engine.
+        #[arg(value_enum)]
+        engine: Engine,
         #[command(flatten)]
         sc: ScenarioArgs,
         /// Output directory.
@@ -96,17 +116,17 @@ enum Command {
     },
     /// Run the real engines on the same network and compare with this solver.
     Crosscheck {
-        /// lammps, yade or all.
-        #[arg(long, default_value = "all")]
-        engine: String,
+        /// The engines to run.
+        #[arg(long, value_enum, default_value = "all")]
+        engine: Engines,
         #[command(flatten)]
         sc: ScenarioArgs,
         /// Work directory for decks and logs.
         #[arg(long, default_value = "out/crosscheck")]
         out: PathBuf,
         /// Also run LAMMPS under mpirun with this many processes.
-        #[arg(long)]
-        mpi: Option<usize>,
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        mpi: Option<u32>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -128,35 +148,24 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Validate a scenario and print it resolved (every key, after defaults
+    /// and --set) as YAML; writes nothing.
+    Validate {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+    },
 }
 
+/// How a command failed: the user's input (exit 2) or the tool (exit 1).
 enum Failure {
     Input(String),
     Other(String),
 }
 
-impl From<asphalt_dem::scenario::ScenarioError> for Failure {
-    fn from(e: asphalt_dem::scenario::ScenarioError) -> Self {
-        Failure::Input(e.to_string())
-    }
-}
-impl From<contact::ContactError> for Failure {
-    fn from(e: contact::ContactError) -> Self {
-        match e {
-            contact::ContactError::Quadrature(_) => Failure::Other(e.to_string()),
-            _ => Failure::Input(e.to_string()),
-        }
-    }
-}
-impl From<io::IoError> for Failure {
-    fn from(e: io::IoError) -> Self {
-        Failure::Other(e.to_string())
-    }
-}
-
-impl From<asphalt_dem::pipeline::PipelineError> for Failure {
-    fn from(e: asphalt_dem::pipeline::PipelineError) -> Self {
-        if e.is_input() {
+impl Failure {
+    /// Classify an error by its own `is_input`.
+    fn of(input: bool, e: &dyn std::fmt::Display) -> Self {
+        if input {
             Failure::Input(e.to_string())
         } else {
             Failure::Other(e.to_string())
@@ -164,16 +173,29 @@ impl From<asphalt_dem::pipeline::PipelineError> for Failure {
     }
 }
 
-impl From<asphalt_dem::marshall::MarshallError> for Failure {
-    fn from(e: asphalt_dem::marshall::MarshallError) -> Self {
-        use asphalt_dem::marshall::MarshallError as M;
-        match &e {
-            M::Solve(_) => Failure::Other(e.to_string()),
-            M::Pipeline(p) if !p.is_input() => Failure::Other(e.to_string()),
-            _ => Failure::Input(e.to_string()),
+macro_rules! classify {
+    ($($t:ty => $f:expr),* $(,)?) => {$(
+        impl From<$t> for Failure {
+            fn from(e: $t) -> Self {
+                let input: fn(&$t) -> bool = $f;
+                Failure::of(input(&e), &e)
+            }
         }
-    }
+    )*};
 }
+
+classify! {
+    asphalt_dem::scenario::ScenarioError => |_| true,
+    contact::ContactError => |e| e.is_input(),
+    io::IoError => |e| e.is_input(),
+    asphalt_dem::pipeline::PipelineError => |e| e.is_input(),
+    marshall::MarshallError => |e| e.is_input(),
+    cc::CrossError => |e| e.is_input(),
+    asphalt_dem::report::ReportError => |_| false,
+}
+
+/// A command's output files, prepared in memory.
+type Files = Vec<(String, Vec<u8>)>;
 
 fn load(a: &ScenarioArgs) -> Result<Scenario, Failure> {
     Ok(Scenario::load(a.scenario.as_deref(), &a.sets)?)
@@ -183,276 +205,314 @@ fn json<T: serde::Serialize>(v: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(v).map_err(|e| Failure::Other(e.to_string()))
 }
 
-fn run(cli: Cli) -> Result<(), Failure> {
-    match cli.command {
-        Command::Stiffness { sc, json: as_json } => {
-            let s = load(&sc)?;
-            let r = contact::summary::stiffness_report(&s)?;
-            if as_json {
-                outln!("{}", json(&r)?);
-            } else {
-                out!("{}", contact::summary::report_text(&r));
+/// Check `--out` before any work: creatable, writable, no directory in the
+/// way of an output name.
+fn prepare_out(out: &Path, names: &[&str]) -> Result<(), Failure> {
+    Ok(io::preflight(out, names)?)
+}
+
+/// Provenance of an output set: tool, version, commit, the command line, the
+/// seed and the resolved scenario (every key), so that any result can be re-run.
+fn provenance(command: &str, sc: Option<&Scenario>) -> Result<(String, Vec<u8>), Failure> {
+    let v = serde_json::json!({
+        "tool": "asphalt-dem",
+        "version": env!("CARGO_PKG_VERSION"),
+        "commit": env!("ASPHALT_DEM_COMMIT"),
+        "command": std::env::args().skip(1).collect::<Vec<_>>(),
+        "seed": sc.map(|s| s.specimen.seed),
+        "scenario": sc,
+    });
+    Ok((format!("{command}.provenance.json"), json(&v)?.into_bytes()))
+}
+
+/// Write a command's output set (all or nothing) and list what was written.
+/// Every number written must be finite: a text output holding `NaN` or `inf`
+/// is refused before anything is written.
+fn write_outputs(out: &Path, command: &str, files: &Files) -> Result<(), Failure> {
+    for (name, bytes) in files {
+        if name.ends_with(".md") || name.ends_with(".py") {
+            continue;
+        }
+        if let Some((line, word)) = io::non_finite_word(&String::from_utf8_lossy(bytes)) {
+            return Err(Failure::Input(
+                io::IoError::NonFinite {
+                    name: name.clone(),
+                    line,
+                    word,
+                }
+                .to_string(),
+            ));
+        }
+    }
+    for p in io::write_set(out, command, files)? {
+        outln!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn stiffness(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let r = contact::summary::stiffness_report(&s)?;
+    if as_json {
+        outln!("{}", json(&r)?);
+    } else {
+        out!("{}", contact::summary::report_text(&r));
+    }
+    Ok(())
+}
+
+fn calibrate_marshall(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let (factor, f) = marshall::calibrate_modulus_factor(&s)?;
+    if as_json {
+        let v = serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": marshall::TABLE4_NO_FILM_KN});
+        outln!("{}", json(&v)?);
+    } else {
+        outln!(
+            "Marshall calibration: marshall.modulus_factor = {factor:.9} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN)"
+        );
+    }
+    Ok(())
+}
+
+fn calibrate_table2(sc: &ScenarioArgs, all_readings: bool, as_json: bool) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let sum = calibrate::summary(
+        &s.contact_input(),
+        s.matrix_thickness_mm() * 1e-3,
+        all_readings,
+    )?;
+    if as_json {
+        outln!("{}", json(&sum)?);
+    } else {
+        out!("{}", calibrate::summary_text(&sum));
+    }
+    Ok(())
+}
+
+fn specimen(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+    let s = load(sc)?;
+    prepare_out(
+        out,
+        &["specimen.json", "specimen.vtk", "specimen.provenance.json"],
+    )?;
+    let (_, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
+    out!("{}", io::specimen_json::stats_text(&built.stats));
+    let files = vec![
+        (
+            "specimen.json".to_owned(),
+            io::specimen_json::specimen_json(&s.name, &built).into_bytes(),
+        ),
+        (
+            "specimen.vtk".to_owned(),
+            io::vtk::network_vtk(&s.name, &built.network, None).into_bytes(),
+        ),
+        provenance("specimen", Some(&s))?,
+    ];
+    write_outputs(out, "specimen", &files)
+}
+
+fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let files = match seeds {
+        Some(n) => {
+            prepare_out(out, &["ensemble.json", "ensemble.provenance.json"])?;
+            // A progress bar on a terminal only (indicatif draws nothing otherwise).
+            let bar = asphalt_dem::progress::bar(u64::from(n), "specimens");
+            let stats =
+                marshall::ensemble::ensemble(&s, n as usize, |k| bar.set_position(k as u64))?;
+            bar.finish_and_clear();
+            out!("{}", marshall::output::ensemble_text(&stats));
+            vec![
+                ("ensemble.json".to_owned(), json(&stats)?.into_bytes()),
+                provenance("ensemble", Some(&s))?,
+            ]
+        }
+        None => {
+            prepare_out(out, &marshall::output::FILES)?;
+            let o = marshall::simulate(&s)?;
+            out!("{}", marshall::output::summary_text(&o));
+            let mut files = marshall::output::files(&s, &o)?;
+            files.push(provenance("marshall", Some(&s))?);
+            files
+        }
+    };
+    let command = if seeds.is_some() {
+        "ensemble"
+    } else {
+        "marshall"
+    };
+    write_outputs(out, command, &files)
+}
+
+fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let (command, names) = match engine {
+        Engine::Lammps => ("deck-lammps", ["network.data", "in.network"]),
+        Engine::Yade => ("deck-yade", ["network.json", "run.py"]),
+    };
+    prepare_out(out, &names)?;
+    let case = cc::default_case(&s)?;
+    let mut files = match engine {
+        Engine::Lammps => vec![
+            (
+                names[0].to_owned(),
+                asphalt_dem::decks::lammps::data_file(&case).into_bytes(),
+            ),
+            (
+                names[1].to_owned(),
+                asphalt_dem::decks::lammps::input_script(&case).into_bytes(),
+            ),
+        ],
+        Engine::Yade => vec![
+            (
+                names[0].to_owned(),
+                asphalt_dem::decks::yade::network_json(&case).into_bytes(),
+            ),
+            (
+                names[1].to_owned(),
+                asphalt_dem::decks::yade::RUN_PY.as_bytes().to_vec(),
+            ),
+        ],
+    };
+    files.push(provenance(command, Some(&s))?);
+    write_outputs(out, command, &files)
+}
+
+fn crosscheck(
+    engine: Engines,
+    sc: &ScenarioArgs,
+    out: &Path,
+    mpi: Option<u32>,
+    as_json: bool,
+) -> Result<(), Failure> {
+    let s = load(sc)?;
+    prepare_out(out, &[])?;
+    let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
+    let limit = std::time::Duration::from_secs(600);
+    let mut rows = Vec::new();
+    for (k, (name, case)) in cc::standard_cases(&s)?.iter().enumerate() {
+        let ours = cc::ours(case)?;
+        if do_lammps {
+            let mut nps = vec![1];
+            nps.extend(mpi.map(|n| n as usize));
+            for np in nps {
+                let dir = out.join(format!("lammps-case{k}"));
+                let r = cc::run_lammps(case, &dir, np, limit)?;
+                rows.push(cc::compare(
+                    &format!("lammps np={np}"),
+                    name,
+                    case,
+                    &ours,
+                    &r,
+                    cc::LAMMPS_TOL,
+                    &dir.join(format!("run-np{np}.log")),
+                ));
             }
         }
+        if do_yade {
+            let dir = out.join(format!("yade-case{k}"));
+            let r = cc::run_yade(case, &dir, limit)?;
+            rows.push(cc::compare(
+                "yade",
+                name,
+                case,
+                &ours,
+                &r,
+                cc::YADE_TOL,
+                &dir.join("run.log"),
+            ));
+        }
+    }
+    if as_json {
+        outln!("{}", json(&rows)?);
+    } else {
+        out!("{}", cc::rows_text(&rows));
+    }
+    if rows.iter().any(|r| !r.pass) {
+        return Err(Failure::Other(
+            "cross-check failed: a comparison is outside its tolerance or did not converge".into(),
+        ));
+    }
+    Ok(())
+}
+
+fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
+    prepare_out(out, &[])?;
+    let files = asphalt_dem::report::build(cases)?;
+    write_outputs(out, "report", &files)
+}
+
+fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let names = [
+        "fig5_k_vs_delta.csv",
+        "fig6_k_vs_ef.csv",
+        "fig5_k_vs_delta.svg",
+        "fig6_k_vs_ef.svg",
+    ];
+    prepare_out(out, &names)?;
+    let base = s.contact_input();
+    let f5 = sweep::fig5(&base)?;
+    let f6 = sweep::fig6(&base)?;
+    let files = vec![
+        (
+            names[0].to_owned(),
+            sweep::to_csv(&f5, "ef_pa", "delta_um").into_bytes(),
+        ),
+        (
+            names[1].to_owned(),
+            sweep::to_csv(&f6, "delta_um", "ef_pa").into_bytes(),
+        ),
+        (
+            names[2].to_owned(),
+            io::svg::line_chart("fig5", &sweep::fig5_chart(&f5))?.into_bytes(),
+        ),
+        (
+            names[3].to_owned(),
+            io::svg::line_chart("fig6", &sweep::fig6_chart(&f6))?.into_bytes(),
+        ),
+        provenance("sweep", Some(&s))?,
+    ];
+    write_outputs(out, "sweep", &files)
+}
+
+fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
+    out!("{text}");
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Stiffness { sc, json } => stiffness(&sc, json),
         Command::Calibrate {
             sc,
             marshall: true,
-            json: as_json,
+            json,
             ..
-        } => {
-            let s = load(&sc)?;
-            let (factor, f) = asphalt_dem::marshall::calibrate_modulus_factor(&s)?;
-            if as_json {
-                outln!(
-                    "{}",
-                    json(
-                        &serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": asphalt_dem::marshall::TABLE4_NO_FILM_KN})
-                    )?
-                );
-            } else {
-                outln!(
-                    "Marshall calibration: marshall.modulus_factor = {factor:.9} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN)"
-                );
-            }
-        }
+        } => calibrate_marshall(&sc, json),
         Command::Calibrate {
             sc,
             all_readings,
-            json: as_json,
+            json,
             ..
-        } => {
-            let s = load(&sc)?;
-            let sum = calibrate::summary(
-                &s.contact_input(),
-                s.matrix_thickness_mm() * 1e-3,
-                all_readings,
-            )?;
-            if as_json {
-                outln!("{}", json(&sum)?);
-            } else {
-                out!("{}", calibrate::summary_text(&sum));
-            }
-        }
-        Command::Specimen { sc, out } => {
-            let s = load(&sc)?;
-            let (_, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
-            out!("{}", io::specimen_json::stats_text(&built.stats));
-            let files = vec![
-                (
-                    "specimen.json".to_owned(),
-                    io::specimen_json::specimen_json(&s.name, &built).into_bytes(),
-                ),
-                (
-                    "specimen.vtk".to_owned(),
-                    io::vtk::network_vtk(&s.name, &built.network, None).into_bytes(),
-                ),
-            ];
-            for p in io::write_atomic(&out, &files)? {
-                outln!("wrote {}", p.display());
-            }
-        }
-        Command::Marshall { sc, out, seeds } => {
-            let s = load(&sc)?;
-            let files = match seeds {
-                Some(n) => {
-                    // A progress bar on a terminal only (indicatif draws nothing otherwise).
-                    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-                        indicatif::ProgressBar::new(n.max(1) as u64)
-                    } else {
-                        indicatif::ProgressBar::hidden()
-                    };
-                    bar.set_message("specimens");
-                    let stats = asphalt_dem::marshall::ensemble::ensemble(&s, n.max(1), |k| {
-                        bar.set_position(k as u64)
-                    })?;
-                    bar.finish_and_clear();
-                    out!("{}", asphalt_dem::marshall::output::ensemble_text(&stats));
-                    vec![("ensemble.json".to_owned(), json(&stats)?.into_bytes())]
-                }
-                None => {
-                    let o = asphalt_dem::marshall::simulate(&s)?;
-                    out!("{}", asphalt_dem::marshall::output::summary_text(&o));
-                    asphalt_dem::marshall::output::files(&s, &o)?
-                }
-            };
-            for p in io::write_atomic(&out, &files)? {
-                outln!("wrote {}", p.display());
-            }
-        }
-        Command::Deck { engine, sc, out } => {
-            let s = load(&sc)?;
-            let case = asphalt_dem::crosscheck::default_case(&s)
-                .map_err(|e| Failure::Other(e.to_string()))?;
-            let files = match engine.as_str() {
-                "lammps" => vec![
-                    (
-                        "network.data".to_owned(),
-                        asphalt_dem::decks::lammps::data_file(&case).into_bytes(),
-                    ),
-                    (
-                        "in.network".to_owned(),
-                        asphalt_dem::decks::lammps::input_script(&case).into_bytes(),
-                    ),
-                ],
-                "yade" => vec![
-                    (
-                        "network.json".to_owned(),
-                        asphalt_dem::decks::yade::network_json(&case).into_bytes(),
-                    ),
-                    (
-                        "run.py".to_owned(),
-                        asphalt_dem::decks::yade::RUN_PY.as_bytes().to_vec(),
-                    ),
-                ],
-                other => {
-                    return Err(Failure::Input(format!(
-                        "deck engine `{other}`: allowed values are lammps, yade"
-                    )));
-                }
-            };
-            for p in io::write_atomic(&out, &files)? {
-                outln!("wrote {}", p.display());
-            }
-        }
+        } => calibrate_table2(&sc, all_readings, json),
+        Command::Specimen { sc, out } => specimen(&sc, &out),
+        Command::Marshall { sc, out, seeds } => marshall_run(&sc, &out, seeds),
+        Command::Deck { engine, sc, out } => deck(engine, &sc, &out),
         Command::Crosscheck {
             engine,
             sc,
             out,
             mpi,
-            json: as_json,
-        } => {
-            use asphalt_dem::crosscheck as cc;
-            let s = load(&sc)?;
-            if !matches!(engine.as_str(), "lammps" | "yade" | "all") {
-                return Err(Failure::Input(format!(
-                    "--engine {engine}: allowed values are lammps, yade, all"
-                )));
-            }
-            let (do_lammps, do_yade) = (engine != "yade", engine != "lammps");
-            let limit = std::time::Duration::from_secs(600);
-            let mut rows = Vec::new();
-            let cases = [
-                (
-                    "default specimen".to_owned(),
-                    cc::default_case(&s).map_err(|e| Failure::Other(e.to_string()))?,
-                ),
-                (
-                    "fcc lattice 3x3x3".to_owned(),
-                    cc::fcc_case(3, 10e-3, 7.15e4, 1e-5),
-                ),
-                (
-                    "cubic columns 4x4x6".to_owned(),
-                    cc::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5).0,
-                ),
-            ];
-            for (k, (name, case)) in cases.iter().enumerate() {
-                let ours = cc::ours(case).map_err(|e| Failure::Other(e.to_string()))?;
-                if do_lammps {
-                    let mut nps = vec![1];
-                    if let Some(n) = mpi {
-                        nps.push(n);
-                    }
-                    for np in nps {
-                        let dir = out.join(format!("lammps-case{k}"));
-                        let r = cc::run_lammps(case, &dir, np, limit)
-                            .map_err(|e| Failure::Other(e.to_string()))?;
-                        rows.push(cc::compare(
-                            &format!("lammps np={np}"),
-                            name,
-                            case,
-                            &ours,
-                            &r,
-                            1e-6,
-                            &dir.join(format!("run-np{np}.log")),
-                        ));
-                    }
-                }
-                if do_yade {
-                    let dir = out.join(format!("yade-case{k}"));
-                    let r = cc::run_yade(case, &dir, limit)
-                        .map_err(|e| Failure::Other(e.to_string()))?;
-                    rows.push(cc::compare(
-                        "yade",
-                        name,
-                        case,
-                        &ours,
-                        &r,
-                        1e-5,
-                        &dir.join("run.log"),
-                    ));
-                }
-            }
-            if as_json {
-                outln!("{}", json(&rows)?);
-            } else {
-                outln!(
-                    "{:<14} {:<20} {:>22} {:>22} {:>10} {:>10} {:>9} {:>6}",
-                    "engine",
-                    "case",
-                    "ours F_top N",
-                    "engine F_top N",
-                    "rel F",
-                    "rel u",
-                    "converged",
-                    "pass"
-                );
-                for r in &rows {
-                    outln!(
-                        "{:<14} {:<20} {:>22.15e} {:>22.15e} {:>10.2e} {:>10.2e} {:>9} {:>6}",
-                        r.engine,
-                        r.case,
-                        r.ours_force,
-                        r.engine_force,
-                        r.rel_force,
-                        r.rel_displacement,
-                        r.converged,
-                        r.pass
-                    );
-                }
-            }
-            if rows.iter().any(|r| !r.pass) {
-                return Err(Failure::Other(
-                    "cross-check failed: a comparison is outside its tolerance or did not converge"
-                        .into(),
-                ));
-            }
-        }
-        Command::Report { out, cases } => {
-            let files =
-                asphalt_dem::report::build(&cases).map_err(|e| Failure::Other(e.to_string()))?;
-            for p in io::write_atomic(&out, &files)? {
-                outln!("wrote {}", p.display());
-            }
-        }
-        Command::Sweep { sc, out } => {
-            let s = load(&sc)?;
-            let base = s.contact_input();
-            let f5 = sweep::fig5(&base)?;
-            let f6 = sweep::fig6(&base)?;
-            let files = vec![
-                (
-                    "fig5_k_vs_delta.csv".to_owned(),
-                    sweep::to_csv(&f5, "ef_pa", "delta_um").into_bytes(),
-                ),
-                (
-                    "fig6_k_vs_ef.csv".to_owned(),
-                    sweep::to_csv(&f6, "delta_um", "ef_pa").into_bytes(),
-                ),
-                (
-                    "fig5_k_vs_delta.svg".to_owned(),
-                    io::svg::line_chart("fig5", &sweep::fig5_chart(&f5))?.into_bytes(),
-                ),
-                (
-                    "fig6_k_vs_ef.svg".to_owned(),
-                    io::svg::line_chart("fig6", &sweep::fig6_chart(&f6))?.into_bytes(),
-                ),
-            ];
-            for p in io::write_atomic(&out, &files)? {
-                outln!("wrote {}", p.display());
-            }
-        }
+            json,
+        } => crosscheck(engine, &sc, &out, mpi, json),
+        Command::Report { out, cases } => report(&out, &cases),
+        Command::Sweep { sc, out } => sweep_run(&sc, &out),
+        Command::Validate { sc } => validate(&sc),
     }
-    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -303,7 +303,7 @@ pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         s.film.youngs_modulus_pa = ef;
         let o = crate::marshall::simulate_on(&s, built.clone())
             .map_err(|e| ReportError::Model(e.to_string()))?;
-        pts.push((ef, o.summary.force_at_3_8mm_kn));
+        pts.push((ef, o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN)));
     }
     let chart4 = svg::Chart {
         title: "Table 4: Marshall force at 3.8 mm vs film modulus (50 um film)".into(),
@@ -433,7 +433,7 @@ pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
             "| {} | {} | {:.4} | {:.4} | {:.3} | {}, {} |",
             serde_plain(&boundary),
             serde_plain(&geometry),
-            m.force_at_3_8mm_kn,
+            m.force_at_3_8mm_kn.unwrap_or(f64::NAN),
             m.stage2_slope_kn_per_mm,
             m.tangent_angle_deg,
             m.head_contacts[0],

@@ -93,6 +93,11 @@ pub struct Interface {
     pub provenance: String,
 }
 
+/// Largest scenario file read, bytes (the canonical scenario is ~3 kB).
+pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
+/// Deepest nesting of mappings and sequences accepted (the schema needs 4).
+pub const MAX_NESTING: usize = 32;
+
 /// Why a scenario could not be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
@@ -104,12 +109,23 @@ pub enum ScenarioError {
         /// The cause.
         source: std::io::Error,
     },
-    /// Malformed YAML, a wrong type, or an unknown key.
-    #[error("scenario {origin}: {message}")]
-    Yaml {
-        /// File name or "built-in canonical".
+    /// The file is larger than [`MAX_SCENARIO_BYTES`] or nests deeper than [`MAX_NESTING`].
+    #[error("scenario {origin}: {what}")]
+    Limit {
+        /// File name.
         origin: String,
-        /// serde's message (names the key and, for unknown keys, the allowed ones).
+        /// Which limit, with its value.
+        what: String,
+    },
+    /// Malformed YAML, a wrong type, an unknown key or a YAML tag.
+    #[error("scenario {origin}{}: {message}", key.as_ref().map(|k| format!(": {k}")).unwrap_or_default())]
+    Yaml {
+        /// Where the text came from: the file (with its line when known),
+        /// `--set K=V`, or "built-in canonical".
+        origin: String,
+        /// The dotted key where the error is, when known.
+        key: Option<String>,
+        /// serde's message (for unknown keys it lists the allowed ones).
         message: String,
     },
     /// A malformed `--set`.
@@ -125,7 +141,7 @@ pub enum ScenarioError {
     Range(#[from] RangeError),
     /// The specimen section is inconsistent.
     #[error(transparent)]
-    Specimen(crate::specimen::SpecimenError),
+    Specimen(#[from] crate::specimen::SpecimenError),
     /// The contact inputs are inconsistent (e.g. film thicker than the gap).
     #[error(transparent)]
     Contact(#[from] ContactError),
@@ -140,20 +156,17 @@ impl Scenario {
 
     /// Parse YAML text laid over the canonical scenario (keys it does not
     /// give keep their canonical values), apply `--set key=value`
-    /// overrides, validate.
+    /// overrides (a mapping value merges like a file section), validate.
     pub fn from_yaml(origin: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioError> {
-        let yerr = |e: serde_yaml::Error| ScenarioError::Yaml {
-            origin: origin.to_owned(),
-            message: e.to_string(),
-        };
-        let mut value: serde_yaml::Value = serde_yaml::from_str(CANONICAL_YAML).map_err(yerr)?;
-        let user: serde_yaml::Value = serde_yaml::from_str(text).map_err(yerr)?;
+        let mut value = parse_text("built-in canonical", CANONICAL_YAML)?;
+        let user = parse_text(origin, text)?;
         match user {
-            serde_yaml::Value::Mapping(_) => merge(&mut value, user),
+            serde_yaml::Value::Mapping(_) => merge(&mut value, user.clone()),
             serde_yaml::Value::Null => {}
             _ => {
                 return Err(ScenarioError::Yaml {
                     origin: origin.to_owned(),
+                    key: None,
                     message: "a scenario must be a YAML mapping of sections".into(),
                 });
             }
@@ -161,29 +174,56 @@ impl Scenario {
         for s in sets {
             apply_set(&mut value, s)?;
         }
-        let sc: Scenario = serde_yaml::from_value(value).map_err(|e| ScenarioError::Yaml {
-            origin: origin.to_owned(),
-            message: e.to_string(),
+        let sc: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+            let key = e.path().to_string();
+            let key = (key != ".").then_some(key);
+            ScenarioError::Yaml {
+                origin: blame_origin(origin, text, &user, sets, key.as_deref()),
+                key,
+                message: e.into_inner().to_string(),
+            }
         })?;
         sc.validate()?;
         Ok(sc)
     }
 
     /// Load from a file, or the canonical scenario when `path` is `None`.
+    /// Files over [`MAX_SCENARIO_BYTES`] are refused without reading them whole.
     pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self, ScenarioError> {
         match path {
             None => Self::from_yaml("built-in canonical", CANONICAL_YAML, sets),
             Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|e| ScenarioError::Read {
+                use std::io::Read as _;
+                let rerr = |e| ScenarioError::Read {
                     path: p.display().to_string(),
                     source: e,
+                };
+                let f = std::fs::File::open(p).map_err(rerr)?;
+                let mut bytes = Vec::new();
+                f.take(MAX_SCENARIO_BYTES + 1)
+                    .read_to_end(&mut bytes)
+                    .map_err(rerr)?;
+                if bytes.len() as u64 > MAX_SCENARIO_BYTES {
+                    return Err(ScenarioError::Limit {
+                        origin: p.display().to_string(),
+                        what: format!(
+                            "larger than {MAX_SCENARIO_BYTES} bytes; a scenario lists a few keys (the canonical one is {} bytes)",
+                            CANONICAL_YAML.len()
+                        ),
+                    });
+                }
+                let text = String::from_utf8(bytes).map_err(|e| ScenarioError::Yaml {
+                    origin: p.display().to_string(),
+                    key: None,
+                    message: format!("not UTF-8 text: {e}"),
                 })?;
                 Self::from_yaml(&p.display().to_string(), &text, sets)
             }
         }
     }
 
-    /// Check every range (named keys).
+    /// Check every section's ranges (named keys), in the order of the file,
+    /// so that the first key blamed is the one at fault.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         Elastic::new(
             "particle",
@@ -191,14 +231,18 @@ impl Scenario {
             self.particle.poisson_ratio,
         )?;
         if let Some(d) = self.particle.diameter_mm {
-            crate::material::require_positive("particle.diameter_mm", d)?;
+            crate::material::require_in(
+                "particle.diameter_mm",
+                d,
+                f64::MIN_POSITIVE,
+                1e3,
+                "(0, 1000] mm",
+            )?;
         }
         self.gradation.validate("gradation")?;
         Elastic::new("film", self.film.youngs_modulus_pa, self.film.poisson_ratio)?;
         if let Some(t) = self.film.thickness_um {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(RangeError::new("film.thickness_um", t, "[0, +inf) um").into());
-            }
+            crate::material::require_in("film.thickness_um", t, 0.0, 1e4, "[0, 1e4] um")?;
         }
         self.film.law.validate("film.law")?;
         self.matrix.binder.validate("matrix.binder")?;
@@ -207,17 +251,39 @@ impl Scenario {
         self.matrix
             .wlf
             .validate_temperature("matrix.temperature_c", self.matrix.temperature_c)?;
-        crate::material::require_positive("matrix.mastic_factor", self.matrix.mastic_factor)?;
+        crate::material::require_in(
+            "matrix.mastic_factor",
+            self.matrix.mastic_factor,
+            f64::MIN_POSITIVE,
+            1e3,
+            "(0, 1000]",
+        )?;
         let k = self.matrix.particle_volume_fraction;
         if !(k.is_finite() && k > 0.0 && k < 1.0) {
             return Err(RangeError::new("matrix.particle_volume_fraction", k, "(0, 1)").into());
         }
-        crate::material::require_positive("interface.gap_mm", self.interface.gap_mm)?;
-        crate::material::require_positive(
+        crate::material::require_in(
+            "interface.gap_mm",
+            self.interface.gap_mm,
+            f64::MIN_POSITIVE,
+            1e3,
+            "(0, 1000] mm",
+        )?;
+        crate::material::require_modulus(
             "interface.youngs_modulus_pa",
             self.interface.youngs_modulus_pa,
         )?;
-        self.contact_input().validate()?;
+        let d = self.diameter_mm();
+        if !(d.is_finite() && d > 0.0) {
+            return Err(
+                RangeError::new("gradation (eqn 24 mean diameter)", d, "(0, +inf) mm").into(),
+            );
+        }
+        // The element stiffness itself: every phase finite (names the keys otherwise).
+        crate::contact::element_stiffness(&self.contact_input())?;
+        crate::specimen::validate_with_diameter(&self.specimen, self.diameter_mm() * 1e-3)?;
+        crate::network::validate(&self.network)?;
+        crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?;
         Ok(())
     }
 
@@ -266,6 +332,177 @@ impl Scenario {
     }
 }
 
+/// Parse one YAML text within the limits: at most [`MAX_NESTING`] levels
+/// (checked on the text before the parser sees it, so a file of nested `[`
+/// fails at once), no YAML tags (`!Foo` is an error, not ignored).
+fn parse_text(origin: &str, text: &str) -> Result<serde_yaml::Value, ScenarioError> {
+    let depth = text_nesting(text);
+    if depth > MAX_NESTING {
+        return Err(ScenarioError::Limit {
+            origin: origin.to_owned(),
+            what: format!("nests {depth} levels deep; allowed: at most {MAX_NESTING}"),
+        });
+    }
+    let v: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| ScenarioError::Yaml {
+        origin: origin.to_owned(),
+        key: None,
+        message: e.to_string(),
+    })?;
+    reject_tags(&v, "").map_err(|(key, tag)| ScenarioError::Yaml {
+        origin: origin.to_owned(),
+        key: (!key.is_empty()).then_some(key),
+        message: format!("YAML tag `{tag}` is not allowed: a scenario holds plain values"),
+    })?;
+    Ok(v)
+}
+
+/// An upper bound of the nesting depth of a YAML text: flow brackets
+/// (`[`, `{`) outside quotes and comments, plus block indentation levels.
+pub fn text_nesting(text: &str) -> usize {
+    let mut worst = 0;
+    let mut indents: Vec<usize> = Vec::new();
+    let mut flow = 0usize;
+    for line in text.lines() {
+        let body = line.trim_start_matches([' ', '-']);
+        if flow == 0 && !body.is_empty() && !body.starts_with('#') {
+            let ind = line.len() - body.len();
+            while indents.last().is_some_and(|&t| t >= ind) {
+                indents.pop();
+            }
+            indents.push(ind);
+        }
+        let mut quote: Option<char> = None;
+        for c in line.chars() {
+            match (quote, c) {
+                (Some(q), c) if c == q => quote = None,
+                (Some(_), _) => {}
+                (None, '\'' | '"') => quote = Some(c),
+                (None, '#') => break,
+                (None, '[' | '{') => flow += 1,
+                (None, ']' | '}') => flow = flow.saturating_sub(1),
+                _ => {}
+            }
+            worst = worst.max(indents.len() + flow);
+        }
+        worst = worst.max(indents.len() + flow);
+    }
+    worst
+}
+
+/// The first YAML tag in `v`, as (dotted key, tag).
+fn reject_tags(v: &serde_yaml::Value, at: &str) -> Result<(), (String, String)> {
+    use serde_yaml::Value as V;
+    match v {
+        V::Tagged(t) => Err((at.to_owned(), t.tag.to_string())),
+        V::Mapping(m) => {
+            for (k, x) in m {
+                let name = match k {
+                    V::String(s) => s.clone(),
+                    other => serde_yaml::to_string(other)
+                        .unwrap_or_default()
+                        .trim()
+                        .to_owned(),
+                };
+                let key = if at.is_empty() {
+                    name
+                } else {
+                    format!("{at}.{name}")
+                };
+                reject_tags(k, &key)?;
+                reject_tags(x, &key)?;
+            }
+            Ok(())
+        }
+        V::Sequence(s) => {
+            for (i, x) in s.iter().enumerate() {
+                reject_tags(x, &format!("{at}[{i}]"))?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Where the value at `key` came from: the last `--set` that touches it, the
+/// user's file (with the line of the key when it can be found), or the
+/// built-in canonical scenario.
+fn blame_origin(
+    origin: &str,
+    text: &str,
+    user: &serde_yaml::Value,
+    sets: &[String],
+    key: Option<&str>,
+) -> String {
+    let Some(key) = key else {
+        return origin.to_owned();
+    };
+    let plain: Vec<&str> = key
+        .split('.')
+        .map(|p| p.split('[').next().unwrap_or(p))
+        .collect();
+    let dotted = plain.join(".");
+    for s in sets.iter().rev() {
+        let k = s.split_once('=').map(|(k, _)| k.trim()).unwrap_or("");
+        if dotted == k
+            || dotted.starts_with(&format!("{k}."))
+            || k.starts_with(&format!("{dotted}."))
+        {
+            return format!("--set {s}");
+        }
+    }
+    let mut cur = user;
+    let mut present = true;
+    for p in &plain {
+        match cur.get(*p) {
+            Some(v) => cur = v,
+            None => {
+                present = false;
+                break;
+            }
+        }
+    }
+    if !present {
+        return origin.to_owned();
+    }
+    match key_line(text, &plain) {
+        Some(line) => format!("{origin} line {line}"),
+        None => origin.to_owned(),
+    }
+}
+
+/// The 1-based line of the block-style key path `parts` in `text` (each part
+/// found after the previous one, at a deeper indentation), if it is there.
+fn key_line(text: &str, parts: &[&str]) -> Option<usize> {
+    let mut from = 0;
+    let mut indent: Option<usize> = None;
+    let lines: Vec<&str> = text.lines().collect();
+    let mut found = None;
+    for p in parts {
+        found = None;
+        for (i, l) in lines.iter().enumerate().skip(from) {
+            let body = l.trim_start();
+            let ind = l.len() - body.len();
+            if indent.is_some_and(|d| ind <= d) && !body.is_empty() && !body.starts_with('#') {
+                // Left the parent's block.
+                if i > from {
+                    break;
+                }
+            }
+            if body.starts_with(&format!("{p}:"))
+                || body.contains(&format!("{{{p}:"))
+                || body.contains(&format!(" {p}:"))
+            {
+                found = Some(i);
+                from = i + 1;
+                indent = Some(ind);
+                break;
+            }
+        }
+        found?;
+    }
+    found.map(|i| i + 1)
+}
+
 /// Lay `over` onto `base`: mappings merge key by key, anything else replaces.
 fn merge(base: &mut serde_yaml::Value, over: serde_yaml::Value) {
     match (base, over) {
@@ -296,8 +533,18 @@ fn apply_set(root: &mut serde_yaml::Value, arg: &str) -> Result<(), ScenarioErro
     if key.is_empty() || key.split('.').any(str::is_empty) {
         return Err(err("empty key or key segment"));
     }
+    if text_nesting(val) > MAX_NESTING {
+        return Err(err(&format!(
+            "value nests deeper than {MAX_NESTING} levels"
+        )));
+    }
     let value: serde_yaml::Value =
         serde_yaml::from_str(val).map_err(|e| err(&format!("value is not valid YAML: {e}")))?;
+    if let Err((_, tag)) = reject_tags(&value, "") {
+        return Err(err(&format!(
+            "YAML tag `{tag}` is not allowed: a scenario holds plain values"
+        )));
+    }
     let mut cur = root;
     let parts: Vec<&str> = key.split('.').collect();
     for (i, part) in parts.iter().enumerate() {
@@ -306,7 +553,13 @@ fn apply_set(root: &mut serde_yaml::Value, arg: &str) -> Result<(), ScenarioErro
             .ok_or_else(|| err(&format!("`{}` is not a section", parts[..i].join("."))))?;
         let k = serde_yaml::Value::String((*part).to_owned());
         if i + 1 == parts.len() {
-            map.insert(k, value);
+            match map.get_mut(&k) {
+                // A mapping merges key by key, as a file section does.
+                Some(slot) if slot.is_mapping() && value.is_mapping() => merge(slot, value),
+                _ => {
+                    map.insert(k, value);
+                }
+            }
             return Ok(());
         }
         if !map.contains_key(&k) {

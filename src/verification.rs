@@ -378,12 +378,12 @@ pub fn evaluate(case: &Case, sc: &Scenario) -> Result<Outcome, CaseError> {
             let mut rows: Vec<Computed> = f
                 .iter()
                 .enumerate()
-                .map(|(i, s)| row(case, i, s.force_at_3_8mm_kn))
+                .map(|(i, s)| row(case, i, s.force_at_3_8mm_kn.unwrap_or(f64::NAN)))
                 .collect();
             let t2 = marshall_forces(&table2_marshall(sc), &[(0.0, 4e7)])?;
             rows.push(info(
                 "no film, with Table 2's element stiffness (modulus: table2)",
-                t2[0].force_at_3_8mm_kn,
+                t2[0].force_at_3_8mm_kn.unwrap_or(f64::NAN),
                 "kN",
             ));
             let mut raw = sc.clone();
@@ -391,7 +391,7 @@ pub fn evaluate(case: &Case, sc: &Scenario) -> Result<Outcome, CaseError> {
             let m2 = marshall_forces(&raw, &[(0.0, 4e7)])?;
             rows.push(info(
                 "no film, eqn (1) x mastic factor 2 (uncalibrated paper inputs)",
-                m2[0].force_at_3_8mm_kn,
+                m2[0].force_at_3_8mm_kn.unwrap_or(f64::NAN),
                 "kN",
             ));
             rows
@@ -418,10 +418,10 @@ pub fn evaluate(case: &Case, sc: &Scenario) -> Result<Outcome, CaseError> {
         "text_marshall_percentages" => {
             let f = marshall_forces(sc, &[(0.0, 4e7), (4.0, 4e7), (50.0, 4e7), (50.0, 4e8)])?;
             let (f0, f4, f50, f50s) = (
-                f[0].force_at_3_8mm_kn,
-                f[1].force_at_3_8mm_kn,
-                f[2].force_at_3_8mm_kn,
-                f[3].force_at_3_8mm_kn,
+                f[0].force_at_3_8mm_kn.unwrap_or(f64::NAN),
+                f[1].force_at_3_8mm_kn.unwrap_or(f64::NAN),
+                f[2].force_at_3_8mm_kn.unwrap_or(f64::NAN),
+                f[3].force_at_3_8mm_kn.unwrap_or(f64::NAN),
             );
             let phys = sc.marshall.physical_point[1];
             vec![
@@ -444,8 +444,8 @@ pub fn evaluate(case: &Case, sc: &Scenario) -> Result<Outcome, CaseError> {
         "fig12_physical_curve" => {
             let f = marshall_forces(sc, &[(0.0, 4e7)])?;
             vec![
-                condition(case, 0, f[0].force_at_3_8mm_kn, false),
-                condition(case, 1, f[0].secant_kn_per_mm, false),
+                condition(case, 0, f[0].force_at_3_8mm_kn.unwrap_or(f64::NAN), false),
+                condition(case, 1, f[0].secant_kn_per_mm.unwrap_or(f64::NAN), false),
             ]
         }
         other => return Err(CaseError::Unknown(other.to_owned())),

@@ -64,8 +64,18 @@ fn sweep_writes_csv_and_svg_deterministically() {
         ] {
             files.push(std::fs::read(d.join(n)).unwrap());
         }
-        // No temporaries left behind.
-        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 4);
+        // No temporaries left behind: the four outputs and the provenance
+        // (plus the hidden manifest of the output set).
+        let names: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.contains(".tmp")), "{names:?}");
+        assert_eq!(
+            names.iter().filter(|n| !n.starts_with('.')).count(),
+            5,
+            "{names:?}"
+        );
         bytes.push(files);
     }
     assert_eq!(bytes[0], bytes[1]);

@@ -11,7 +11,7 @@
 //! (set by .ci/run), where a missing engine fails.
 mod common;
 
-use asphalt_dem::crosscheck::{self, compare, default_case, fcc_case, ours, run_lammps};
+use asphalt_dem::crosscheck::{self, compare, default_case, ours, run_lammps};
 use asphalt_dem::scenario::Scenario;
 use std::time::Duration;
 
@@ -28,7 +28,15 @@ fn lammps_agrees_on_the_default_specimen_and_under_mpi() {
     let o = ours(&case).unwrap();
     let d = dir("default");
     let r1 = run_lammps(&case, &d, 1, Duration::from_secs(600)).unwrap();
-    let c = compare("lammps", "default", &case, &o, &r1, 1e-6, &d);
+    let c = compare(
+        "lammps",
+        "default",
+        &case,
+        &o,
+        &r1,
+        crosscheck::LAMMPS_TOL,
+        &d,
+    );
     eprintln!(
         "default specimen: ours {} N, lammps {} N, rel F {:e}, rel u {:e}",
         c.ours_force, c.engine_force, c.rel_force, c.rel_displacement
@@ -55,11 +63,11 @@ fn lammps_agrees_on_an_fcc_lattice() {
     if !common::engine_available("lmp", "lammps") {
         return;
     }
-    let case = fcc_case(3, 10e-3, 7.15e4, 1e-5);
+    let case = crosscheck::standard_fcc();
     let o = ours(&case).unwrap();
     let d = dir("fcc");
     let r = run_lammps(&case, &d, 1, Duration::from_secs(600)).unwrap();
-    let c = compare("lammps", "fcc", &case, &o, &r, 1e-6, &d);
+    let c = compare("lammps", "fcc", &case, &o, &r, crosscheck::LAMMPS_TOL, &d);
     eprintln!(
         "fcc: ours {} N, lammps {} N, rel F {:e}, rel u {:e}",
         c.ours_force, c.engine_force, c.rel_force, c.rel_displacement
@@ -82,7 +90,7 @@ fn missing_engine_is_a_clear_error() {
 #[test]
 fn lammps_and_ours_reproduce_columns_in_series() {
     // Simple cubic lattice 4 × 4 columns, 6 layers: F = 16 k u / 5 exactly.
-    let (case, exact) = crosscheck::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5);
+    let (case, exact) = crosscheck::standard_columns();
     let o = ours(&case).unwrap();
     assert!(
         ((o.0 - exact) / exact).abs() < 1e-10,
@@ -99,6 +107,6 @@ fn lammps_and_ours_reproduce_columns_in_series() {
         o.0, r.force_top
     );
     assert!(r.converged);
-    assert!(((r.force_top - exact) / exact).abs() < 1e-6);
+    assert!(((r.force_top - exact) / exact).abs() < crosscheck::LAMMPS_TOL);
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -9,7 +9,7 @@
 //! (set by .ci/run), where a missing engine fails.
 mod common;
 
-use asphalt_dem::crosscheck::{self, compare, default_case, fcc_case, ours, run_yade};
+use asphalt_dem::crosscheck::{self, compare, default_case, ours, run_yade};
 use asphalt_dem::scenario::Scenario;
 use std::time::Duration;
 
@@ -20,13 +20,13 @@ fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
     }
     for (name, case) in [
         ("default", default_case(&Scenario::canonical()).unwrap()),
-        ("fcc", fcc_case(3, 10e-3, 7.15e4, 1e-5)),
+        ("fcc", crosscheck::standard_fcc()),
     ] {
         let o = ours(&case).unwrap();
         let d =
             std::env::temp_dir().join(format!("asphalt-dem-yade-{name}-{}", std::process::id()));
         let r = run_yade(&case, &d, Duration::from_secs(900)).unwrap();
-        let c = compare("yade", name, &case, &o, &r, 1e-5, &d);
+        let c = compare("yade", name, &case, &o, &r, crosscheck::YADE_TOL, &d);
         eprintln!(
             "{name}: ours {} N, yade {} N, rel F {:e}, rel u {:e}",
             c.ours_force, c.engine_force, c.rel_force, c.rel_displacement
@@ -43,7 +43,7 @@ fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
 
 #[test]
 fn yade_reproduces_columns_in_series() {
-    let (case, exact) = crosscheck::cubic_columns_case(4, 6, 10e-3, 7.15e4, 1e-5);
+    let (case, exact) = crosscheck::standard_columns();
     if !common::engine_available("yade", "yade") {
         return;
     }
@@ -51,6 +51,6 @@ fn yade_reproduces_columns_in_series() {
     let r = run_yade(&case, &d, Duration::from_secs(900)).unwrap();
     eprintln!("columns: exact {exact} N, yade {} N", r.force_top);
     assert!(r.converged);
-    assert!(((r.force_top - exact) / exact).abs() < 1e-5);
+    assert!(((r.force_top - exact) / exact).abs() < crosscheck::YADE_TOL);
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -26,8 +26,14 @@ fn wlf_pole_is_an_error() {
         w.validate_temperature("matrix.temperature_c", -140.0)
             .is_err()
     );
-    assert!(
-        w.validate_temperature("matrix.temperature_c", -139.0)
-            .is_ok()
-    );
+    // Near the pole a_T leaves any physical range: |log10 a_T| <= 100 holds
+    // down to Tref - 100 c2 / (100 + c1) = -119.13 degC.
+    for t in [-139.0, -120.0] {
+        assert!(w.validate_temperature("matrix.temperature_c", t).is_err());
+    }
+    for t in [-119.0, -70.0, 60.0, 1e6] {
+        assert!(w.validate_temperature("matrix.temperature_c", t).is_ok());
+    }
+    let (lo, hi) = w.temperature_range();
+    assert!((lo - (20.0 - 100.0 * 160.0 / 115.0)).abs() < 1e-12 && hi == f64::INFINITY);
 }

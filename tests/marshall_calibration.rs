@@ -33,7 +33,10 @@ fn hereditary_and_secant_agree_at_60c_and_heads_balance() {
     let mut s2 = sc.clone();
     s2.marshall.formulation = marshall::Formulation::Secant;
     let s = marshall::simulate(&s2).unwrap();
-    let (a, b) = (h.summary.force_at_3_8mm_kn, s.summary.force_at_3_8mm_kn);
+    let (a, b) = (
+        h.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
+        s.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
+    );
     eprintln!("hereditary {a} kN, secant {b} kN");
     assert!(((a - b) / b).abs() < 1e-3);
     assert!(h.summary.head_force_mismatch < 1e-10);

@@ -53,7 +53,7 @@ fn compare(sc: &Scenario, what: &str) {
         .fold(0.0, f64::max);
     eprintln!(
         "{what}: F(3.8) {} kN, worst force {worst:.2e}, displacement {worst_u:.2e}",
-        fast.summary.force_at_3_8mm_kn
+        fast.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN)
     );
     assert!(worst < 1e-10, "{what}: force {worst:e} (F max {fmax})");
     assert!(worst_u < 1e-10, "{what}: displacement {worst_u:e}");

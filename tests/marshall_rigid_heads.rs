@@ -228,7 +228,9 @@ fn contact_conditions(half_angle_deg: f64, seat: usize) -> marshall::Outcome {
     let s = &o.summary;
     eprintln!(
         "rigid heads ±{half_angle_deg}°, {seat} seated, Table 2 modulus: F(3.8) = {:.4} kN, contacts at the end {:?}, mismatch {:.1e}",
-        s.force_at_3_8mm_kn, s.head_contacts, s.head_force_mismatch
+        s.force_at_3_8mm_kn.unwrap_or(f64::NAN),
+        s.head_contacts,
+        s.head_force_mismatch
     );
     assert!(s.head_force_mismatch < 1e-10);
     o
@@ -244,7 +246,9 @@ fn rigid_heads_default_curve_is_reproducible() {
     assert_eq!(bits(&a.curve), bits(&b.curve));
     eprintln!(
         "rigid heads, default: F(3.8) = {:.4} kN, angle {:.3} deg, contacts {:?}",
-        a.summary.force_at_3_8mm_kn, a.summary.tangent_angle_deg, a.summary.head_contacts
+        a.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
+        a.summary.tangent_angle_deg,
+        a.summary.head_contacts
     );
 }
 
@@ -264,7 +268,8 @@ fn rigid_heads_converge_with_the_step() {
             marshall::simulate_on(&sc, built.clone())
                 .unwrap()
                 .summary
-                .force_at_3_8mm_kn,
+                .force_at_3_8mm_kn
+                .unwrap_or(f64::NAN),
         );
     }
     eprintln!("F(3.8 mm) at 95/190/380/760 steps: {f:?}");

@@ -37,7 +37,7 @@ fn relaxation_after_a_one_step_ramp() {
     let mut h = History::new(r.terms.len());
     for n in 1..=5000 {
         let t = n as f64 * dt;
-        let s = h.step(&r, &decay, dt, eps0);
+        let s = h.step(&r, &decay, eps0);
         let exact = eps0 / dt
             * (r.e_inf * dt
                 + r.terms
@@ -66,9 +66,9 @@ fn creep(r: &Relaxation, sigma0: f64, dt: f64, t_end: f64) -> Vec<(f64, f64)> {
     let mut out = vec![(0.0, eps0)];
     let steps = (t_end / dt).round() as usize;
     for n in 1..=steps {
-        let hist = h.peek(r, &decay, dt, h.eps);
+        let hist = h.peek(r, &decay, h.eps);
         let eps = h.eps + (sigma0 - hist) / e_incr;
-        let s = h.step(r, &decay, dt, eps);
+        let s = h.step(r, &decay, eps);
         assert!(rel(s, sigma0) < 1e-12);
         out.push((n as f64 * dt, eps));
     }

@@ -17,6 +17,8 @@
 //! | [`interface`] | L_int (21), k34 (22) by closed form and by quadrature |
 //! | [`total`] | eqn (6) series sum, eqn (23) three-spring form, the whole element |
 
+use crate::numfmt::fmt_num;
+
 pub mod interface;
 pub mod phases;
 pub mod readings;
@@ -28,6 +30,13 @@ pub use readings::{
 };
 pub use total::{ContactInput, ContactResult, element_stiffness};
 
+impl ContactError {
+    /// Is this the user's input (exit code 2) rather than a failure of the tool?
+    pub fn is_input(&self) -> bool {
+        !matches!(self, ContactError::Quadrature(_))
+    }
+}
+
 /// Why a connection-element stiffness could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ContactError {
@@ -36,7 +45,8 @@ pub enum ContactError {
     Range(#[from] crate::material::RangeError),
     /// The film leaves no gap for the interface.
     #[error(
-        "film.thickness_um = {delta_um} um leaves no interface gap: with readings.film_gap = {reading} the gap is {gap_um} um - {shrink} x {delta_um} um = {left_um} um; allowed range is [0, {max_um}) um"
+        "film.thickness_um = {} um leaves no interface gap: with readings.film_gap = {reading} the gap is {} um - {shrink} x {} um = {} um; allowed range is [0, {}) um",
+        fmt_num(*delta_um), fmt_num(*gap_um), fmt_num(*delta_um), fmt_num(*left_um), fmt_num(*max_um)
     )]
     FilmFillsGap {
         /// Film thickness δ in µm.
@@ -56,4 +66,17 @@ pub enum ContactError {
     /// `quadrature` crate would otherwise count it as 0) or missed its tolerance.
     #[error("eqn (22) quadrature failed: {0}")]
     Quadrature(String),
+    /// A phase stiffness left f64's range (or is not positive).
+    #[error(
+        "the two-particle stiffness {phase} = {} is not a finite positive number; the inputs that set it: {keys}",
+        fmt_num(*value)
+    )]
+    NonFinite {
+        /// Which stiffness.
+        phase: &'static str,
+        /// Its value.
+        value: f64,
+        /// The scenario keys it comes from.
+        keys: &'static str,
+    },
 }

@@ -131,6 +131,30 @@ pub fn element_stiffness(input: &ContactInput) -> Result<ContactResult, ContactE
         integral,
     );
     let k_total = eqn23(k13, k34, k13);
+    // The input ranges keep every phase finite; this is the last guard, so
+    // that no NaN or inf stiffness ever reaches a network or a deck.
+    for (phase, k, keys) in [
+        (
+            "k12",
+            k12,
+            "particle.youngs_modulus_pa, particle.diameter_mm",
+        ),
+        (
+            "k13",
+            k13,
+            "particle.youngs_modulus_pa, film.youngs_modulus_pa, film.thickness_um",
+        ),
+        ("k34", k34, "interface.youngs_modulus_pa, interface.gap_mm"),
+        ("k_total", k_total, "particle, film and interface moduli"),
+    ] {
+        if !(k.is_finite() && k > 0.0) {
+            return Err(ContactError::NonFinite {
+                phase,
+                value: k,
+                keys,
+            });
+        }
+    }
     Ok(ContactResult {
         radius_m: big_r,
         gap_m: lg,

@@ -76,7 +76,35 @@ pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
         name: name.to_owned(),
         message: e,
     };
+    let bad_point = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .chain(chart.markers.iter())
+        .find(|(x, y)| !(x.is_finite() && y.is_finite()));
+    if let Some((x, y)) = bad_point {
+        return Err(perr(format!(
+            "a point ({}, {}) is not finite",
+            super::fmt_num(*x),
+            super::fmt_num(*y)
+        )));
+    }
     let (x0, x1, y0, y1) = bounds(chart);
+    // Axis ticks are computed from the bounds: non-finite or absurd values
+    // (1e308, inf) would make plotters loop; the caller validates its inputs,
+    // this is the last line of defence.
+    let sane = |a: f64, b: f64| {
+        a.is_finite() && b.is_finite() && a.abs() <= 1e15 && b.abs() <= 1e15 && b > a
+    };
+    if !(sane(x0, x1) && sane(y0, y1)) || (chart.log_x && x0 <= 0.0) {
+        return Err(perr(format!(
+            "axis range x [{}, {}], y [{}, {}] is not finite or not plottable",
+            super::fmt_num(x0),
+            super::fmt_num(x1),
+            super::fmt_num(y0),
+            super::fmt_num(y1)
+        )));
+    }
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (900, 560)).into_drawing_area();

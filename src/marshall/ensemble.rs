@@ -68,14 +68,19 @@ pub fn ensemble(
         let mut s = sc.clone();
         s.specimen.seed = sc.specimen.seed.wrapping_add(k as u64);
         let o = simulate(&s)?;
-        f38.push(o.summary.force_at_3_8mm_kn);
+        if let Some(f) = o.summary.force_at_3_8mm_kn {
+            f38.push(f);
+        }
         slope.push(o.summary.stage2_slope_kn_per_mm);
         angle.push(o.summary.tangent_angle_deg);
         progress(k + 1);
     }
-    Ok(vec![
-        stat("force_at_3_8mm_kn", f38),
-        stat("stage2_slope_kn_per_mm", slope),
-        stat("tangent_angle_deg", angle),
-    ])
+    let mut out = Vec::new();
+    // F(3.8 mm) only where every curve reaches 3.8 mm.
+    if f38.len() == n {
+        out.push(stat("force_at_3_8mm_kn", f38));
+    }
+    out.push(stat("stage2_slope_kn_per_mm", slope));
+    out.push(stat("tangent_angle_deg", angle));
+    Ok(out)
 }

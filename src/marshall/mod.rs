@@ -138,6 +138,24 @@ pub enum MarshallError {
         /// Passes made.
         passes: usize,
     },
+    /// The co-rotational Newton solve of a step failed (a step too large
+    /// for the geometry: the tangent lost definiteness or did not converge).
+    #[error(
+        "marshall.steps = {steps}: the co-rotational Newton solve of step {step} failed ({source}); allowed range: more marshall.steps (smaller steps)"
+    )]
+    Newton {
+        /// Step.
+        step: usize,
+        /// Steps requested.
+        steps: usize,
+        /// The solver's error.
+        source: crate::solver::SolveError,
+    },
+    /// The curve left f64's range (the input ranges should prevent it; this is the last guard).
+    #[error(
+        "the Marshall curve is not finite; the inputs that scale it: marshall.modulus_factor, matrix.binder.e0_pa, matrix.temperature_c, marshall.rate_mm_per_min, the particle, film and interface moduli"
+    )]
+    NonFinite,
     /// The model failed.
     #[error(transparent)]
     Contact(#[from] crate::contact::ContactError),
@@ -149,13 +167,41 @@ pub enum MarshallError {
     Solve(#[from] crate::solver::SolveError),
 }
 
+/// Most steps a curve may have: 2^32 (a u32 step index); what a run can
+/// afford below that is decided by its memory estimate.
+pub const MAX_STEPS: usize = 1 << 32;
+
+impl MarshallError {
+    /// Is this the user's input (exit code 2) rather than a failure of the tool?
+    pub fn is_input(&self) -> bool {
+        match self {
+            MarshallError::Range(_)
+            | MarshallError::NoNodes { .. }
+            | MarshallError::Seating { .. }
+            | MarshallError::ContactCycling { .. }
+            | MarshallError::Newton { .. }
+            | MarshallError::NonFinite => true,
+            MarshallError::Contact(c) => c.is_input(),
+            MarshallError::Pipeline(p) => p.is_input(),
+            // The network passed its rigidity check: a singular system now is the tool's failure.
+            MarshallError::Solve(_) => false,
+        }
+    }
+}
+
 /// Check the section against the specimen size.
 pub fn validate(
     cfg: &MarshallConfig,
     specimen_diameter_mm: f64,
 ) -> Result<(), crate::material::RangeError> {
-    use crate::material::{RangeError, require_positive};
-    require_positive("marshall.rate_mm_per_min", cfg.rate_mm_per_min)?;
+    use crate::material::{RangeError, require_in, require_positive};
+    require_in(
+        "marshall.rate_mm_per_min",
+        cfg.rate_mm_per_min,
+        f64::MIN_POSITIVE,
+        1e6,
+        "(0, 1e6] mm/min (EN 12697-34: 50.8)",
+    )?;
     require_positive("marshall.max_displacement_mm", cfg.max_displacement_mm)?;
     if cfg.max_displacement_mm >= 0.5 * specimen_diameter_mm {
         return Err(RangeError::new(
@@ -168,6 +214,15 @@ pub fn validate(
         return Err(RangeError::new("marshall.steps", 0.0, "[1, +inf)"));
     }
     require_positive("marshall.band_mm", cfg.band_mm)?;
+    if cfg.steps > MAX_STEPS {
+        return Err(RangeError::new(
+            "marshall.steps",
+            cfg.steps as f64,
+            format!(
+                "[1, {MAX_STEPS}] (the curve's memory is checked against the machine's before a run)"
+            ),
+        ));
+    }
     if cfg.boundary == Boundary::RigidHeads {
         if !(cfg.head_radius_mm.is_finite() && cfg.head_radius_mm >= 0.5 * specimen_diameter_mm) {
             return Err(RangeError::new(
@@ -198,15 +253,58 @@ pub fn validate(
             ));
         }
     }
-    require_positive("marshall.modulus_factor", cfg.modulus_factor)?;
+    require_in(
+        "marshall.modulus_factor",
+        cfg.modulus_factor,
+        f64::MIN_POSITIVE,
+        1e6,
+        "(0, 1e6] (the declared calibration is 0.87)",
+    )?;
     let [a, b] = cfg.stage2_window_mm;
-    if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b && b <= cfg.max_displacement_mm) {
+    if !(a.is_finite() && 0.0 <= a && a < cfg.max_displacement_mm) {
         return Err(RangeError::new(
-            "marshall.stage2_window_mm",
-            b,
-            "[a, b] with 0 <= a < b <= max_displacement_mm",
+            "marshall.stage2_window_mm[0]",
+            a,
+            "[0, max_displacement_mm) mm",
         ));
     }
+    if !(b.is_finite() && a < b && b <= cfg.max_displacement_mm) {
+        return Err(RangeError::new(
+            "marshall.stage2_window_mm[1]",
+            b,
+            "(stage2_window_mm[0], max_displacement_mm] mm",
+        ));
+    }
+    // The least-squares slope needs at least two curve points in the window.
+    let du = cfg.max_displacement_mm / cfg.steps as f64;
+    let points = (b / du + 1e-9).floor() - (a / du - 1e-9).ceil() + 1.0;
+    if points < 2.0 {
+        return Err(RangeError::new(
+            "marshall.steps",
+            cfg.steps as f64,
+            format!(
+                "enough steps for two curve points in marshall.stage2_window_mm = [{}, {}] mm (step {} mm)",
+                crate::numfmt::fmt_num(a),
+                crate::numfmt::fmt_num(b),
+                crate::numfmt::fmt_num(du)
+            ),
+        ));
+    }
+    // The plotted physical point of §6 (drawn on curve.svg).
+    require_in(
+        "marshall.physical_point[0]",
+        cfg.physical_point[0],
+        0.0,
+        1e3,
+        "[0, 1000] mm",
+    )?;
+    require_in(
+        "marshall.physical_point[1]",
+        cfg.physical_point[1],
+        0.0,
+        1e6,
+        "[0, 1e6] kN",
+    )?;
     Ok(())
 }
 
@@ -258,6 +356,8 @@ pub fn simulate_path(
     path: Option<run::Path>,
 ) -> Result<Outcome, MarshallError> {
     validate(&sc.marshall, sc.specimen.diameter_mm)?;
+    crate::pipeline::check_memory(sc, crate::pipeline::Stage::Marshall)
+        .map_err(crate::pipeline::PipelineError::from)?;
     let radius = 0.5e-3 * sc.specimen.diameter_mm;
     let rigid = match sc.marshall.boundary {
         Boundary::Bands => None,
@@ -327,6 +427,23 @@ pub fn simulate_path(
     });
     let curve = path(&problem)?;
     let summary = summary::summarize(&curve, sc.marshall.stage2_window_mm);
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let s = &summary;
+    if !(finite(&curve.t)
+        && finite(&curve.u)
+        && finite(&curve.f_top)
+        && finite(&curve.f_bottom)
+        && curve.displacement.iter().all(|d| finite(d))
+        && finite(&[
+            s.force_at_3_8mm_kn.unwrap_or(0.0),
+            s.stage2_slope_kn_per_mm,
+            s.tangent_angle_deg,
+            s.secant_kn_per_mm.unwrap_or(0.0),
+            s.head_force_mismatch,
+        ]))
+    {
+        return Err(MarshallError::NonFinite);
+    }
     let t_end = *curve.t.last().unwrap_or(&0.0);
     Ok(Outcome {
         summary,
@@ -359,7 +476,16 @@ pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), MarshallErr
     let mut f = 0.0;
     for _ in 0..50 {
         s.marshall.modulus_factor = factor;
-        f = simulate_on(&s, built.clone())?.summary.force_at_3_8mm_kn;
+        f = simulate_on(&s, built.clone())?
+            .summary
+            .force_at_3_8mm_kn
+            .ok_or_else(|| {
+                crate::material::RangeError::new(
+                    "marshall.max_displacement_mm",
+                    s.marshall.max_displacement_mm,
+                    "[3.8, specimen radius) for the Table 4 calibration (F at 3.8 mm)",
+                )
+            })?;
         let next = factor * TABLE4_NO_FILM_KN / f;
         let done = ((next - factor) / factor).abs() < 1e-13;
         factor = next;

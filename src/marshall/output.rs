@@ -9,17 +9,21 @@ use crate::scenario::Scenario;
 pub fn summary_text(o: &Outcome) -> String {
     let s = &o.summary;
     format!(
-        "nodes {}, elements {}, nodes on the heads at the end: top {}, bottom {}\nF(3.8 mm) = {:.4} kN\nstage-II slope ({}-{} mm) = {:.4} kN/mm, tangential angle = {:.3} deg\nsecant F(3.8)/3.8 = {:.4} kN/mm\nmatrix modulus at the end = {:.6e} Pa\npeak force: {}\nhead force mismatch (equilibrium) = {:.2e}\n",
+        "nodes {}, elements {}, nodes on the heads at the end: top {}, bottom {}\nF(3.8 mm) = {}\nstage-II slope ({}-{} mm) = {:.4} kN/mm, tangential angle = {:.3} deg\nsecant F(3.8)/3.8 = {}\nmatrix modulus at the end = {:.6e} Pa\npeak force: {}\nhead force mismatch (equilibrium) = {:.2e}\n",
         o.built.stats.nodes,
         o.built.stats.elements,
         s.head_contacts[0],
         s.head_contacts[1],
-        s.force_at_3_8mm_kn,
+        s.force_at_3_8mm_kn
+            .map(|f| format!("{f:.4} kN"))
+            .unwrap_or_else(|| "not reached (the curve ends before 3.8 mm)".into()),
         s.stage2_window_mm[0],
         s.stage2_window_mm[1],
         s.stage2_slope_kn_per_mm,
         s.tangent_angle_deg,
-        s.secant_kn_per_mm,
+        s.secant_kn_per_mm
+            .map(|f| format!("{f:.4} kN/mm"))
+            .unwrap_or_else(|| "-".into()),
         o.final_modulus_pa,
         s.peak_force_kn
             .map(|f| format!("{f:.4} kN at {:.3} mm", s.flow_mm.unwrap_or(f64::NAN)))
@@ -46,6 +50,15 @@ pub fn ensemble_text(st: &[Stat]) -> String {
     ));
     o
 }
+
+/// The names of [`files`], in order (plus the provenance file the CLI adds).
+pub const FILES: [&str; 5] = [
+    "curve.csv",
+    "summary.json",
+    "curve.svg",
+    "displacement.vtk",
+    "marshall.provenance.json",
+];
 
 /// All output files, prepared in memory.
 pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoError> {

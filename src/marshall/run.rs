@@ -258,7 +258,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
             let mut h = History::new(p.relaxation.terms.len());
             for n in 1..=p.steps {
                 let g = n as f64 * du;
-                let hn = h.step(&p.relaxation, &decay, dt, g);
+                let hn = h.step(&p.relaxation, &decay, g);
                 curve.push(n as f64 * dt, g, ft1 * hn, fb1 * hn, curve.contacts[0]);
             }
         }
@@ -455,7 +455,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         let b = match p.formulation {
             Formulation::Hereditary => {
                 let g: Vec<f64> = (0..els.len())
-                    .map(|k| kappa[k] * hist[k].peek(&p.relaxation, &decay, dt, hist[k].eps))
+                    .map(|k| kappa[k] * hist[k].peek(&p.relaxation, &decay, hist[k].eps))
                     .collect();
                 resisting(els, &g, n_nodes)
             }
@@ -493,7 +493,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 Formulation::Hereditary => (0..els.len())
                     .map(|k| {
                         let eps = elongation(&els[k], &u_new);
-                        kappa[k] * hist[k].peek(&p.relaxation, &decay, dt, eps)
+                        kappa[k] * hist[k].peek(&p.relaxation, &decay, eps)
                     })
                     .collect(),
                 Formulation::Secant => els
@@ -555,7 +555,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         };
         if p.formulation == Formulation::Hereditary {
             for (k, e) in els.iter().enumerate() {
-                hist[k].step(&p.relaxation, &decay, dt, elongation(e, &u_new));
+                hist[k].step(&p.relaxation, &decay, elongation(e, &u_new));
             }
         }
         u = u_new;
@@ -625,7 +625,7 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
                 .iter()
                 .enumerate()
                 .map(|(k, e)| {
-                    let a = hist[k].peek(&p.relaxation, &decay, dt, 0.0);
+                    let a = hist[k].peek(&p.relaxation, &decay, 0.0);
                     Element {
                         k_n: kappa[k] * e_incr,
                         length: e.length - a / e_incr,
@@ -645,12 +645,17 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
             &u,
             1e-12 * scale,
             50,
-        )?;
+        )
+        .map_err(|source| MarshallError::Newton {
+            step: n,
+            steps: p.steps,
+            source,
+        })?;
         u = eq.u;
         if p.formulation == Formulation::Hereditary {
             for (k, e) in els.iter().enumerate() {
                 let (_, l) = crate::solver::corotational::geometry(&p.network.nodes, &u, e);
-                hist[k].step(&p.relaxation, &decay, dt, l - e.length);
+                hist[k].step(&p.relaxation, &decay, l - e.length);
             }
         }
         let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, &u, els, &eq.force);

@@ -6,16 +6,17 @@ use serde::Serialize;
 /// What `summary.json` holds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
-    /// Force at 3.8 mm, kN (Table 4; linear interpolation between steps).
-    pub force_at_3_8mm_kn: f64,
+    /// Force at 3.8 mm, kN (Table 4; linear interpolation between steps);
+    /// `null` when the curve ends before 3.8 mm.
+    pub force_at_3_8mm_kn: Option<f64>,
     /// Least-squares slope of F(u) over the stage-II window, kN/mm.
     pub stage2_slope_kn_per_mm: f64,
     /// The window, mm.
     pub stage2_window_mm: [f64; 2],
     /// Tangential angle α = atan(slope in kN/mm), degrees (Table 3).
     pub tangent_angle_deg: f64,
-    /// Secant stiffness F(3.8)/3.8, kN/mm.
-    pub secant_kn_per_mm: f64,
+    /// Secant stiffness F(3.8)/3.8, kN/mm (`null` with F(3.8 mm)).
+    pub secant_kn_per_mm: Option<f64>,
     /// Peak force (Marshall stability), kN, where the curve has an interior maximum.
     pub peak_force_kn: Option<f64>,
     /// Displacement at the peak (flow), mm.
@@ -42,7 +43,7 @@ pub fn force_at(c: &Curve, u_mm: f64) -> Option<f64> {
 
 /// Summarise a curve.
 pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
-    let f38 = force_at(c, 3.8).unwrap_or(f64::NAN);
+    let f38 = force_at(c, 3.8);
     let (mut sx, mut sy, mut sxx, mut sxy, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for k in 0..c.u.len() {
         let x = c.u[k] * 1e3;
@@ -68,14 +69,14 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         .iter()
         .zip(&c.f_bottom)
         .skip(1)
-        .map(|(a, b)| ((a - b) / a).abs())
+        .map(|(a, b)| if a == b { 0.0 } else { ((a - b) / a).abs() })
         .fold(0.0, f64::max);
     Summary {
         force_at_3_8mm_kn: f38,
         stage2_slope_kn_per_mm: slope,
         stage2_window_mm: window_mm,
         tangent_angle_deg: libm::atan(slope).to_degrees(),
-        secant_kn_per_mm: f38 / 3.8,
+        secant_kn_per_mm: f38.map(|f| f / 3.8),
         peak_force_kn: peak.map(|k| c.f_top[k] * 1e-3),
         flow_mm: peak.map(|k| c.u[k] * 1e3),
         head_force_mismatch: mismatch,

@@ -1,6 +1,6 @@
 //! Isotropic linear elastic solid and its confined modulus (paper eqn 10).
 
-use super::{RangeError, require_positive};
+use super::RangeError;
 use serde::{Deserialize, Serialize};
 
 /// Granite, the paper's particle material (§1.2, from MatWeb): E = 30 GPa.
@@ -48,7 +48,7 @@ impl Elastic {
 
     /// Check the ranges; `field` is the scenario section, e.g. `particle`.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
-        require_positive(
+        super::require_modulus(
             &format!("{field}.youngs_modulus_pa"),
             self.youngs_modulus_pa,
         )?;

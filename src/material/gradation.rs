@@ -114,6 +114,13 @@ impl Gradation {
                 "[0, +inf) mm",
             ));
         }
+        if self.passing_percent[n - 1] <= self.passing_percent[0] {
+            return Err(RangeError::new(
+                format!("{field}.passing_percent[{}]", n - 1),
+                self.passing_percent[n - 1],
+                "above passing_percent[0]: a sieve curve must retain some mass",
+            ));
+        }
         if self
             .fractions_above_cutoff()
             .iter()

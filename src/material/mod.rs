@@ -26,23 +26,50 @@ pub use wlf::Wlf;
 
 /// A material input outside its allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field} = {value}: allowed range is {allowed}")]
+#[error("{field} = {}: allowed range is {allowed}", crate::numfmt::fmt_num(*value))]
 pub struct RangeError {
     /// Dotted scenario key (or parameter name) of the offending value.
     pub field: String,
     /// The value given.
     pub value: f64,
     /// The allowed range, in words.
-    pub allowed: &'static str,
+    pub allowed: String,
 }
 
 impl RangeError {
-    pub fn new(field: impl Into<String>, value: f64, allowed: &'static str) -> Self {
+    /// `field = value` is outside `allowed` (the range in words).
+    pub fn new(field: impl Into<String>, value: f64, allowed: impl Into<String>) -> Self {
         Self {
             field: field.into(),
             value,
-            allowed,
+            allowed: allowed.into(),
         }
+    }
+}
+
+/// Largest modulus any input may have, Pa: 1e13 is ten times diamond's
+/// (1.2e12); beyond it the products of eqns (10)–(23) leave f64's range.
+pub const MAX_MODULUS_PA: f64 = 1e13;
+
+/// `Ok(())` when `value` is a modulus in (0, [`MAX_MODULUS_PA`]].
+pub fn require_modulus(field: &str, value: f64) -> Result<(), RangeError> {
+    if value.is_finite() && value > 0.0 && value <= MAX_MODULUS_PA {
+        Ok(())
+    } else {
+        Err(RangeError::new(
+            field,
+            value,
+            "(0, 1e13] Pa (1e13 = ten times diamond's modulus)",
+        ))
+    }
+}
+
+/// `Ok(())` when `value` is finite and in [lo, hi] (`what` states the range in words).
+pub fn require_in(field: &str, value: f64, lo: f64, hi: f64, what: &str) -> Result<(), RangeError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(RangeError::new(field, value, what))
     }
 }
 

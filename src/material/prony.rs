@@ -8,7 +8,7 @@
 //! E0 (1 − Σ α_m). Both are provided; which one a run uses is the scenario's
 //! `readings.prony_form` (see docs/errata.md, E-PRONY).
 
-use super::{RangeError, require_positive};
+use super::RangeError;
 use serde::{Deserialize, Serialize};
 
 /// Table 1: E0 = 46 MPa.
@@ -60,7 +60,7 @@ impl Prony {
 
     /// Check: E0 > 0, every α in [0, 1], Σα < 1, every τ > 0.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
-        require_positive(&format!("{field}.e0_pa"), self.e0_pa)?;
+        super::require_modulus(&format!("{field}.e0_pa"), self.e0_pa)?;
         let mut sum = 0.0;
         for (i, t) in self.terms.iter().enumerate() {
             if !(t.alpha.is_finite() && (0.0..=1.0).contains(&t.alpha)) {
@@ -70,7 +70,13 @@ impl Prony {
                     "[0, 1]",
                 ));
             }
-            require_positive(&format!("{field}.terms[{i}].tau_s"), t.tau_s)?;
+            super::require_in(
+                &format!("{field}.terms[{i}].tau_s"),
+                t.tau_s,
+                f64::MIN_POSITIVE,
+                1e12,
+                "(0, 1e12] s",
+            )?;
             sum += t.alpha;
         }
         if sum >= 1.0 {
@@ -106,12 +112,13 @@ impl Prony {
         self.e0_pa * (1.0 - s)
     }
 
-    /// Relaxation form: E0 [1 − Σ α_m (1 − e^(−t/t_m))].
+    /// Relaxation form: E0 [1 − Σ α_m (1 − e^(−t/t_m))]; 1 − e^(−x) as
+    /// −expm1(−x), exact for small x (no cancellation).
     pub fn modulus_relaxation(&self, t: f64) -> f64 {
         let s: f64 = self
             .terms
             .iter()
-            .map(|m| m.alpha * (1.0 - libm::exp(-t / m.tau_s)))
+            .map(|m| m.alpha * -libm::expm1(-t / m.tau_s))
             .sum();
         self.e0_pa * (1.0 - s)
     }

@@ -1,7 +1,12 @@
 //! Williams–Landel–Ferry time–temperature shift (paper eqn 2).
 
-use super::{RangeError, require_positive};
+use super::RangeError;
 use serde::{Deserialize, Serialize};
+
+/// Largest |log10 a_T| a run may use: a shift of 1e100 is far beyond any
+/// physical binder (the paper's 60 °C gives 1e-3, −70 °C gives 1e19) and keeps
+/// τ·a_T finite for every τ ≤ 1e12 s.
+pub const MAX_LOG10_SHIFT: f64 = 100.0;
 
 /// WLF constants of §1.2 (after Chailleux et al. 2006).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -26,31 +31,71 @@ impl Default for Wlf {
 }
 
 impl Wlf {
-    /// Check: c1 > 0, c2 > 0.
+    /// Check: c1 in (0, 1e3], c2 in (0, 1e4] K, Tref in [−273.15, 1e3] °C.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
-        require_positive(&format!("{field}.c1"), self.c1)?;
-        require_positive(&format!("{field}.c2_k"), self.c2_k)?;
-        if !self.t_ref_c.is_finite() {
+        super::require_in(
+            &format!("{field}.c1"),
+            self.c1,
+            f64::MIN_POSITIVE,
+            1e3,
+            "(0, 1e3]",
+        )?;
+        super::require_in(
+            &format!("{field}.c2_k"),
+            self.c2_k,
+            f64::MIN_POSITIVE,
+            1e4,
+            "(0, 1e4] K",
+        )?;
+        if !(self.t_ref_c.is_finite() && (-273.15..=1e3).contains(&self.t_ref_c)) {
             return Err(RangeError::new(
                 format!("{field}.t_ref_c"),
                 self.t_ref_c,
-                "a finite temperature in degC",
+                "[-273.15, 1000] degC",
             ));
         }
         Ok(())
     }
 
-    /// Check that `t_c` lies where eqn (2) is defined: c2 + T − Tref > 0.
+    /// Check that `t_c` lies where eqn (2) gives a usable shift: c2 + T − Tref > 0
+    /// (the pole) and |log10 a_T| ≤ [`MAX_LOG10_SHIFT`], so that every
+    /// relaxation time τ·a_T and every ratio Δt/(τ·a_T) stays inside f64's range.
     pub fn validate_temperature(&self, field: &str, t_c: f64) -> Result<(), RangeError> {
-        if t_c.is_finite() && self.c2_k + t_c - self.t_ref_c > 0.0 {
+        let (lo, hi) = self.temperature_range();
+        if t_c.is_finite() && t_c >= lo && t_c <= hi {
             Ok(())
         } else {
+            let hi_txt = if hi.is_finite() {
+                format!("{} degC", crate::numfmt::fmt_num(hi))
+            } else {
+                "+inf)".to_owned()
+            };
             Err(RangeError::new(
                 field,
                 t_c,
-                "T > t_ref_c - c2_k (eqn 2 has a pole at T = Tref - c2)",
+                format!(
+                    "[{} degC, {hi_txt}: eqn (2) gives |log10 a_T| <= {MAX_LOG10_SHIFT} there (pole at Tref - c2 = {} degC)",
+                    crate::numfmt::fmt_num(lo),
+                    crate::numfmt::fmt_num(self.t_ref_c - self.c2_k)
+                ),
             ))
         }
+    }
+
+    /// The temperatures (°C) where |log10 a_T| ≤ [`MAX_LOG10_SHIFT`] (lower,
+    /// upper; the upper bound is +inf when c1 ≤ the limit, as for the paper).
+    pub fn temperature_range(&self) -> (f64, f64) {
+        // log10 a_T = −c1 x/(c2 + x), x = T − Tref > −c2. Cold side (x < 0):
+        // c1 (−x) ≤ L (c2 + x)  ⇔  x ≥ −L c2 / (L + c1).
+        let l = MAX_LOG10_SHIFT;
+        let lo = self.t_ref_c - l * self.c2_k / (l + self.c1);
+        // Hot side (x > 0): −log10 a_T → c1 as x → ∞; beyond L only if c1 > L.
+        let hi = if self.c1 > l {
+            self.t_ref_c + l * self.c2_k / (self.c1 - l)
+        } else {
+            f64::INFINITY
+        };
+        (lo, hi)
     }
 
     /// Eqn (2): log10 a_T = −c1 (T − Tref) / (c2 + T − Tref).

@@ -6,11 +6,14 @@
 //! linear strain history):
 //!
 //! f_{n+1} = κ [E∞ ε_{n+1} + Σ h_m^{n+1}],
-//! h_m^{n+1} = e^(−Δt/τ_m) h_m^n + E_m τ_m/Δt (1 − e^(−Δt/τ_m)) Δε.
+//! h_m^{n+1} = e^(−Δt/τ_m) h_m^n + E_m φ(Δt/τ_m) Δε,
+//! φ(x) = (1 − e^(−x))/x, evaluated as (τ/Δt)·(−expm1(−Δt/τ)).
 //!
-//! The incremental stiffness κ [E∞ + Σ E_m τ_m/Δt (1 − e^(−Δt/τ_m))] is the
-//! same at every step for a constant Δt, so one factorisation serves the whole
-//! curve. Prony forms of eqn (1) (paper) as relaxation series: printed
+//! φ is never formed as `1 − exp(−x)`: for a cold binder a_T reaches 1e19
+//! (−70 °C), Δt/τ ~ 1e−20, and `1 − exp` cancels to 0, dropping every Prony
+//! term (the response would jump to E∞). The incremental stiffness
+//! κ [E∞ + Σ E_m φ(Δt/τ_m)] is the same at every step for a constant Δt, so
+//! one factorisation serves the whole curve. Prony forms of eqn (1) (paper) as relaxation series: printed
 //! E(t) = E0 − Σ E0 α e^(−t/τ) (E∞ = E0, E_m = −E0 α_m; rises with t);
 //! relaxation E(t) = E0 (1 − Σα) + Σ E0 α e^(−t/τ).
 
@@ -59,22 +62,25 @@ impl Relaxation {
                 .sum::<f64>()
     }
 
-    /// Incremental modulus for a step Δt: E∞ + Σ E_m τ_m/Δt (1 − e^(−Δt/τ_m)).
+    /// Incremental modulus for a step Δt: E∞ + Σ E_m φ(Δt/τ_m).
     pub fn incremental(&self, dt: f64) -> f64 {
-        self.e_inf
-            + self
+        self.e_inf + self.decay(dt).gain.iter().sum::<f64>()
+    }
+
+    /// The step coefficients for a step Δt: decay e^(−Δt/τ_m) and gain E_m φ(Δt/τ_m).
+    pub fn decay(&self, dt: f64) -> Decay {
+        Decay {
+            factor: self
+                .terms
+                .iter()
+                .map(|&(_, tau)| libm::exp(-dt / tau))
+                .collect(),
+            gain: self
                 .terms
                 .iter()
                 .map(|&(e, tau)| e * tau / dt * (-libm::expm1(-dt / tau)))
-                .sum::<f64>()
-    }
-
-    /// Decay factors e^(−Δt/τ_m).
-    pub fn decay(&self, dt: f64) -> Vec<f64> {
-        self.terms
-            .iter()
-            .map(|&(_, tau)| libm::exp(-dt / tau))
-            .collect()
+                .collect(),
+        }
     }
 
     /// Closed form of ∫₀ᵗ E(t − s) r ds for a constant strain rate r (tests).
@@ -86,6 +92,15 @@ impl Relaxation {
                 .map(|&(e, tau)| e * tau * (-libm::expm1(-t / tau)))
                 .sum::<f64>())
     }
+}
+
+/// Coefficients of one recursive step of length Δt (per Prony term).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decay {
+    /// e^(−Δt/τ_m).
+    pub factor: Vec<f64>,
+    /// E_m φ(Δt/τ_m), Pa: the term's share of the incremental modulus.
+    pub gain: Vec<f64>,
 }
 
 /// History of one scalar hereditary integral (per element).
@@ -107,21 +122,21 @@ impl History {
     }
 
     /// Advance by one step to strain `eps_new`; returns f/κ at the new time.
-    pub fn step(&mut self, rel: &Relaxation, decay: &[f64], dt: f64, eps_new: f64) -> f64 {
+    pub fn step(&mut self, rel: &Relaxation, d: &Decay, eps_new: f64) -> f64 {
         let de = eps_new - self.eps;
-        for (m, &(e, tau)) in rel.terms.iter().enumerate() {
-            self.h[m] = decay[m] * self.h[m] + e * tau / dt * (1.0 - decay[m]) * de;
+        for (m, h) in self.h.iter_mut().enumerate() {
+            *h = d.factor[m] * *h + d.gain[m] * de;
         }
         self.eps = eps_new;
         rel.e_inf * eps_new + self.h.iter().sum::<f64>()
     }
 
     /// f/κ at the new time if the strain became `eps_new`, without storing it.
-    pub fn peek(&self, rel: &Relaxation, decay: &[f64], dt: f64, eps_new: f64) -> f64 {
+    pub fn peek(&self, rel: &Relaxation, d: &Decay, eps_new: f64) -> f64 {
         let de = eps_new - self.eps;
         let mut s = rel.e_inf * eps_new;
-        for (m, &(e, tau)) in rel.terms.iter().enumerate() {
-            s += decay[m] * self.h[m] + e * tau / dt * (1.0 - decay[m]) * de;
+        for (m, h) in self.h.iter().enumerate() {
+            s += d.factor[m] * h + d.gain[m] * de;
         }
         s
     }

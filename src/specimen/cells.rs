@@ -1,11 +1,31 @@
 //! A uniform cell list for overlap queries between spheres.
 
 /// Spheres binned into cubic cells of side `h` (≥ the largest diameter).
+///
+/// The grid is dense (a vector of cells) when it has at most [`DENSE_CELLS`]
+/// cells, and sparse (a hash map of the occupied cells) beyond: a few
+/// particles in a very large cylinder then need memory for the particles
+/// only. Both answer every query alike.
 pub struct Cells {
     h: f64,
     lo: [f64; 3],
     dims: [usize; 3],
-    heads: Vec<Vec<u32>>,
+    heads: Store,
+}
+
+/// Largest grid stored densely (~100 MB of empty cells).
+pub const DENSE_CELLS: usize = 1 << 22;
+
+enum Store {
+    Dense(Vec<Vec<u32>>),
+    Sparse(std::collections::HashMap<[usize; 3], Vec<u32>>),
+}
+
+/// Cells of the grid covering [lo, hi] with side `h` (saturating).
+pub fn cell_count(lo: [f64; 3], hi: [f64; 3], h: f64) -> f64 {
+    (0..3)
+        .map(|a| (((hi[a] - lo[a]) / h).ceil()).max(1.0))
+        .product()
 }
 
 impl Cells {
@@ -15,11 +35,26 @@ impl Cells {
         for a in 0..3 {
             dims[a] = (((hi[a] - lo[a]) / h).ceil() as usize).max(1);
         }
-        Self {
-            h,
-            lo,
-            dims,
-            heads: vec![Vec::new(); dims[0] * dims[1] * dims[2]],
+        let heads = if cell_count(lo, hi, h) <= DENSE_CELLS as f64 {
+            Store::Dense(vec![Vec::new(); dims[0] * dims[1] * dims[2]])
+        } else {
+            Store::Sparse(std::collections::HashMap::new())
+        };
+        Self { h, lo, dims, heads }
+    }
+
+    fn cell(&self, c: [usize; 3]) -> &[u32] {
+        match &self.heads {
+            Store::Dense(v) => &v[self.index(c)],
+            Store::Sparse(m) => m.get(&c).map(Vec::as_slice).unwrap_or(&[]),
+        }
+    }
+
+    fn cell_mut(&mut self, c: [usize; 3]) -> &mut Vec<u32> {
+        let i = self.index(c);
+        match &mut self.heads {
+            Store::Dense(v) => &mut v[i],
+            Store::Sparse(m) => m.entry(c).or_default(),
         }
     }
 
@@ -33,20 +68,24 @@ impl Cells {
     }
 
     fn index(&self, c: [usize; 3]) -> usize {
-        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+        match self.heads {
+            Store::Dense(_) => (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0],
+            Store::Sparse(_) => 0,
+        }
     }
 
     /// Add sphere `id` at `p`.
     pub fn insert(&mut self, id: u32, p: [f64; 3]) {
-        let i = self.index(self.coord(p));
-        self.heads[i].push(id);
+        let c = self.coord(p);
+        self.cell_mut(c).push(id);
     }
 
     /// Remove sphere `id` that was inserted at `p`.
     pub fn remove(&mut self, id: u32, p: [f64; 3]) {
-        let i = self.index(self.coord(p));
-        if let Some(k) = self.heads[i].iter().position(|&x| x == id) {
-            self.heads[i].swap_remove(k);
+        let c = self.coord(p);
+        let cell = self.cell_mut(c);
+        if let Some(k) = cell.iter().position(|&x| x == id) {
+            cell.swap_remove(k);
         }
     }
 
@@ -60,8 +99,7 @@ impl Cells {
                     if (0..3).any(|a| q[a] < 0 || q[a] >= self.dims[a] as i64) {
                         continue;
                     }
-                    let i = self.index([q[0] as usize, q[1] as usize, q[2] as usize]);
-                    for &id in &self.heads[i] {
+                    for &id in self.cell([q[0] as usize, q[1] as usize, q[2] as usize]) {
                         if f(id) {
                             return true;
                         }

@@ -163,7 +163,7 @@ pub fn build(
     diameter_m: f64,
     gradation: &crate::material::Gradation,
 ) -> Result<Specimen, SpecimenError> {
-    validate(cfg)?;
+    validate_with_diameter(cfg, diameter_m)?;
     let cyl = Cylinder {
         radius: 0.5e-3 * cfg.diameter_mm,
         height: 1e-3 * cfg.height_mm,
@@ -174,11 +174,119 @@ pub fn build(
     }
 }
 
+/// Expected number of particles of the packing (before any is placed), for
+/// the memory estimate: `particles` for the mean-size packing; for the
+/// polydisperse one, each sieve fraction's share of φ·V over the mean volume
+/// of a sphere with diameter uniform between its sieves (as [`poly::draw_sizes`] draws).
+pub fn expected_particles(cfg: &SpecimenConfig, gradation: &crate::material::Gradation) -> f64 {
+    match cfg.packing {
+        Packing::MeanSize => cfg.particles as f64,
+        Packing::Polydisperse => {
+            let cyl = Cylinder {
+                radius: 0.5e-3 * cfg.diameter_mm,
+                height: 1e-3 * cfg.height_mm,
+            };
+            let g = gradation;
+            let dmin = cfg.min_diameter_mm.unwrap_or(g.cutoff_mm).max(g.cutoff_mm);
+            let mut fr = Vec::new();
+            for i in 1..g.sieves_mm.len().min(g.passing_percent.len()) {
+                let (lo, hi) = (g.sieves_mm[i - 1].max(dmin) * 1e-3, g.sieves_mm[i] * 1e-3);
+                let w = g.passing_percent[i] - g.passing_percent[i - 1];
+                if hi > lo && w > 0.0 {
+                    fr.push((lo, hi, w));
+                }
+            }
+            let total_w: f64 = fr.iter().map(|f| f.2).sum();
+            let target = cfg.target_volume_fraction * cyl.volume();
+            fr.iter()
+                .map(|&(lo, hi, w)| {
+                    // E[π d³/6] for d uniform on [lo, hi].
+                    let mean_v =
+                        std::f64::consts::PI / 6.0 * (hi.powi(4) - lo.powi(4)) / (4.0 * (hi - lo));
+                    target * w / total_w / mean_v
+                })
+                .sum()
+        }
+    }
+}
+
+/// Lower bound of the packing's memory, bytes, for `n` expected particles of
+/// mean diameter `d_m`: the particles and the cell list (dense up to
+/// [`cells::DENSE_CELLS`] cells, sparse beyond). The mean-size packing's
+/// lattice is scanned, not stored ([`mono`]).
+pub fn memory_bytes(cfg: &SpecimenConfig, d_m: f64, n: f64) -> f64 {
+    let (r, h) = (0.5e-3 * cfg.diameter_mm, 1e-3 * cfg.height_mm);
+    let cell_side = match cfg.packing {
+        Packing::MeanSize => d_m,
+        // The largest sieve bounds the largest particle.
+        Packing::Polydisperse => d_m.max(1e-9),
+    };
+    let grid = cells::cell_count([-r, -0.5 * h, -r], [r, 0.5 * h, r], cell_side);
+    let cells = if grid <= cells::DENSE_CELLS as f64 {
+        24.0 * grid
+    } else {
+        64.0 * n
+    };
+    48.0 * n + cells
+}
+
+/// Admissible lattice sites the mean-size packing scans (twice), estimated
+/// from the volumes; the scan is bounded by [`MAX_LATTICE_SITES`].
+pub fn lattice_sites_estimate(cfg: &SpecimenConfig, d_m: f64) -> f64 {
+    let (r, h) = (0.5e-3 * cfg.diameter_mm, 1e-3 * cfg.height_mm);
+    let a = d_m * std::f64::consts::SQRT_2;
+    4.0 * std::f64::consts::PI * r * r * h / (a * a * a)
+}
+
+/// Most lattice sites the mean-size packing scans (~10 s a scan).
+pub const MAX_LATTICE_SITES: f64 = 1e9;
+
+/// Checks that need the particle diameter `d_m` (m): the mean-size packing's
+/// lattice scan stays within [`MAX_LATTICE_SITES`].
+pub fn validate_with_diameter(cfg: &SpecimenConfig, d_m: f64) -> Result<(), SpecimenError> {
+    validate(cfg)?;
+    let scan = lattice_sites_estimate(cfg, d_m);
+    if cfg.packing == Packing::MeanSize && (scan.is_nan() || scan > MAX_LATTICE_SITES) {
+        return Err(crate::material::RangeError::new(
+            "specimen.diameter_mm",
+            cfg.diameter_mm,
+            format!(
+                "a cylinder whose FCC lattice of {} mm spheres has at most {} sites (this one: about {}); specimen.height_mm likewise",
+                crate::numfmt::fmt_num(d_m * 1e3),
+                crate::numfmt::fmt_num(MAX_LATTICE_SITES),
+                crate::numfmt::fmt_num(scan.round())
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// Check the section's ranges.
 pub fn validate(cfg: &SpecimenConfig) -> Result<(), SpecimenError> {
-    use crate::material::{RangeError, require_positive};
-    require_positive("specimen.diameter_mm", cfg.diameter_mm)?;
-    require_positive("specimen.height_mm", cfg.height_mm)?;
+    use crate::material::{RangeError, require_in, require_positive};
+    require_in(
+        "specimen.diameter_mm",
+        cfg.diameter_mm,
+        f64::MIN_POSITIVE,
+        1e5,
+        "(0, 1e5] mm (EN 12697-34: 101.6)",
+    )?;
+    require_in(
+        "specimen.height_mm",
+        cfg.height_mm,
+        f64::MIN_POSITIVE,
+        1e5,
+        "(0, 1e5] mm (EN 12697-34: 63.5)",
+    )?;
+    if cfg.particles > u32::MAX as usize / 2 {
+        return Err(RangeError::new(
+            "specimen.particles",
+            cfg.particles as f64,
+            "[4, 2^31) (particle ids are 32-bit)",
+        )
+        .into());
+    }
     if cfg.packing == Packing::MeanSize && cfg.particles < 4 {
         return Err(RangeError::new(
             "specimen.particles",

@@ -17,6 +17,19 @@ use super::{Cylinder, RANDOM_CLOSE_PACKING, Specimen, SpecimenConfig, SpecimenEr
 
 /// FCC sites with nearest-neighbour distance `d` admissible for radius `d/2`.
 pub fn lattice_sites(cyl: Cylinder, d: f64, c: super::Containment) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    each_lattice_site(cyl, d, c, |p| out.push(p));
+    out
+}
+
+/// Call `f` on every admissible FCC site in the order of [`lattice_sites`]
+/// (z, then y, then x, then the basis), storing nothing.
+pub fn each_lattice_site(
+    cyl: Cylinder,
+    d: f64,
+    c: super::Containment,
+    mut f: impl FnMut([f64; 3]),
+) {
     let a = d * std::f64::consts::SQRT_2 * (1.0 + 1e-9);
     let (lo, hi) = cyl.centre_box(0.5 * d, c);
     let basis = [
@@ -26,7 +39,6 @@ pub fn lattice_sites(cyl: Cylinder, d: f64, c: super::Containment) -> Vec<[f64; 
         [0.0, 0.5, 0.5],
     ];
     let n = |a0: f64, a1: f64| ((a1 - a0) / a).ceil() as i64 + 1;
-    let mut out = Vec::new();
     for k in 0..n(lo[2], hi[2]) {
         for j in 0..n(lo[1], hi[1]) {
             for i in 0..n(lo[0], hi[0]) {
@@ -37,13 +49,58 @@ pub fn lattice_sites(cyl: Cylinder, d: f64, c: super::Containment) -> Vec<[f64; 
                         lo[2] + (k as f64 + b[2]) * a,
                     ];
                     if cyl.admits(p, 0.5 * d, c) {
-                        out.push(p);
+                        f(p);
                     }
                 }
             }
         }
     }
-    out
+}
+
+/// `n` sites drawn without replacement from the admissible lattice sites by
+/// a partial Fisher–Yates shuffle on stream `pick`, in draw order, with the
+/// number of sites: the same draw as shuffling the stored list, but holding
+/// only the `n` chosen sites (two passes over the lattice, O(n) memory), so
+/// a few particles in a very large cylinder need no memory for its lattice.
+fn choose_sites(
+    cyl: Cylinder,
+    d: f64,
+    c: super::Containment,
+    n: usize,
+    pick: &mut Random,
+) -> (Vec<[f64; 3]>, usize) {
+    let mut len = 0usize;
+    each_lattice_site(cyl, d, c, |_| len += 1);
+    if len < n {
+        return (Vec::new(), len);
+    }
+    // Sparse Fisher–Yates: `moved[k]` is the entry now at position k where it
+    // differs from k.
+    let mut moved: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
+    let mut chosen = Vec::with_capacity(n);
+    for i in 0..n {
+        let j = i + pick.below((len - i) as u64) as usize;
+        let at_i = moved.get(&i).copied().unwrap_or(i);
+        let at_j = moved.get(&j).copied().unwrap_or(j);
+        moved.insert(i, at_j);
+        moved.insert(j, at_i);
+        chosen.push(at_j);
+    }
+    // Second pass: fetch the chosen lattice indices.
+    let mut slot: std::collections::HashMap<usize, usize> =
+        std::collections::HashMap::with_capacity(n);
+    for (s, &k) in chosen.iter().enumerate() {
+        slot.insert(k, s);
+    }
+    let mut sites = vec![[0.0; 3]; n];
+    let mut k = 0usize;
+    each_lattice_site(cyl, d, c, |p| {
+        if let Some(&s) = slot.get(&k) {
+            sites[s] = p;
+        }
+        k += 1;
+    });
+    (sites, len)
 }
 
 fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -68,21 +125,16 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, Spe
             ),
         });
     }
-    let mut sites = lattice_sites(cyl, d, cfg.containment);
-    if sites.len() < n {
+    let mut pick = Random::new(cfg.seed, Stream::LatticeChoice);
+    let (mut sites, len) = choose_sites(cyl, d, cfg.containment, n, &mut pick);
+    if len < n {
         return Err(SpecimenError::CannotFit {
             n,
-            max: sites.len(),
+            max: len,
             d_mm: d * 1e3,
             containment: cfg.containment,
         });
     }
-    let mut pick = Random::new(cfg.seed, Stream::LatticeChoice);
-    for i in 0..n {
-        let j = i + pick.below((sites.len() - i) as u64) as usize;
-        sites.swap(i, j);
-    }
-    sites.truncate(n);
     let (lo, hi) = cyl.centre_box(r, cfg.containment);
     let mut cells = Cells::new(lo, hi, d);
     for (i, p) in sites.iter().enumerate() {

@@ -1,0 +1,416 @@
+//! Issue 10, items 1–9: every input gets a right answer or a clear error
+//! (exit 2, the key named with its allowed range, numbers in a few digits),
+//! never NaN or inf in an output, never a hang or an out-of-memory abort;
+//! every command validates the whole scenario. One test per defect, named
+//! after what it guards. Each run has a time limit (a hang is a failure).
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn run_env(args: &[&str], env: &[(&str, &str)]) -> Run {
+    let mut cmd = Command::new(common::bin());
+    cmd.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let mut child = cmd.spawn().unwrap();
+    let start = Instant::now();
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("{args:?} did not finish in 120 s (a hang)");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    Run {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+    }
+}
+
+fn run(args: &[&str]) -> Run {
+    run_env(args, &[])
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("asphalt-dem-rel-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Exit 2, every word of `words` in the message, nothing on stdout, and no
+/// output directory created.
+fn rejects(args: &[&str], words: &[&str], out: Option<&Path>) -> Run {
+    let r = run(args);
+    assert_eq!(r.code, 2, "{args:?}: exit {} stderr {}", r.code, r.stderr);
+    for w in words {
+        assert!(r.stderr.contains(w), "{args:?}: `{w}` not in: {}", r.stderr);
+    }
+    assert!(r.stdout.is_empty(), "{args:?} printed {}", r.stdout);
+    if let Some(o) = out {
+        assert!(!o.exists(), "{args:?} created {}", o.display());
+    }
+    // Numbers in messages have a few digits, never f64's full expansion.
+    assert!(
+        !r.stderr.contains("00000000000"),
+        "{args:?}: long number in {}",
+        r.stderr
+    );
+    r
+}
+
+fn no_non_finite_in(dir: &Path) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap_or_default();
+        assert!(
+            asphalt_dem::io::non_finite_word(&text).is_none(),
+            "{} holds a non-finite number",
+            p.display()
+        );
+    }
+}
+
+#[test]
+fn overflowing_shift_at_minus_135_c_is_an_error_naming_the_temperature() {
+    let d = tmpdir("t135");
+    rejects(
+        &[
+            "marshall",
+            "--set",
+            "matrix.temperature_c=-135",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &["matrix.temperature_c = -135", "allowed range", "log10 a_T"],
+        Some(&d),
+    );
+}
+
+#[test]
+fn huge_particle_modulus_is_an_error_for_every_command() {
+    let d = tmpdir("e308");
+    let set = "particle.youngs_modulus_pa=1e308";
+    for args in [
+        vec!["stiffness", "--set", set],
+        vec!["calibrate", "--set", set],
+        vec!["sweep", "--set", set, "--out", d.to_str().unwrap()],
+        vec!["deck", "lammps", "--set", set, "--out", d.to_str().unwrap()],
+        vec!["specimen", "--set", set, "--out", d.to_str().unwrap()],
+        vec!["marshall", "--set", set, "--out", d.to_str().unwrap()],
+    ] {
+        rejects(
+            &args,
+            &["particle.youngs_modulus_pa = 1e308", "(0, 1e13]"],
+            Some(&d),
+        );
+    }
+    rejects(
+        &["marshall", "--set", "marshall.modulus_factor=1e308"],
+        &["marshall.modulus_factor = 1e308"],
+        None,
+    );
+}
+
+#[test]
+fn non_finite_plotted_point_is_rejected_not_a_hang() {
+    for v in ["[3.8,.inf]", "[3.8,1.79e308]", "[.nan,9.5]"] {
+        let d = tmpdir("pp");
+        let set = format!("marshall.physical_point={v}");
+        rejects(
+            &["marshall", "--set", &set, "--out", d.to_str().unwrap()],
+            &["marshall.physical_point["],
+            Some(&d),
+        );
+    }
+}
+
+#[test]
+fn runs_too_large_for_memory_are_errors_naming_key_and_estimate() {
+    let d = tmpdir("oom");
+    let r = rejects(
+        &[
+            "marshall",
+            "--set",
+            "marshall.steps=1000000000",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &[
+            "marshall.steps = 1000000000",
+            "would need at least",
+            "available",
+        ],
+        Some(&d),
+    );
+    assert!(r.stderr.contains("GB"), "{}", r.stderr);
+    // A few particles in a huge cylinder: the lattice is scanned, not stored
+    // (it took 12.9 GB at 40 m): a right answer in little memory …
+    let big = tmpdir("big");
+    let r = run(&[
+        "specimen",
+        "--set",
+        "specimen.diameter_mm=10000",
+        "--out",
+        big.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    no_non_finite_in(&big);
+    std::fs::remove_dir_all(&big).unwrap();
+    // … and a scan beyond 1e9 lattice sites is refused before it starts.
+    rejects(
+        &[
+            "specimen",
+            "--set",
+            "specimen.diameter_mm=100000",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &["specimen.diameter_mm = 100000", "at most 1e9 sites"],
+        Some(&d),
+    );
+    // The same run passes on a (pretend) machine with enough memory: the
+    // check is an estimate against what is available, not a fixed cap.
+    let small = run_env(
+        &["validate", "--set", "marshall.steps=1000000000"],
+        &[("ASPHALT_DEM_MEMORY_BYTES", "1e15")],
+    );
+    assert_eq!(small.code, 0, "{}", small.stderr);
+    // And the canonical run fails on a machine that has too little.
+    let tiny = run_env(
+        &["marshall", "--out", d.to_str().unwrap()],
+        &[("ASPHALT_DEM_MEMORY_BYTES", "1e6")],
+    );
+    assert_eq!(tiny.code, 2, "{}", tiny.stderr);
+    assert!(
+        tiny.stderr.contains("would need at least"),
+        "{}",
+        tiny.stderr
+    );
+    assert!(!d.join("curve.csv").exists());
+}
+
+#[test]
+fn input_errors_exit_2_and_name_the_key() {
+    let d = tmpdir("codes");
+    rejects(
+        &[
+            "deck",
+            "lammps",
+            "--set",
+            "specimen.particles=2",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &["specimen.particles = 2"],
+        Some(&d),
+    );
+    rejects(
+        &[
+            "marshall",
+            "--set",
+            "marshall.steps=1",
+            "--set",
+            "marshall.geometry=corotational",
+            "--set",
+            "marshall.formulation=secant",
+            "--set",
+            "marshall.stage2_window_mm=[0,3.8]",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &["marshall.steps = 1"],
+        Some(&d),
+    );
+    rejects(&["deck", "gromacs"], &["gromacs"], None);
+    rejects(&["marshall", "--seeds", "0"], &["--seeds"], None);
+}
+
+#[test]
+fn type_errors_name_key_and_line() {
+    rejects(
+        &["stiffness", "--set", "particle.youngs_modulus_pa=abc"],
+        &[
+            "particle.youngs_modulus_pa",
+            "invalid type",
+            "--set particle.youngs_modulus_pa=abc",
+        ],
+        None,
+    );
+    let d = tmpdir("typed");
+    std::fs::create_dir_all(&d).unwrap();
+    let f = d.join("s.yaml");
+    std::fs::write(
+        &f,
+        "name: t\n# a comment\nparticle:\n  poisson_ratio: 0.25\n  youngs_modulus_pa: abc\n",
+    )
+    .unwrap();
+    rejects(
+        &["stiffness", "--scenario", f.to_str().unwrap()],
+        &[
+            "s.yaml line 5",
+            "particle.youngs_modulus_pa",
+            "invalid type",
+        ],
+        None,
+    );
+    std::fs::write(&f, "specimen:\n  bogus: 1\n").unwrap();
+    rejects(
+        &["stiffness", "--scenario", f.to_str().unwrap()],
+        &["specimen", "unknown field `bogus`", "expected one of"],
+        None,
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn blamed_keys_are_the_real_ones() {
+    rejects(
+        &["marshall", "--set", "specimen.diameter_mm=0"],
+        &["specimen.diameter_mm = 0"],
+        None,
+    );
+    let r = rejects(
+        &["specimen", "--set", "specimen.diameter_mm=1e308"],
+        &["specimen.diameter_mm = 1e308", "(0, 1e5] mm"],
+        None,
+    );
+    assert!(!r.stderr.contains("[4, 0]"), "{}", r.stderr);
+    rejects(
+        &[
+            "stiffness",
+            "--set",
+            "gradation.passing_percent=[0,0,0,0,0,0,0,0,0,0,0]",
+        ],
+        &["gradation.passing_percent["],
+        None,
+    );
+}
+
+#[test]
+fn parser_limits_fail_fast() {
+    let d = tmpdir("limits");
+    std::fs::create_dir_all(&d).unwrap();
+    let nested = d.join("nested.yaml");
+    std::fs::write(&nested, "name: ".to_owned() + &"[".repeat(200_000)).unwrap();
+    let t0 = Instant::now();
+    rejects(
+        &["stiffness", "--scenario", nested.to_str().unwrap()],
+        &["nests", "at most 32"],
+        None,
+    );
+    assert!(
+        t0.elapsed() < Duration::from_secs(20),
+        "took {:?}",
+        t0.elapsed()
+    );
+    rejects(
+        &["stiffness", "--scenario", "/dev/zero"],
+        &["larger than 1048576 bytes"],
+        None,
+    );
+    let tagged = d.join("tag.yaml");
+    std::fs::write(&tagged, "film:\n  thickness_um: !Foo 4\n").unwrap();
+    rejects(
+        &["stiffness", "--scenario", tagged.to_str().unwrap()],
+        &["film.thickness_um", "tag `!Foo`"],
+        None,
+    );
+    rejects(
+        &["stiffness", "--set", "film.thickness_um=!Foo 4"],
+        &["tag"],
+        None,
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn set_with_a_mapping_merges_like_a_file() {
+    let a = run(&["validate", "--set", "film={thickness_um: 4}"]);
+    assert_eq!(a.code, 0, "{}", a.stderr);
+    let b = run(&["validate", "--set", "film.thickness_um=4"]);
+    assert_eq!(a.stdout, b.stdout);
+    assert!(a.stdout.contains("thickness_um: 4"), "{}", a.stdout);
+}
+
+#[test]
+fn every_command_validates_the_whole_scenario() {
+    let d = tmpdir("whole");
+    for set in [
+        "specimen.height_mm=-1",
+        "marshall.rate_mm_per_min=0",
+        "network.min_per_node=1",
+    ] {
+        let key = set.split('=').next().unwrap();
+        for args in [
+            vec!["stiffness", "--set", set],
+            vec!["calibrate", "--set", set],
+            vec!["validate", "--set", set],
+            vec!["sweep", "--set", set, "--out", d.to_str().unwrap()],
+            vec!["deck", "yade", "--set", set, "--out", d.to_str().unwrap()],
+        ] {
+            rejects(&args, &[key], Some(&d));
+        }
+    }
+}
+
+#[test]
+fn cold_run_is_not_the_hot_answer() {
+    // −70 °C used to give the 60 °C force (10.99 kN) through cancellation.
+    let d = tmpdir("cold");
+    let r = run(&[
+        "marshall",
+        "--set",
+        "matrix.temperature_c=-70",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    let f = s["force_at_3_8mm_kn"].as_f64().unwrap();
+    assert!(f < 1.0, "F(3.8 mm) at -70 C = {f} kN");
+    no_non_finite_in(&d);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn outputs_carry_their_provenance_and_validate_prints_the_resolved_scenario() {
+    let d = tmpdir("prov");
+    let r = run(&[
+        "sweep",
+        "--set",
+        "film.thickness_um=12",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("sweep.provenance.json")).unwrap())
+            .unwrap();
+    assert_eq!(p["version"], env!("CARGO_PKG_VERSION"));
+    assert!(p["commit"].as_str().is_some_and(|c| !c.is_empty()));
+    assert_eq!(p["scenario"]["film"]["thickness_um"], 12.0);
+    assert_eq!(p["seed"], 2014);
+    // The resolved scenario re-runs: validate prints it, and it parses back equal.
+    let v = run(&["validate", "--set", "film.thickness_um=12"]);
+    assert_eq!(v.code, 0);
+    let f = d.join("resolved.yaml");
+    std::fs::write(&f, &v.stdout).unwrap();
+    let again = run(&["validate", "--scenario", f.to_str().unwrap()]);
+    assert_eq!(again.stdout, v.stdout);
+    std::fs::remove_dir_all(&d).unwrap();
+}
