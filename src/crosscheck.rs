@@ -179,8 +179,9 @@ pub fn run_lammps(
         engine: "lammps",
         program: "lmp".into(),
     })?;
-    crate::io::write_atomic(
+    crate::io::write_set(
         dir,
+        "crosscheck-lammps",
         &[
             (
                 "network.data".into(),
@@ -257,8 +258,9 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
         engine: "yade",
         program: "yade".into(),
     })?;
-    crate::io::write_atomic(
+    crate::io::write_set(
         dir,
+        "crosscheck-yade",
         &[
             (
                 "network.json".into(),

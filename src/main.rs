@@ -150,7 +150,11 @@ impl From<contact::ContactError> for Failure {
 }
 impl From<io::IoError> for Failure {
     fn from(e: io::IoError) -> Self {
-        Failure::Other(e.to_string())
+        if e.is_input() {
+            Failure::Input(e.to_string())
+        } else {
+            Failure::Other(e.to_string())
+        }
     }
 }
 
@@ -235,6 +239,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Specimen { sc, out } => {
             let s = load(&sc)?;
+            io::preflight(&out, &["specimen.json", "specimen.vtk"])?;
             let (_, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
             out!("{}", io::specimen_json::stats_text(&built.stats));
             let files = vec![
@@ -247,12 +252,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     io::vtk::network_vtk(&s.name, &built.network, None).into_bytes(),
                 ),
             ];
-            for p in io::write_atomic(&out, &files)? {
+            for p in io::write_set(&out, "specimen", &files)? {
                 outln!("wrote {}", p.display());
             }
         }
         Command::Marshall { sc, out, seeds } => {
             let s = load(&sc)?;
+            let (set, names) = asphalt_dem::marshall::output::set_names(seeds.is_some());
+            io::preflight(&out, names)?;
             let files = match seeds {
                 Some(n) => {
                     // A progress bar on a terminal only (indicatif draws nothing otherwise).
@@ -275,12 +282,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     asphalt_dem::marshall::output::files(&s, &o)?
                 }
             };
-            for p in io::write_atomic(&out, &files)? {
+            for p in io::write_set(&out, set, &files)? {
                 outln!("wrote {}", p.display());
             }
         }
         Command::Deck { engine, sc, out } => {
             let s = load(&sc)?;
+            io::preflight(&out, asphalt_dem::decks::file_names(&engine))?;
             let case = asphalt_dem::crosscheck::default_case(&s)
                 .map_err(|e| Failure::Other(e.to_string()))?;
             let files = match engine.as_str() {
@@ -310,7 +318,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     )));
                 }
             };
-            for p in io::write_atomic(&out, &files)? {
+            for p in io::write_set(&out, &format!("deck-{engine}"), &files)? {
                 outln!("wrote {}", p.display());
             }
         }
@@ -328,6 +336,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     "--engine {engine}: allowed values are lammps, yade, all"
                 )));
             }
+            io::preflight(&out, &[])?;
             let (do_lammps, do_yade) = (engine != "yade", engine != "lammps");
             let limit = std::time::Duration::from_secs(600);
             let mut rows = Vec::new();
@@ -418,14 +427,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
         }
         Command::Report { out, cases } => {
+            io::preflight(&out, asphalt_dem::report::FILE_NAMES)?;
             let files =
                 asphalt_dem::report::build(&cases).map_err(|e| Failure::Other(e.to_string()))?;
-            for p in io::write_atomic(&out, &files)? {
+            for p in io::write_set(&out, "report", &files)? {
                 outln!("wrote {}", p.display());
             }
         }
         Command::Sweep { sc, out } => {
             let s = load(&sc)?;
+            io::preflight(&out, sweep::FILE_NAMES)?;
             let base = s.contact_input();
             let f5 = sweep::fig5(&base)?;
             let f6 = sweep::fig6(&base)?;
@@ -447,7 +458,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     io::svg::line_chart("fig6", &sweep::fig6_chart(&f6))?.into_bytes(),
                 ),
             ];
-            for p in io::write_atomic(&out, &files)? {
+            for p in io::write_set(&out, "sweep", &files)? {
                 outln!("wrote {}", p.display());
             }
         }

@@ -75,6 +75,18 @@ fn tol_text(t: &verification::Tolerance) -> String {
     }
 }
 
+/// The files [`build`] returns, in its order (tests/report_is_current.rs checks this).
+pub const FILE_NAMES: &[&str] = &[
+    "REPORT.md",
+    "fig5_k_vs_delta.svg",
+    "fig6_k_vs_ef.svg",
+    "fig12_marshall_curves.svg",
+    "fig13_tangents.svg",
+    "table4_film_modulus.svg",
+    "ensemble_spread.svg",
+    "boundary_options.svg",
+];
+
 /// Build the report files (name, bytes) for the cases in `cases_dir`.
 pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let sc = Scenario::canonical();

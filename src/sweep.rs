@@ -6,6 +6,14 @@ use crate::contact::{ContactError, ContactInput, element_stiffness};
 use crate::io::svg::{Chart, Series};
 use serde::Serialize;
 
+/// The files of `asphalt-dem sweep`: Fig 5 and Fig 6 as CSV and SVG.
+pub const FILE_NAMES: &[&str] = &[
+    "fig5_k_vs_delta.csv",
+    "fig6_k_vs_ef.csv",
+    "fig5_k_vs_delta.svg",
+    "fig6_k_vs_ef.svg",
+];
+
 /// Fig 5 curves I–III: E_f in Pa.
 pub const FIG5_EF_PA: [f64; 3] = [4e6, 4e7, 4e8];
 /// Fig 6 curves I–III: δ in µm.

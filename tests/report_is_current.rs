@@ -7,6 +7,12 @@ mod common;
 fn committed_report_equals_regenerated() {
     let files = asphalt_dem::report::build(&common::root().join("verification")).unwrap();
     let dir = common::root().join("docs").join("verification");
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        asphalt_dem::report::FILE_NAMES,
+        "report::FILE_NAMES (checked by `report`'s preflight) must list build()'s files"
+    );
     for (name, bytes) in &files {
         let committed = std::fs::read(dir.join(name)).unwrap_or_else(|_| {
             panic!("docs/verification/{name} missing: run `cargo run --release -- report`")

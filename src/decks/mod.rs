@@ -30,6 +30,15 @@ pub struct LoadCase {
     pub affine: Option<([[f64; 3]; 3], Vec<u32>)>,
 }
 
+/// The files of an engine's deck (`asphalt-dem deck <engine>`); empty for an unknown engine.
+pub fn file_names(engine: &str) -> &'static [&'static str] {
+    match engine {
+        "lammps" => &["network.data", "in.network"],
+        "yade" => &["network.json", "run.py"],
+        _ => &[],
+    }
+}
+
 /// 17 significant digits.
 pub(crate) fn f(x: f64) -> String {
     crate::io::f17(x)

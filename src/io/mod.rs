@@ -1,16 +1,61 @@
-//! Output writers: atomic file writes, CSV, SVG plots.
+//! Output writers: atomic output sets, CSV, SVG plots.
 //!
 //! Every command prepares all its outputs in memory first and writes them
-//! with [`write_atomic`]: each file goes to a temporary name in the target
-//! directory and is renamed into place only when all were written, so a
-//! failing run leaves no partial outputs.
+//! with [`write_set`]`(dir, command, files)`. The unit of atomicity is the
+//! *set of files one command writes*, not the directory: several commands may
+//! share a directory (`specimen --out o` and `marshall --out o`), and a write
+//! touches only its own files, its own manifest and journal, and stale
+//! temporaries of this tool. Before computing, a command calls
+//! [`preflight`]`(dir, names)` so that a bad `--out` (not creatable, not
+//! writable, a directory where an output file goes) fails fast with
+//! [`IoError::OutDir`], a user-input error (exit code 2), and nothing written.
+//!
+//! # Protocol
+//!
+//! 0. Recovery ([`recover`]) of earlier interrupted writes in `dir`.
+//! 1. Every file is written to `.<name>.asphalt-dem-tmp-<pid>` in `dir` and fsynced.
+//! 2. The journal `.<command>.journal` (JSON: pid, and for every file its
+//!    temp, target name, size and FNV-1a 64 hash) is written to a temp,
+//!    fsynced, renamed into place, and the directory is fsynced. **This is the
+//!    commit point**: before it the previous set is untouched; after it the
+//!    new set is what the directory will hold.
+//! 3. The temps are renamed onto their targets; the directory is fsynced.
+//! 4. The manifest `.<command>.manifest.json` (names, sizes, hashes) is
+//!    written (temp, fsync, rename, fsync directory); the journal is removed
+//!    and the directory fsynced.
+//!
+//! Recovery, run at the start of every [`write_set`] and by [`read_set`],
+//! rolls every journal forward (steps 3 and 4: a temp already moved is
+//! accepted when its target has the journal's hash; this is idempotent and
+//! safe to race), then removes this tool's temporaries (only names matching
+//! `.*.asphalt-dem-tmp-<pid>`) that no journal names and whose writer is not
+//! running. So after a kill at any instant, [`read_set`] returns either the
+//! complete previous set (as its manifest lists it) or the complete new one,
+//! each file checked against the manifest's size and hash, and no temporary
+//! survives the next write. A reader that opens files directly may see a
+//! half-renamed set while a journal is pending; docs/outputs.md says what a
+//! plain reader may trust.
+//!
+//! # Test hook
+//!
+//! Fault injection for tests: when the environment variable
+//! `ASPHALT_DEM_KILL_AT=N` is set (read once per process), the N-th file
+//! system mutation step of [`write_set`] and of recovery (each temp write,
+//! each fsync of a file or the directory, each rename, each removal) calls
+//! `std::process::abort()` just before doing it, after naming the step on
+//! standard error. tests/output_set_atomic.rs kills a run at every step this way.
 
 pub mod csv;
 pub mod specimen_json;
 pub mod svg;
 pub mod vtk;
 
-use std::path::{Path, PathBuf};
+mod output_set;
+
+pub use output_set::{
+    KILL_AT_ENV, fnv1a64, journal_name, manifest_name, preflight, read_set, recover, temp_name,
+    temp_pid, write_set,
+};
 
 /// Why outputs could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -23,6 +68,31 @@ pub enum IoError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The output directory cannot take the outputs (a bad `--out`): it cannot
+    /// be created or written, or a directory stands where an output file goes.
+    #[error("output directory {path}: {why}")]
+    OutDir {
+        /// The directory.
+        path: String,
+        /// What is wrong, naming the offending path.
+        why: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// An output set is missing, incomplete or does not match its manifest.
+    #[error("output set: {path}: {message}")]
+    Set {
+        /// The file or directory.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A plot could not be drawn.
     #[error("cannot draw plot {name}: {message}")]
     Plot {
@@ -33,40 +103,11 @@ pub enum IoError {
     },
 }
 
-/// Write all `files` (name relative to `dir`, contents) atomically.
-///
-/// `dir` is created when missing. Temporaries are removed when any write fails.
-pub fn write_atomic(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>, IoError> {
-    let werr = |p: &Path, e: std::io::Error| IoError::Write {
-        path: p.display().to_string(),
-        source: e,
-    };
-    std::fs::create_dir_all(dir).map_err(|e| werr(dir, e))?;
-    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::new();
-    let cleanup = |temps: &[(PathBuf, PathBuf)]| {
-        for (t, _) in temps {
-            let _ = std::fs::remove_file(t);
-        }
-    };
-    for (name, bytes) in files {
-        let target = dir.join(name);
-        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-        if let Err(e) = std::fs::write(&tmp, bytes) {
-            cleanup(&temps);
-            let _ = std::fs::remove_file(&tmp);
-            return Err(werr(&tmp, e));
-        }
-        temps.push((tmp, target));
+impl IoError {
+    /// Is this the user's fault (a bad `--out`)? The CLI exits with code 2 then.
+    pub fn is_input(&self) -> bool {
+        matches!(self, IoError::OutDir { .. })
     }
-    let mut done = Vec::new();
-    for (i, (tmp, target)) in temps.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, target) {
-            cleanup(&temps[i..]);
-            return Err(werr(target, e));
-        }
-        done.push(target.clone());
-    }
-    Ok(done)
 }
 
 /// Format a float with 17 significant digits (round-trips exactly).

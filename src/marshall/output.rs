@@ -87,9 +87,22 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
     let svg = io::svg::line_chart("curve.svg", &chart)?;
     let vtk = io::vtk::network_vtk(&sc.name, &o.built.network, Some(&c.displacement));
     Ok(vec![
-        ("curve.csv".into(), csv.into_bytes()),
-        ("summary.json".into(), summary.into_bytes()),
-        ("curve.svg".into(), svg.into_bytes()),
-        ("displacement.vtk".into(), vtk.into_bytes()),
+        (FILE_NAMES[0].into(), csv.into_bytes()),
+        (FILE_NAMES[1].into(), summary.into_bytes()),
+        (FILE_NAMES[2].into(), svg.into_bytes()),
+        (FILE_NAMES[3].into(), vtk.into_bytes()),
     ])
+}
+
+/// The files of one Marshall run, in the order [`files`] returns them.
+pub const FILE_NAMES: [&str; 4] = ["curve.csv", "summary.json", "curve.svg", "displacement.vtk"];
+
+/// The output set (its command name for [`crate::io::write_set`]) and its file
+/// names: one run, or `--seeds` (the ensemble).
+pub fn set_names(ensemble: bool) -> (&'static str, &'static [&'static str]) {
+    if ensemble {
+        ("marshall-ensemble", &["ensemble.json"])
+    } else {
+        ("marshall", &FILE_NAMES)
+    }
 }

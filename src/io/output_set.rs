@@ -1,0 +1,538 @@
+//! Output sets: the files one command writes, replaced all together or not at
+//! all, with a manifest a reader checks. See the module documentation of
+//! [`crate::io`] for the protocol and docs/outputs.md for what a reader may trust.
+
+use super::IoError;
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The environment variable of the fault-injection test hook.
+pub const KILL_AT_ENV: &str = "ASPHALT_DEM_KILL_AT";
+
+/// What every temporary file name of this tool carries: `.<name>` + this + `<pid>`.
+const TEMP_MARK: &str = ".asphalt-dem-tmp-";
+
+/// Version of the journal and manifest format.
+const FORMAT: u32 = 1;
+
+/// One file of a set, as the manifest and the journal record it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+struct Entry {
+    /// File name in the directory.
+    name: String,
+    /// Size, bytes.
+    bytes: u64,
+    /// FNV-1a 64 of the contents, 16 hex digits.
+    fnv1a64: String,
+    /// The temporary it is renamed from (journal only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    temp: Option<String>,
+}
+
+/// The manifest `.<command>.manifest.json` and, with `pid` and the temps, the
+/// journal `.<command>.journal`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Record {
+    format: u32,
+    command: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pid: Option<u32>,
+    files: Vec<Entry>,
+}
+
+/// FNV-1a, 64 bit.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn hex(h: u64) -> String {
+    format!("{h:016x}")
+}
+
+/// Name of the journal of `command`.
+pub fn journal_name(command: &str) -> String {
+    format!(".{command}.journal")
+}
+
+/// Name of the manifest of `command`.
+pub fn manifest_name(command: &str) -> String {
+    format!(".{command}.manifest.json")
+}
+
+/// Name of the temporary of `name` written by process `pid`.
+pub fn temp_name(name: &str, pid: u32) -> String {
+    format!(".{name}{TEMP_MARK}{pid}")
+}
+
+/// The writer's pid when `file` is a temporary of this tool.
+pub fn temp_pid(file: &str) -> Option<u32> {
+    let (head, pid) = file.rsplit_once(TEMP_MARK)?;
+    if !head.starts_with('.') || head.len() < 2 || pid.is_empty() {
+        return None;
+    }
+    if !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// The test hook: the N-th mutation step aborts the process (N from
+/// [`KILL_AT_ENV`], read once).
+fn step(what: &str, path: &Path) {
+    static AT: OnceLock<Option<u64>> = OnceLock::new();
+    static COUNT: AtomicU64 = AtomicU64::new(0);
+    let at = *AT.get_or_init(|| {
+        std::env::var(KILL_AT_ENV)
+            .ok()
+            .and_then(|v| v.trim().parse().ok())
+    });
+    if let Some(at) = at {
+        let n = COUNT.fetch_add(1, Ordering::Relaxed) + 1;
+        if n == at {
+            eprintln!("{KILL_AT_ENV}={at}: abort before {what} {}", path.display());
+            std::process::abort();
+        }
+    }
+}
+
+fn werr(p: &Path, e: std::io::Error) -> IoError {
+    IoError::Write {
+        path: p.display().to_string(),
+        source: e,
+    }
+}
+
+fn set_err(p: &Path, message: impl Into<String>) -> IoError {
+    IoError::Set {
+        path: p.display().to_string(),
+        message: message.into(),
+    }
+}
+
+fn out_dir(p: &Path, why: impl Into<String>) -> IoError {
+    IoError::OutDir {
+        path: p.display().to_string(),
+        why: why.into(),
+    }
+}
+
+/// Make the directory entries of `dir` durable (no-op where directories cannot be opened).
+fn sync_dir(dir: &Path) -> Result<(), IoError> {
+    step("fsync of directory", dir);
+    #[cfg(unix)]
+    std::fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .map_err(|e| werr(dir, e))?;
+    Ok(())
+}
+
+/// Write `bytes` to `path` and fsync it: two steps.
+fn write_synced(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    use std::io::Write as _;
+    step("write of", path);
+    let mut f = std::fs::File::create(path).map_err(|e| werr(path, e))?;
+    f.write_all(bytes).map_err(|e| werr(path, e))?;
+    step("fsync of", path);
+    f.sync_all().map_err(|e| werr(path, e))
+}
+
+/// Replace `dir/name` by `bytes` atomically and durably: temp, fsync, rename, fsync dir.
+fn write_durable(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), IoError> {
+    let tmp = dir.join(temp_name(name, std::process::id()));
+    let target = dir.join(name);
+    if let Err(e) = write_synced(&tmp, bytes) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    step("rename onto", &target);
+    if let Err(e) = std::fs::rename(&tmp, &target) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(werr(&target, e));
+    }
+    sync_dir(dir)
+}
+
+/// Remove `path`; a missing file is not an error.
+fn remove(path: &Path) -> Result<(), IoError> {
+    step("removal of", path);
+    match std::fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(werr(path, e)),
+    }
+}
+
+/// Does `path` hold exactly the file `e` describes?
+fn matches(path: &Path, e: &Entry) -> bool {
+    std::fs::read(path)
+        .map(|b| b.len() as u64 == e.bytes && hex(fnv1a64(&b)) == e.fnv1a64)
+        .unwrap_or(false)
+}
+
+fn valid_command(command: &str) -> bool {
+    !command.is_empty()
+        && command
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
+}
+
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.starts_with('.')
+        && !name.contains(['/', '\\'])
+        && name.len() < 200
+        && !name.contains(TEMP_MARK)
+}
+
+/// Is the writer `pid` possibly still running? Our own pid counts as dead: a
+/// file of ours found at the start of a write is from an earlier process that
+/// had the same pid. Where liveness cannot be checked (no /proc) every other
+/// writer counts as dead.
+fn alive(pid: u32) -> bool {
+    pid != std::process::id()
+        && Path::new("/proc/self").exists()
+        && Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// Finish a committed write: rename every temp still present onto its target,
+/// write the manifest, drop the journal. Idempotent and safe to run by several
+/// processes at once (a temp another process already moved is accepted when
+/// its target has the journal's hash). `verify`: check each temp's hash first.
+fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), IoError> {
+    let journal = dir.join(journal_name(&j.command));
+    for e in &j.files {
+        let target = dir.join(&e.name);
+        let Some(temp) = e.temp.as_deref() else {
+            return Err(set_err(&journal, format!("no temp named for {}", e.name)));
+        };
+        let tmp = dir.join(temp);
+        if verify && tmp.exists() && !matches(&tmp, e) {
+            return Err(set_err(
+                &tmp,
+                format!("does not match the journal {}", journal.display()),
+            ));
+        }
+        step("rename onto", &target);
+        match std::fs::rename(&tmp, &target) {
+            Ok(()) => {}
+            Err(err) if err.kind() == std::io::ErrorKind::NotFound => {
+                if !matches(&target, e) {
+                    return Err(set_err(
+                        &journal,
+                        format!(
+                            "cannot be completed: neither the temp {} nor a matching {} exists",
+                            tmp.display(),
+                            target.display()
+                        ),
+                    ));
+                }
+            }
+            Err(err) => return Err(werr(&target, err)),
+        }
+    }
+    sync_dir(dir)?;
+    let manifest = Record {
+        format: FORMAT,
+        command: j.command.clone(),
+        pid: None,
+        files: j
+            .files
+            .iter()
+            .map(|e| Entry {
+                temp: None,
+                ..e.clone()
+            })
+            .collect(),
+    };
+    let text = serde_json::to_string_pretty(&manifest)
+        .map_err(|e| set_err(&journal, e.to_string()))?
+        + "\n";
+    write_durable(dir, &manifest_name(&j.command), text.as_bytes())?;
+    remove(&journal)?;
+    sync_dir(dir)
+}
+
+fn read_record(path: &Path) -> Result<Record, IoError> {
+    let text = std::fs::read_to_string(path).map_err(|e| IoError::Read {
+        path: path.display().to_string(),
+        source: e,
+    })?;
+    let r: Record = serde_json::from_str(&text).map_err(|e| set_err(path, e.to_string()))?;
+    if r.format != FORMAT || !valid_command(&r.command) {
+        return Err(set_err(path, "unknown format or command"));
+    }
+    for e in &r.files {
+        if !valid_name(&e.name) || e.temp.as_deref().is_some_and(|t| temp_pid(t).is_none()) {
+            return Err(set_err(path, format!("invalid file name {:?}", e.name)));
+        }
+    }
+    Ok(r)
+}
+
+/// Bring `dir` to a consistent state after an interrupted write: roll every
+/// journal forward, then remove this tool's temporaries that no journal names
+/// and whose writer is not running. Nothing else is touched. A missing `dir`
+/// is consistent. A journal that cannot be completed (its temps were removed
+/// by hand, say) is left with its temps, unless it is `own`'s: the caller is
+/// about to write that whole set again, so it is discarded.
+pub fn recover(dir: &Path, own: Option<&str>) -> Result<(), IoError> {
+    let list = match std::fs::read_dir(dir) {
+        Ok(l) => l,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => {
+            return Err(IoError::Read {
+                path: dir.display().to_string(),
+                source: e,
+            });
+        }
+    };
+    let names: Vec<String> = list
+        .filter_map(|e| e.ok())
+        .filter_map(|e| e.file_name().into_string().ok())
+        .collect();
+    let mut kept: HashSet<String> = HashSet::new();
+    for n in &names {
+        let Some(command) = n.strip_prefix('.').and_then(|s| s.strip_suffix(".journal")) else {
+            continue;
+        };
+        if !valid_command(command) {
+            continue;
+        }
+        let path = dir.join(n);
+        let journal = read_record(&path)
+            .and_then(|j| {
+                if j.command == command {
+                    Ok(j)
+                } else {
+                    Err(set_err(&path, "names another command"))
+                }
+            })
+            .ok();
+        let done = journal
+            .as_ref()
+            .is_some_and(|j| roll_forward(dir, j, true).is_ok());
+        if done {
+            continue;
+        }
+        if own == Some(command) {
+            // Discard: the new write replaces the whole set; the temps go below.
+            remove(&path)?;
+        } else if let Some(j) = journal {
+            // Left for a later write of that command; its reader rejects a mixed set.
+            kept.extend(j.files.into_iter().filter_map(|f| f.temp));
+        }
+    }
+    let mut removed = false;
+    for n in &names {
+        let Some(pid) = temp_pid(n) else { continue };
+        if kept.contains(n) || alive(pid) {
+            continue;
+        }
+        let p = dir.join(n);
+        if p.is_file() {
+            remove(&p)?;
+            removed = true;
+        }
+    }
+    if removed {
+        sync_dir(dir)?;
+    }
+    Ok(())
+}
+
+/// Check an output directory before computing, so that a bad `--out` fails
+/// fast with nothing written: create `dir` when missing, check that a file can
+/// be created and removed in it, and that no name of `names` is an existing
+/// directory. Errors are [`IoError::OutDir`] (a user-input error).
+pub fn preflight(dir: &Path, names: &[&str]) -> Result<(), IoError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(out_dir(dir, "exists and is not a directory"));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| out_dir(dir, format!("cannot be created: {e}")))?;
+    let probe = dir.join(temp_name("asphalt-dem-probe", std::process::id()));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| out_dir(dir, format!("is not writable: {e}")))?;
+    std::fs::remove_file(&probe).map_err(|e| out_dir(dir, format!("is not writable: {e}")))?;
+    check_targets(dir, names.iter().copied())
+}
+
+fn check_targets<'a>(dir: &Path, names: impl Iterator<Item = &'a str>) -> Result<(), IoError> {
+    for name in names {
+        let p = dir.join(name);
+        if std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_dir()) {
+            return Err(out_dir(
+                dir,
+                format!(
+                    "{} is a directory where an output file goes; remove it or choose another --out",
+                    p.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Write the output set of `command` (`files`: name in `dir`, contents) so
+/// that it replaces the previous set of that command all together or not at
+/// all, and record it in `dir/.<command>.manifest.json`. Other files in `dir`
+/// (other commands' sets included) are not touched. Returns the written paths
+/// in the order of `files`.
+///
+/// Recovery of earlier interrupted writes runs first. An error before the
+/// commit point leaves the previous set and removes the temporaries; after it
+/// (a failed rename), the journal stays and the next write or read completes
+/// the set.
+pub fn write_set(
+    dir: &Path,
+    command: &str,
+    files: &[(String, Vec<u8>)],
+) -> Result<Vec<PathBuf>, IoError> {
+    if !valid_command(command) {
+        return Err(set_err(dir, format!("invalid command name {command:?}")));
+    }
+    let mut seen = HashSet::new();
+    for (name, _) in files {
+        if !valid_name(name) || !seen.insert(name.as_str()) {
+            return Err(set_err(
+                dir,
+                format!("invalid or repeated output file name {name:?}"),
+            ));
+        }
+    }
+    if dir.exists() && !dir.is_dir() {
+        return Err(out_dir(dir, "exists and is not a directory"));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| out_dir(dir, format!("cannot be created: {e}")))?;
+    check_targets(dir, files.iter().map(|(n, _)| n.as_str()))?;
+    recover(dir, Some(command))?;
+
+    // (1) every file to a temporary, fsynced.
+    let pid = std::process::id();
+    let mut entries = Vec::with_capacity(files.len());
+    for (name, bytes) in files {
+        let temp = temp_name(name, pid);
+        let tmp = dir.join(&temp);
+        entries.push(Entry {
+            name: name.clone(),
+            bytes: bytes.len() as u64,
+            fnv1a64: hex(fnv1a64(bytes)),
+            temp: Some(temp),
+        });
+        if let Err(e) = write_synced(&tmp, bytes) {
+            for en in &entries {
+                let _ = std::fs::remove_file(dir.join(en.temp.as_deref().unwrap_or_default()));
+            }
+            return Err(e);
+        }
+    }
+    // (2) the journal: the commit point.
+    let journal = Record {
+        format: FORMAT,
+        command: command.to_owned(),
+        pid: Some(pid),
+        files: entries,
+    };
+    let text =
+        serde_json::to_string_pretty(&journal).map_err(|e| set_err(dir, e.to_string()))? + "\n";
+    if let Err(e) = write_durable(dir, &journal_name(command), text.as_bytes()) {
+        for en in &journal.files {
+            let _ = std::fs::remove_file(dir.join(en.temp.as_deref().unwrap_or_default()));
+        }
+        return Err(e);
+    }
+    // (3) renames, (4) manifest, journal removed.
+    roll_forward(dir, &journal, false)?;
+    Ok(files.iter().map(|(n, _)| dir.join(n)).collect())
+}
+
+/// Read the output set of `command` in `dir` after running [`recover`]: the
+/// files its manifest lists, in the manifest's order, each checked against
+/// the manifest's size and hash. Errors when there is no manifest or a file
+/// does not match it.
+pub fn read_set(dir: &Path, command: &str) -> Result<Vec<(String, Vec<u8>)>, IoError> {
+    if !valid_command(command) {
+        return Err(set_err(dir, format!("invalid command name {command:?}")));
+    }
+    // A concurrent writer may commit between our recovery and our reads: retry then.
+    let mut attempt = 0;
+    loop {
+        attempt += 1;
+        recover(dir, None)?;
+        match read_once(dir, command) {
+            Err(e) if attempt < 5 && dir.join(journal_name(command)).exists() => {
+                let _ = e;
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            r => return r,
+        }
+    }
+}
+
+fn read_once(dir: &Path, command: &str) -> Result<Vec<(String, Vec<u8>)>, IoError> {
+    let mpath = dir.join(manifest_name(command));
+    if !mpath.exists() {
+        return Err(set_err(
+            &mpath,
+            format!("missing: no complete `{command}` output set in this directory"),
+        ));
+    }
+    let m = read_record(&mpath)?;
+    if m.command != command {
+        return Err(set_err(&mpath, "names another command"));
+    }
+    let mut out = Vec::with_capacity(m.files.len());
+    for e in &m.files {
+        let p = dir.join(&e.name);
+        let bytes = std::fs::read(&p).map_err(|err| IoError::Read {
+            path: p.display().to_string(),
+            source: err,
+        })?;
+        let h = hex(fnv1a64(&bytes));
+        if bytes.len() as u64 != e.bytes || h != e.fnv1a64 {
+            return Err(set_err(
+                &p,
+                format!(
+                    "does not match {} ({} bytes, FNV-1a {h}; manifest: {} bytes, {})",
+                    mpath.display(),
+                    bytes.len(),
+                    e.bytes,
+                    e.fnv1a64
+                ),
+            ));
+        }
+        out.push((e.name.clone(), bytes));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a64_reference_values() {
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn temp_names_parse() {
+        assert_eq!(temp_pid(&temp_name("curve.csv", 42)), Some(42));
+        assert_eq!(temp_pid(&temp_name("sweep.journal", 7)), Some(7));
+        assert_eq!(temp_pid(".curve.csv.tmp-42"), None);
+        assert_eq!(temp_pid("curve.csv.asphalt-dem-tmp-42"), None);
+        assert_eq!(temp_pid(".x.asphalt-dem-tmp-4a"), None);
+    }
+}
