@@ -8,7 +8,9 @@
 //! temporaries of this tool. Before computing, a command calls
 //! [`preflight`]`(dir, names)` so that a bad `--out` (not creatable, not
 //! writable, a directory where an output file goes) fails fast with
-//! [`IoError::OutDir`], a user-input error (exit code 2), and nothing written.
+//! [`IoError::OutDir`], a user-input error (exit code 2), and nothing written
+//! (a directory it creates for the check is removed again). [`write_set`]
+//! repeats the directory-in-the-way check before it writes anything.
 //!
 //! # Protocol
 //!

@@ -349,13 +349,29 @@ pub fn recover(dir: &Path, own: Option<&str>) -> Result<(), IoError> {
 }
 
 /// Check an output directory before computing, so that a bad `--out` fails
-/// fast with nothing written: create `dir` when missing, check that a file can
-/// be created and removed in it, and that no name of `names` is an existing
-/// directory. Errors are [`IoError::OutDir`] (a user-input error).
+/// fast with nothing written: `dir` must be a directory or creatable, a file
+/// must be creatable and removable in it, and no name of `names` may be an
+/// existing directory. Directories it had to create for the check are removed
+/// again (a failing computation then leaves no trace; [`write_set`] creates
+/// them). Errors are [`IoError::OutDir`] (a user-input error).
 pub fn preflight(dir: &Path, names: &[&str]) -> Result<(), IoError> {
     if dir.exists() && !dir.is_dir() {
         return Err(out_dir(dir, "exists and is not a directory"));
     }
+    // The missing components, deepest first.
+    let created: Vec<&Path> = dir
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .collect();
+    let checked = probe(dir).and_then(|()| check_targets(dir, names.iter().copied()));
+    for d in &created {
+        // Only empty directories go: anything another process put there stays.
+        let _ = std::fs::remove_dir(d);
+    }
+    checked
+}
+
+fn probe(dir: &Path) -> Result<(), IoError> {
     std::fs::create_dir_all(dir).map_err(|e| out_dir(dir, format!("cannot be created: {e}")))?;
     let probe = dir.join(temp_name("asphalt-dem-probe", std::process::id()));
     std::fs::OpenOptions::new()
@@ -363,8 +379,7 @@ pub fn preflight(dir: &Path, names: &[&str]) -> Result<(), IoError> {
         .create_new(true)
         .open(&probe)
         .map_err(|e| out_dir(dir, format!("is not writable: {e}")))?;
-    std::fs::remove_file(&probe).map_err(|e| out_dir(dir, format!("is not writable: {e}")))?;
-    check_targets(dir, names.iter().copied())
+    std::fs::remove_file(&probe).map_err(|e| out_dir(dir, format!("is not writable: {e}")))
 }
 
 fn check_targets<'a>(dir: &Path, names: impl Iterator<Item = &'a str>) -> Result<(), IoError> {
