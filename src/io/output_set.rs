@@ -485,8 +485,7 @@ pub fn read_set(dir: &Path, command: &str) -> Result<Vec<(String, Vec<u8>)>, IoE
         attempt += 1;
         recover(dir, None)?;
         match read_once(dir, command) {
-            Err(e) if attempt < 5 && dir.join(journal_name(command)).exists() => {
-                let _ = e;
+            Err(_) if attempt < 5 && dir.join(journal_name(command)).exists() => {
                 std::thread::sleep(std::time::Duration::from_millis(20));
             }
             r => return r,
