@@ -64,8 +64,9 @@ fn sweep_writes_csv_and_svg_deterministically() {
         ] {
             files.push(std::fs::read(d.join(n)).unwrap());
         }
-        // No temporaries left behind.
-        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 4);
+        // No temporaries left behind: the four files and the set's manifest.
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 5);
+        assert!(d.join(".sweep.manifest.json").is_file());
         bytes.push(files);
     }
     assert_eq!(bytes[0], bytes[1]);
