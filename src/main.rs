@@ -207,18 +207,27 @@ fn json<T: serde::Serialize>(v: &T) -> Result<String, Failure> {
 
 /// Check `--out` before any work: creatable, writable, no directory in the
 /// way of an output name.
-fn prepare_out(out: &Path, names: &[&str]) -> Result<(), Failure> {
-    Ok(io::preflight(out, names)?)
+fn prepare_out<S: AsRef<str>>(out: &Path, names: &[S]) -> Result<(), Failure> {
+    let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+    Ok(io::preflight(out, &names)?)
 }
 
-/// Provenance of an output set: tool, version, commit, the command line, the
-/// seed and the resolved scenario (every key), so that any result can be re-run.
+/// `names` and the provenance file of set `set`.
+fn with_provenance(names: &[&str], set: &str) -> Vec<String> {
+    let mut v: Vec<String> = names.iter().map(|n| (*n).to_owned()).collect();
+    v.push(format!("{set}.provenance.json"));
+    v
+}
+
+/// Provenance of an output set: tool, version, commit, the output set (the
+/// command), the seed and the resolved scenario (every key), so that any
+/// result can be re-run. No paths or times: the same run gives the same bytes.
 fn provenance(command: &str, sc: Option<&Scenario>) -> Result<(String, Vec<u8>), Failure> {
     let v = serde_json::json!({
         "tool": "asphalt-dem",
         "version": env!("CARGO_PKG_VERSION"),
         "commit": env!("ASPHALT_DEM_COMMIT"),
-        "command": std::env::args().skip(1).collect::<Vec<_>>(),
+        "output_set": command,
         "seed": sc.map(|s| s.specimen.seed),
         "scenario": sc,
     });
@@ -314,9 +323,10 @@ fn specimen(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
 
 fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
     let s = load(sc)?;
+    let (set, names) = marshall::output::set_names(seeds.is_some());
+    prepare_out(out, &with_provenance(names, set))?;
     let files = match seeds {
         Some(n) => {
-            prepare_out(out, &["ensemble.json", "ensemble.provenance.json"])?;
             // A progress bar on a terminal only (indicatif draws nothing otherwise).
             let bar = asphalt_dem::progress::bar(u64::from(n), "specimens");
             let stats =
@@ -324,34 +334,28 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
             bar.finish_and_clear();
             out!("{}", marshall::output::ensemble_text(&stats));
             vec![
-                ("ensemble.json".to_owned(), json(&stats)?.into_bytes()),
-                provenance("ensemble", Some(&s))?,
+                (names[0].to_owned(), json(&stats)?.into_bytes()),
+                provenance(set, Some(&s))?,
             ]
         }
         None => {
-            prepare_out(out, &marshall::output::FILES)?;
             let o = marshall::simulate(&s)?;
             out!("{}", marshall::output::summary_text(&o));
             let mut files = marshall::output::files(&s, &o)?;
-            files.push(provenance("marshall", Some(&s))?);
+            files.push(provenance(set, Some(&s))?);
             files
         }
     };
-    let command = if seeds.is_some() {
-        "ensemble"
-    } else {
-        "marshall"
-    };
-    write_outputs(out, command, &files)
+    write_outputs(out, set, &files)
 }
 
 fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let s = load(sc)?;
     let (command, names) = match engine {
-        Engine::Lammps => ("deck-lammps", ["network.data", "in.network"]),
-        Engine::Yade => ("deck-yade", ["network.json", "run.py"]),
+        Engine::Lammps => ("deck-lammps", asphalt_dem::decks::file_names("lammps")),
+        Engine::Yade => ("deck-yade", asphalt_dem::decks::file_names("yade")),
     };
-    prepare_out(out, &names)?;
+    prepare_out(out, &with_provenance(names, command))?;
     let case = cc::default_case(&s)?;
     let mut files = match engine {
         Engine::Lammps => vec![
@@ -387,7 +391,7 @@ fn crosscheck(
     as_json: bool,
 ) -> Result<(), Failure> {
     let s = load(sc)?;
-    prepare_out(out, &[])?;
+    prepare_out::<&str>(out, &[])?;
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(600);
     let mut rows = Vec::new();
@@ -438,20 +442,15 @@ fn crosscheck(
 }
 
 fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
-    prepare_out(out, &[])?;
+    prepare_out(out, asphalt_dem::report::FILE_NAMES)?;
     let files = asphalt_dem::report::build(cases)?;
     write_outputs(out, "report", &files)
 }
 
 fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let s = load(sc)?;
-    let names = [
-        "fig5_k_vs_delta.csv",
-        "fig6_k_vs_ef.csv",
-        "fig5_k_vs_delta.svg",
-        "fig6_k_vs_ef.svg",
-    ];
-    prepare_out(out, &names)?;
+    let names = sweep::FILE_NAMES;
+    prepare_out(out, &with_provenance(names, "sweep"))?;
     let base = s.contact_input();
     let f5 = sweep::fig5(&base)?;
     let f6 = sweep::fig6(&base)?;
