@@ -10,6 +10,7 @@ mod common;
 
 use asphalt_dem::marshall::{self, Boundary, Geometry, run};
 use asphalt_dem::network::Built;
+use asphalt_dem::pipeline;
 use asphalt_dem::scenario::Scenario;
 use std::time::Instant;
 
@@ -24,7 +25,7 @@ fn best_of(
     let mut o = None;
     for _ in 0..reps {
         let t1 = Instant::now();
-        let r = marshall::simulate_path(sc, built.clone(), path).expect("marshall");
+        let r = pipeline::simulate_path(sc, built.clone(), path).expect("marshall");
         let t = t1.elapsed().as_secs_f64();
         // Keep the best run's outcome so its time shares add up to its time.
         if t < best {

@@ -13,8 +13,12 @@ use std::time::Instant;
 fn one(n: usize) {
     let sc = common::scaled(n);
     let t0 = Instant::now();
-    let sp =
-        specimen::build(&sc.specimen, sc.diameter_mm() * 1e-3, &sc.gradation).expect("packing");
+    let sp = specimen::build(
+        &sc.specimen,
+        sc.particle_diameter_mm() * 1e-3,
+        &sc.gradation,
+    )
+    .expect("packing");
     let t_pack = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let tri = delaunay::triangulate(&sp.centres).expect("delaunay");

@@ -5,7 +5,9 @@
 //! `--out`, a missing engine, a run that cannot fit in memory); 1 a failure
 //! of the tool or an engine, with its cause.
 
-use asphalt_dem::{calibrate, contact, crosscheck as cc, io, marshall, scenario::Scenario, sweep};
+use asphalt_dem::{
+    calibrate, contact, crosscheck as cc, io, marshall, pipeline, scenario::Scenario, sweep,
+};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -261,18 +263,18 @@ fn write_outputs(out: &Path, command: &str, files: &Files) -> Result<(), Failure
 
 fn stiffness(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
     let s = load(sc)?;
-    let r = contact::summary::stiffness_report(&s)?;
+    let r = pipeline::stiffness::stiffness_report(&s)?;
     if as_json {
         outln!("{}", json(&r)?);
     } else {
-        out!("{}", contact::summary::report_text(&r));
+        out!("{}", pipeline::stiffness::report_text(&r));
     }
     Ok(())
 }
 
 fn calibrate_marshall(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
     let s = load(sc)?;
-    let (factor, f) = marshall::calibrate_modulus_factor(&s)?;
+    let (factor, f) = pipeline::calibrate_modulus_factor(&s)?;
     if as_json {
         let v = serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": marshall::TABLE4_NO_FILM_KN});
         outln!("{}", json(&v)?);
@@ -323,25 +325,25 @@ fn specimen(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
 
 fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
     let s = load(sc)?;
-    let (set, names) = marshall::output::set_names(seeds.is_some());
+    let (set, names) = pipeline::output::set_names(seeds.is_some());
     prepare_out(out, &with_provenance(names, set))?;
     let files = match seeds {
         Some(n) => {
             // A progress bar on a terminal only (indicatif draws nothing otherwise).
             let bar = asphalt_dem::progress::bar(u64::from(n), "specimens");
             let stats =
-                marshall::ensemble::ensemble(&s, n as usize, |k| bar.set_position(k as u64))?;
+                pipeline::ensemble::ensemble(&s, n as usize, |k| bar.set_position(k as u64))?;
             bar.finish_and_clear();
-            out!("{}", marshall::output::ensemble_text(&stats));
+            out!("{}", pipeline::output::ensemble_text(&stats));
             vec![
                 (names[0].to_owned(), json(&stats)?.into_bytes()),
                 provenance(set, Some(&s))?,
             ]
         }
         None => {
-            let o = marshall::simulate(&s)?;
-            out!("{}", marshall::output::summary_text(&o));
-            let mut files = marshall::output::files(&s, &o)?;
+            let o = pipeline::simulate(&s)?;
+            out!("{}", pipeline::output::summary_text(&o));
+            let mut files = pipeline::output::files(&s, &o)?;
             files.push(provenance(set, Some(&s))?);
             files
         }

@@ -273,7 +273,7 @@ impl Scenario {
             "interface.youngs_modulus_pa",
             self.interface.youngs_modulus_pa,
         )?;
-        let d = self.diameter_mm();
+        let d = self.particle_diameter_mm();
         if !(d.is_finite() && d > 0.0) {
             return Err(
                 RangeError::new("gradation (eqn 24 mean diameter)", d, "(0, +inf) mm").into(),
@@ -281,14 +281,18 @@ impl Scenario {
         }
         // The element stiffness itself: every phase finite (names the keys otherwise).
         crate::contact::element_stiffness(&self.contact_input())?;
-        crate::specimen::validate_with_diameter(&self.specimen, self.diameter_mm() * 1e-3)?;
+        crate::specimen::validate_with_diameter(
+            &self.specimen,
+            self.particle_diameter_mm() * 1e-3,
+        )?;
         crate::network::validate(&self.network)?;
         crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?;
         Ok(())
     }
 
-    /// Mean particle diameter D, mm: the given value, or eqn (24).
-    pub fn diameter_mm(&self) -> f64 {
+    /// Mean particle diameter D, mm: the given value, or eqn (24) (not the
+    /// cylinder's `specimen.diameter_mm`).
+    pub fn particle_diameter_mm(&self) -> f64 {
         self.particle
             .diameter_mm
             .unwrap_or_else(|| self.gradation.mean_diameter_mm())
@@ -298,21 +302,52 @@ impl Scenario {
     pub fn film_thickness_um(&self) -> f64 {
         self.film
             .thickness_um
-            .unwrap_or_else(|| self.film.law.thickness_um(self.diameter_mm()))
+            .unwrap_or_else(|| self.film.law.thickness_um(self.particle_diameter_mm()))
     }
 
     /// Eqn (25): matrix thickness h, mm, for the mean radius and volume fraction.
     pub fn matrix_thickness_mm(&self) -> f64 {
         crate::material::matrix::matrix_thickness(
-            0.5 * self.diameter_mm(),
+            0.5 * self.particle_diameter_mm(),
             self.matrix.particle_volume_fraction,
         )
+    }
+
+    /// The matrix modulus history E(t) of the Marshall test in physical time:
+    /// eqn (1) (form `readings.prony_form`) × `marshall.modulus_factor` with
+    /// times shifted by a_T (eqn 2) at `matrix.temperature_c`, or Table 2's
+    /// constant interface modulus (`marshall.modulus: table2`).
+    pub fn relaxation(&self) -> crate::solver::viscoelastic::Relaxation {
+        use crate::solver::viscoelastic::Relaxation;
+        match self.marshall.modulus {
+            crate::marshall::ModulusSource::Table2 => Relaxation {
+                e_inf: self.interface.youngs_modulus_pa,
+                terms: Vec::new(),
+            },
+            crate::marshall::ModulusSource::Prony => Relaxation::from_prony(
+                &self.matrix.binder,
+                self.readings.prony_form,
+                self.marshall.modulus_factor,
+                self.matrix.wlf.shift(self.matrix.temperature_c),
+            ),
+        }
+    }
+
+    /// The Marshall core's input ([`crate::marshall::simulate`]).
+    pub fn marshall_input(&self) -> crate::marshall::MarshallInput {
+        crate::marshall::MarshallInput {
+            config: self.marshall.clone(),
+            specimen_diameter_mm: self.specimen.diameter_mm,
+            contact: self.contact_input(),
+            network: self.network.clone(),
+            relaxation: self.relaxation(),
+        }
     }
 
     /// The two-particle model inputs in SI units.
     pub fn contact_input(&self) -> ContactInput {
         ContactInput {
-            rp_m: 0.5e-3 * self.diameter_mm(),
+            rp_m: 0.5e-3 * self.particle_diameter_mm(),
             particle: Elastic {
                 youngs_modulus_pa: self.particle.youngs_modulus_pa,
                 poisson_ratio: self.particle.poisson_ratio,

@@ -3,12 +3,13 @@
 //! re-derived from scratch it equals the canonical scenario's
 //! `marshall.modulus_factor` (to its 7 printed digits); the provenance says so.
 use asphalt_dem::marshall::{self, TABLE4_NO_FILM_KN};
+use asphalt_dem::pipeline;
 use asphalt_dem::scenario::Scenario;
 
 #[test]
 fn canonical_modulus_factor_is_the_calibration() {
     let sc = Scenario::canonical();
-    let (factor, f) = marshall::calibrate_modulus_factor(&sc).unwrap();
+    let (factor, f) = pipeline::calibrate_modulus_factor(&sc).unwrap();
     eprintln!("modulus factor {factor} -> {f} kN");
     assert!(((f - TABLE4_NO_FILM_KN) / TABLE4_NO_FILM_KN).abs() < 1e-12);
     assert!(
@@ -29,10 +30,10 @@ fn hereditary_and_secant_agree_at_60c_and_heads_balance() {
     // matrix is at its long-time modulus over the whole 4.5 s curve and the two
     // formulations differ only in the first steps.
     let sc = Scenario::canonical();
-    let h = marshall::simulate(&sc).unwrap();
+    let h = pipeline::simulate(&sc).unwrap();
     let mut s2 = sc.clone();
     s2.marshall.formulation = marshall::Formulation::Secant;
-    let s = marshall::simulate(&s2).unwrap();
+    let s = pipeline::simulate(&s2).unwrap();
     let (a, b) = (
         h.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
         s.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
@@ -54,9 +55,9 @@ fn corotational_geometry_tends_to_small_strain_as_u_vanishes() {
         sc.marshall.steps = 1;
         sc.marshall.max_displacement_mm = u_mm;
         sc.marshall.stage2_window_mm = [0.0, u_mm];
-        let lin = marshall::simulate(&sc).unwrap();
+        let lin = pipeline::simulate(&sc).unwrap();
         sc.marshall.geometry = marshall::Geometry::Corotational;
-        let nl = marshall::simulate(&sc).unwrap();
+        let nl = pipeline::simulate(&sc).unwrap();
         assert!(nl.summary.head_force_mismatch < 1e-9);
         let (a, b) = (lin.curve.f_top[1], nl.curve.f_top[1]);
         ((a - b) / a).abs()

@@ -19,6 +19,7 @@
 //! Also here: the co-rotational hereditary path tends to the small-strain one
 //! as the displacement goes to zero (difference O(u/L)).
 use asphalt_dem::marshall::{self, run};
+use asphalt_dem::pipeline;
 use asphalt_dem::scenario::Scenario;
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -27,8 +28,8 @@ fn rel(a: f64, b: f64) -> f64 {
 
 fn compare(sc: &Scenario, what: &str) {
     let (_, built) = asphalt_dem::pipeline::specimen_and_network(sc).unwrap();
-    let fast = marshall::simulate_path(sc, built.clone(), Some(run::run)).unwrap();
-    let step = marshall::simulate_path(sc, built, Some(run::run_stepping)).unwrap();
+    let fast = pipeline::simulate_path(sc, built.clone(), Some(run::run)).unwrap();
+    let step = pipeline::simulate_path(sc, built, Some(run::run_stepping)).unwrap();
     let (a, b) = (&fast.curve, &step.curve);
     assert_eq!(a.u, b.u);
     let worst = a
@@ -83,9 +84,9 @@ fn corotational_hereditary_tends_to_small_strain() {
         sc.marshall.stage2_window_mm = [0.0, max_u];
         sc.marshall.steps = 19;
         sc.marshall.geometry = marshall::Geometry::SmallStrain;
-        let small = marshall::simulate_on(&sc, built.clone()).unwrap().curve;
+        let small = pipeline::simulate_on(&sc, built.clone()).unwrap().curve;
         sc.marshall.geometry = marshall::Geometry::Corotational;
-        let co = marshall::simulate_on(&sc, built.clone()).unwrap().curve;
+        let co = pipeline::simulate_on(&sc, built.clone()).unwrap().curve;
         let d = rel(*co.f_top.last().unwrap(), *small.f_top.last().unwrap());
         eprintln!("u = {max_u} mm: co-rotational vs small strain {d:.3e}");
         // O(u/L): L ≈ 9.3 mm mean element length.

@@ -32,6 +32,7 @@ use asphalt_dem::marshall::loading::{Candidate, HeadGeometry, Heads, RigidHeads,
 use asphalt_dem::marshall::run::{Problem, run};
 use asphalt_dem::marshall::{self, Formulation};
 use asphalt_dem::network::{Element, Network};
+use asphalt_dem::pipeline;
 use asphalt_dem::scenario::Scenario;
 use asphalt_dem::solver::viscoelastic::Relaxation;
 
@@ -177,7 +178,7 @@ fn contact_conditions(half_angle_deg: f64, seat: usize) -> marshall::Outcome {
     sc.marshall.modulus = marshall::ModulusSource::Table2;
     sc.marshall.formulation = Formulation::Secant;
     let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).unwrap();
-    let o = marshall::simulate_on(&sc, built.clone()).unwrap();
+    let o = pipeline::simulate_on(&sc, built.clone()).unwrap();
     let net = &built.network;
     let rh = rigid_heads(&net.nodes, &net.radii, &default_geometry(&sc)).unwrap();
     let k = asphalt_dem::contact::element_stiffness(&sc.contact_input())
@@ -240,8 +241,8 @@ fn contact_conditions(half_angle_deg: f64, seat: usize) -> marshall::Outcome {
 fn rigid_heads_default_curve_is_reproducible() {
     let mut sc = Scenario::canonical();
     sc.marshall.boundary = marshall::Boundary::RigidHeads;
-    let a = marshall::simulate(&sc).unwrap();
-    let b = marshall::simulate(&sc).unwrap();
+    let a = pipeline::simulate(&sc).unwrap();
+    let b = pipeline::simulate(&sc).unwrap();
     let bits = |c: &marshall::run::Curve| c.f_top.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.curve), bits(&b.curve));
     eprintln!(
@@ -265,7 +266,7 @@ fn rigid_heads_converge_with_the_step() {
     for steps in [95, 190, 380, 760] {
         sc.marshall.steps = steps;
         f.push(
-            marshall::simulate_on(&sc, built.clone())
+            pipeline::simulate_on(&sc, built.clone())
                 .unwrap()
                 .summary
                 .force_at_3_8mm_kn

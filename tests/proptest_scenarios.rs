@@ -171,7 +171,7 @@ proptest! {
         let (code, _, err) = run(&args);
         match code {
             0 => {
-                for f in asphalt_dem::marshall::output::FILE_NAMES.iter().chain(&["marshall.provenance.json"]) {
+                for f in asphalt_dem::pipeline::output::FILE_NAMES.iter().chain(&["marshall.provenance.json"]) {
                     let text = std::fs::read_to_string(dir.join(f)).unwrap_or_default();
                     prop_assert!(!text.is_empty(), "{set}: {f} missing");
                     prop_assert!(asphalt_dem::io::non_finite_word(&text).is_none(), "{set}: {f} not finite");

@@ -14,19 +14,19 @@
 //! piecewise-linear ramp, hence the ratio holds to rounding. Parameters: the
 //! canonical scenario (printed Prony form, calibrated factor), and the
 //! relaxation form; T = −70 … 60 °C. Tolerance: 1e-9 relative.
-use asphalt_dem::marshall::{self, relaxation};
+use asphalt_dem::pipeline;
 use asphalt_dem::pipeline::specimen_and_network;
 use asphalt_dem::scenario::Scenario;
 
 fn last_force(sc: &Scenario, built: &asphalt_dem::network::Built) -> f64 {
-    let o = marshall::simulate_on(sc, built.clone()).unwrap();
+    let o = pipeline::simulate_on(sc, built.clone()).unwrap();
     *o.curve.f_top.last().unwrap()
 }
 
 fn closed_form(sc: &Scenario) -> f64 {
     let rate = sc.marshall.rate_mm_per_min * 1e-3 / 60.0;
     let t_end = sc.marshall.max_displacement_mm * 1e-3 / rate;
-    relaxation(sc).constant_rate_response(rate, t_end)
+    sc.relaxation().constant_rate_response(rate, t_end)
 }
 
 fn at(form: &str, t_c: f64) -> Scenario {

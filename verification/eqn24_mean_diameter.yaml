@@ -10,3 +10,5 @@ calibrated: true
 verdict: reproduced_with_calibration
 reason: "The sieve curve was chosen to meet exactly these two stated numbers, so this checks eqn (24)'s arithmetic on it, not the paper's gradation."
 test: tests/eqn24_mean_diameter.rs
+# The evaluator's inputs (src/verification.rs, fn eqn24_mean_diameter).
+inputs: { passing_at_mm: 1.0 }

@@ -9,3 +9,5 @@ calibrated: false
 verdict: reproduced
 reason: null
 test: tests/eqn02_wlf.rs
+# The evaluator's inputs (src/verification.rs, fn eqn2_wlf_shift).
+inputs: { temperature_c: 60.0 }

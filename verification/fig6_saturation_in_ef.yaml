@@ -11,3 +11,5 @@ calibrated: true
 verdict: reproduced_with_calibration
 reason: null
 test: tests/fig5_fig6_trends.rs
+# The evaluator's inputs (src/verification.rs, fn fig6_saturation_in_ef).
+inputs: { deltas_um: [4.0, 12.0, 50.0], saturated_from: 100.0, up_to: 1.0e4 }

@@ -12,3 +12,5 @@ calibrated: true
 verdict: reproduced_with_calibration
 reason: "Two unstated inputs (Lg0, E_b) are fitted to these four numbers, so two of the four are predictions. Only readings in which the film grows into the gap can reproduce the table at all (48 of 72 readings; none with a fixed gap), see tests/calibration_table2.rs."
 test: tests/table2_film_stiffness.rs
+# The evaluator's inputs (src/verification.rs, fn table2_film_stiffness).
+inputs: { deltas_um: [0.0, 4.0, 12.0, 50.0] }

@@ -12,3 +12,10 @@ calibrated: true
 verdict: not_reproducible
 reason: "The no-film column is the declared Marshall calibration point (modulus factor 0.8706 x eqn 1), so it is met by construction. The film columns are predictions of the two-particle model and miss: 8.63, 11.31, 11.67 kN. With Table 2's own element stiffness the network gives 1.17 kN; with eqn (1) x the mastic factor 2 of §5.2 it gives 25 kN (both shown as information)."
 test: tests/table4_marshall_force.rs
+# The evaluator's inputs (src/verification.rs, fn table4_marshall_force).
+inputs:
+  runs:
+    - { film_thickness_um: 0.0, film_modulus_pa: 4.0e7 }
+    - { film_thickness_um: 50.0, film_modulus_pa: 4.0e6 }
+    - { film_thickness_um: 50.0, film_modulus_pa: 4.0e7 }
+    - { film_thickness_um: 50.0, film_modulus_pa: 4.0e8 }

@@ -10,3 +10,5 @@ calibrated: true
 verdict: not_reproducible
 reason: "12 -> 50 um is a 317 % thickness increase, not 24 %; Table 2 itself gives (7.59 - 7.25)/7.25 = 4.7 % stiffness increase and the calibrated model 4.68 % (2.0-5.0 % for the three Fig 5 moduli). Neither number of the sentence follows from the paper's own table."
 test: tests/text_percentages.rs
+# The evaluator's inputs (src/verification.rs, fn text_film12_to_50_percent).
+inputs: { deltas_um: [12.0, 50.0] }

@@ -9,3 +9,5 @@ calibrated: true
 verdict: not_reproducible
 reason: "Table 2 as printed gives 0.42 % (0.28-0.56 % over its rounding); the calibrated model gives 0.48 %. 0.29 % lies inside Table 2's rounding envelope but not at the least-squares fit; the Marshall test issue re-checks it on the network."
 test: tests/text_percentages.rs
+# The evaluator's inputs (src/verification.rs, fn text_film4_percent).
+inputs: { deltas_um: [0.0, 4.0], table2_printed: [7.15, 7.18] }

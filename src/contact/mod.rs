@@ -22,7 +22,6 @@ use crate::numfmt::fmt_num;
 pub mod interface;
 pub mod phases;
 pub mod readings;
-pub mod summary;
 pub mod total;
 
 pub use readings::{

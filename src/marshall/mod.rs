@@ -8,11 +8,12 @@
 //! | [`loading`] | which nodes the heads drive (boundary options) |
 //! | [`run`] | time stepping: hereditary (recursive Prony) or secant (Eqn 4) |
 //! | [`summary`] | F(3.8 mm), stage-II slope, angle α, peak/flow |
-//! | [`ensemble`] | statistics over seeds |
+//!
+//! The core takes a [`MarshallInput`] and a built network and never sees a
+//! scenario: `crate::pipeline` builds the input from one, runs ensembles and
+//! writes the outputs.
 
-pub mod ensemble;
 pub mod loading;
-pub mod output;
 pub mod run;
 pub mod summary;
 
@@ -159,9 +160,9 @@ pub enum MarshallError {
     /// The model failed.
     #[error(transparent)]
     Contact(#[from] crate::contact::ContactError),
-    /// The specimen or network failed.
+    /// An element stiffness of the network failed.
     #[error(transparent)]
-    Pipeline(#[from] crate::pipeline::PipelineError),
+    Network(#[from] crate::network::NetworkError),
     /// The linear system failed.
     #[error(transparent)]
     Solve(#[from] crate::solver::SolveError),
@@ -182,7 +183,7 @@ impl MarshallError {
             | MarshallError::Newton { .. }
             | MarshallError::NonFinite => true,
             MarshallError::Contact(c) => c.is_input(),
-            MarshallError::Pipeline(p) => p.is_input(),
+            MarshallError::Network(n) => n.is_input(),
             // The network passed its rigidity check: a singular system now is the tool's failure.
             MarshallError::Solve(_) => false,
         }
@@ -308,9 +309,25 @@ pub fn validate(
     Ok(())
 }
 
-use crate::network::Built;
-use crate::scenario::Scenario;
+use crate::contact::ContactInput;
+use crate::network::{Built, NetworkConfig};
 use crate::solver::viscoelastic::Relaxation;
+
+/// Everything a Marshall run needs besides the network: built from a
+/// scenario by `crate::pipeline` (or by hand in a test).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarshallInput {
+    /// The test's section.
+    pub config: MarshallConfig,
+    /// Cylinder diameter, mm (the heads' positions).
+    pub specimen_diameter_mm: f64,
+    /// The two-particle model inputs of the elements (SI).
+    pub contact: ContactInput,
+    /// The network section (its stiffness rule).
+    pub network: NetworkConfig,
+    /// The matrix modulus history E(t) in physical time.
+    pub relaxation: Relaxation,
+}
 
 /// A whole Marshall run.
 #[derive(Debug, Clone)]
@@ -327,47 +344,25 @@ pub struct Outcome {
     pub final_modulus_pa: f64,
 }
 
-/// The matrix modulus history of the scenario (physical time).
-pub fn relaxation(sc: &Scenario) -> Relaxation {
-    match sc.marshall.modulus {
-        ModulusSource::Table2 => Relaxation {
-            e_inf: sc.interface.youngs_modulus_pa,
-            terms: Vec::new(),
-        },
-        ModulusSource::Prony => Relaxation::from_prony(
-            &sc.matrix.binder,
-            sc.readings.prony_form,
-            sc.marshall.modulus_factor,
-            sc.matrix.wlf.shift(sc.matrix.temperature_c),
-        ),
-    }
-}
-
-/// Run the Marshall test of a scenario on an already built network.
-pub fn simulate_on(sc: &Scenario, built: Built) -> Result<Outcome, MarshallError> {
-    simulate_path(sc, built, None)
-}
-
-/// [`simulate_on`] through a chosen solution path (`None`: the one the
-/// scenario's geometry selects); the tests compare the paths.
-pub fn simulate_path(
-    sc: &Scenario,
+/// Run the Marshall test on a built network through a chosen solution path
+/// (`None`: the one the input's geometry selects; the tests compare paths).
+pub fn simulate(
+    input: &MarshallInput,
     built: Built,
     path: Option<run::Path>,
 ) -> Result<Outcome, MarshallError> {
-    validate(&sc.marshall, sc.specimen.diameter_mm)?;
-    crate::pipeline::check_memory(sc, crate::pipeline::Stage::Marshall)
-        .map_err(crate::pipeline::PipelineError::from)?;
-    let radius = 0.5e-3 * sc.specimen.diameter_mm;
-    let rigid = match sc.marshall.boundary {
+    let cfg = &input.config;
+    validate(cfg, input.specimen_diameter_mm)?;
+    let radius = 0.5e-3 * input.specimen_diameter_mm;
+    let rigid = match cfg.boundary {
         Boundary::Bands => None,
         Boundary::RigidHeads => Some(loading::rigid_heads(
             &built.network.nodes,
             &built.network.radii,
             &loading::HeadGeometry {
-                radius: sc.marshall.head_radius_mm * 1e-3,
-                half_angle: sc.marshall.head_half_angle_deg.to_radians(),
-                seat_contacts: sc.marshall.seat_contacts,
+                radius: cfg.head_radius_mm * 1e-3,
+                half_angle: cfg.head_half_angle_deg.to_radians(),
+                seat_contacts: cfg.seat_contacts,
             },
         )?),
     };
@@ -375,18 +370,18 @@ pub fn simulate_path(
         None => loading::heads(
             &built.network.nodes,
             radius,
-            sc.marshall.band_mm * 1e-3,
-            sc.marshall.band_mm,
+            cfg.band_mm * 1e-3,
+            cfg.band_mm,
         )?,
         Some(r) => r.seated(),
     };
-    let base = sc.contact_input();
+    let base = input.contact;
     let net = &built.network;
     let cache = std::cell::Cell::new((f64::NAN, 0.0));
-    let k_of_eb = |e: usize, eb: f64| -> Result<f64, crate::contact::ContactError> {
+    let k_of_eb = |e: usize, eb: f64| -> Result<f64, MarshallError> {
         let mut c = base;
         c.bond.youngs_modulus_pa = eb;
-        match sc.network.stiffness {
+        match input.network.stiffness {
             crate::network::StiffnessRule::Uniform => {
                 let (last, k) = cache.get();
                 if last == eb {
@@ -399,51 +394,37 @@ pub fn simulate_path(
             crate::network::StiffnessRule::GapDependent => {
                 let el = &net.elements[e];
                 let (ri, rj) = (net.radii[el.i as usize], net.radii[el.j as usize]);
-                crate::network::element_k(&sc.network, &c, f64::NAN, ri, rj, el.gap).map_err(|e| {
-                    match e {
-                        crate::network::NetworkError::Contact(c) => c,
-                        other => crate::contact::ContactError::Quadrature(other.to_string()),
-                    }
-                })
+                Ok(crate::network::element_k(
+                    &input.network,
+                    &c,
+                    f64::NAN,
+                    ri,
+                    rj,
+                    el.gap,
+                )?)
             }
         }
     };
-    let rel = relaxation(sc);
+    let rel = &input.relaxation;
     let problem = run::Problem {
         network: net,
         heads: &hd,
         k_of_eb: &k_of_eb,
         relaxation: rel.clone(),
-        formulation: sc.marshall.formulation,
-        rate: sc.marshall.rate_mm_per_min * 1e-3 / 60.0,
-        max_u: sc.marshall.max_displacement_mm * 1e-3,
-        steps: sc.marshall.steps,
+        formulation: cfg.formulation,
+        rate: cfg.rate_mm_per_min * 1e-3 / 60.0,
+        max_u: cfg.max_displacement_mm * 1e-3,
+        steps: cfg.steps,
         contact: rigid.as_ref(),
         extra_fixed: Vec::new(),
     };
-    let path = path.unwrap_or(match sc.marshall.geometry {
+    let path = path.unwrap_or(match cfg.geometry {
         Geometry::SmallStrain => run::run,
         Geometry::Corotational => run::run_corotational,
     });
     let curve = path(&problem)?;
-    let summary = summary::summarize(&curve, sc.marshall.stage2_window_mm);
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    let s = &summary;
-    if !(finite(&curve.t)
-        && finite(&curve.u)
-        && finite(&curve.f_top)
-        && finite(&curve.f_bottom)
-        && curve.displacement.iter().all(|d| finite(d))
-        && finite(&[
-            s.force_at_3_8mm_kn.unwrap_or(0.0),
-            s.stage2_slope_kn_per_mm,
-            s.tangent_angle_deg,
-            s.secant_kn_per_mm.unwrap_or(0.0),
-            s.head_force_mismatch,
-        ]))
-    {
-        return Err(MarshallError::NonFinite);
-    }
+    let summary = summary::summarize(&curve, cfg.stage2_window_mm);
+    check_finite(&curve, &summary)?;
     let t_end = *curve.t.last().unwrap_or(&0.0);
     Ok(Outcome {
         summary,
@@ -454,44 +435,28 @@ pub fn simulate_path(
     })
 }
 
-/// Build the specimen and network, then run the Marshall test.
-pub fn simulate(sc: &Scenario) -> Result<Outcome, MarshallError> {
-    validate(&sc.marshall, sc.specimen.diameter_mm)?;
-    let (_, built) = crate::pipeline::specimen_and_network(sc)?;
-    simulate_on(sc, built)
+/// Every number of the curve and its summary is finite (the last guard;
+/// the input ranges should make it hold).
+fn check_finite(curve: &run::Curve, s: &summary::Summary) -> Result<(), MarshallError> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let ok = finite(&curve.t)
+        && finite(&curve.u)
+        && finite(&curve.f_top)
+        && finite(&curve.f_bottom)
+        && curve.displacement.iter().all(|d| finite(d))
+        && finite(&[
+            s.force_at_3_8mm_kn.unwrap_or(0.0),
+            s.stage2_slope_kn_per_mm,
+            s.tangent_angle_deg,
+            s.secant_kn_per_mm.unwrap_or(0.0),
+            s.head_force_mismatch,
+        ]);
+    if ok {
+        Ok(())
+    } else {
+        Err(MarshallError::NonFinite)
+    }
 }
 
 /// Table 4, no film: F(3.8 mm) = 10.99 kN.
 pub const TABLE4_NO_FILM_KN: f64 = 10.99;
-
-/// The declared Marshall calibration: the multiplier s of eqn (1) for which
-/// the no-film specimen gives Table 4's 10.99 kN at 3.8 mm (fixed point on
-/// s ← s · 10.99 / F(s); F is nearly proportional to s).
-pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), MarshallError> {
-    let mut s = sc.clone();
-    s.marshall.modulus = ModulusSource::Prony;
-    s.film.thickness_um = Some(0.0);
-    let (_, built) = crate::pipeline::specimen_and_network(&s)?;
-    let mut factor = 1.0;
-    let mut f = 0.0;
-    for _ in 0..50 {
-        s.marshall.modulus_factor = factor;
-        f = simulate_on(&s, built.clone())?
-            .summary
-            .force_at_3_8mm_kn
-            .ok_or_else(|| {
-                crate::material::RangeError::new(
-                    "marshall.max_displacement_mm",
-                    s.marshall.max_displacement_mm,
-                    "[3.8, specimen radius) for the Table 4 calibration (F at 3.8 mm)",
-                )
-            })?;
-        let next = factor * TABLE4_NO_FILM_KN / f;
-        let done = ((next - factor) / factor).abs() < 1e-13;
-        factor = next;
-        if done {
-            break;
-        }
-    }
-    Ok((factor, f))
-}

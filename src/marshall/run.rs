@@ -115,7 +115,7 @@ pub struct Problem<'a> {
     /// Head nodes.
     pub heads: &'a Heads,
     /// Element stiffness k_n (N/m) of element `e` at matrix modulus `eb` (Pa).
-    pub k_of_eb: &'a dyn Fn(usize, f64) -> Result<f64, crate::contact::ContactError>,
+    pub k_of_eb: &'a dyn Fn(usize, f64) -> Result<f64, MarshallError>,
     /// Matrix modulus history E(t) in physical time.
     pub relaxation: Relaxation,
     /// Formulation.

@@ -6,17 +6,18 @@
 //! |---|---|
 //! | [`delaunay`] | Bowyer–Watson on exact predicates |
 //! | [`select`] | which Delaunay edges become connection elements |
-//! | [`element`] | per-element geometry (n, L, gap) and stiffness k_n |
+//! | [`element`] (in `solver`) | per-element geometry (n, L, gap) and stiffness k_n |
 //! | [`rigidity`] | the six-zero-mode check, floppy nodes by id |
 //! | [`stats`] | counts and distributions |
 
 pub mod delaunay;
-pub mod element;
 pub mod rigidity;
 pub mod select;
 pub mod stats;
 
-pub use element::Element;
+/// The connection element (Eqn 5) is the solver's bar kernel ([`crate::solver::element`]):
+/// the network builds them, the solver assembles them.
+pub use crate::solver::element::{self, Element};
 
 use serde::{Deserialize, Serialize};
 
@@ -101,6 +102,21 @@ pub enum NetworkError {
     /// The network is not rigid.
     #[error(transparent)]
     Rigidity(#[from] rigidity::RigidityError),
+}
+
+impl NetworkError {
+    /// Is this the user's input (exit code 2) rather than a failure of the tool?
+    pub fn is_input(&self) -> bool {
+        match self {
+            NetworkError::Range(_)
+            | NetworkError::TargetOutOfRange { .. }
+            | NetworkError::Rigidity(_) => true,
+            NetworkError::Contact(c) => c.is_input(),
+            // Too few or coplanar particles is the specimen's input; a
+            // failed cavity is the triangulation's own failure.
+            NetworkError::Delaunay(d) => !matches!(d, delaunay::DelaunayError::Inconsistent(_)),
+        }
+    }
 }
 
 /// A built network with its provenance.

@@ -2,7 +2,7 @@
 //! −k_n n nᵀ to K_ij, K_ji (Eqn 5 in the global frame), on the free degrees of
 //! freedom only.
 
-use crate::network::Element;
+use super::element::Element;
 
 /// Map from node degrees of freedom (3 per node) to equation numbers.
 #[derive(Debug, Clone, PartialEq)]

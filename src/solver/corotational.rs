@@ -5,8 +5,8 @@
 //! the consistent tangent k n nᵀ + (f/L)(I − n nᵀ) per element block, the
 //! sparse pattern and symbolic factorisation reused across iterations.
 
+use super::element::Element;
 use super::{Dofs, SolveError, SpdSolver};
-use crate::network::Element;
 
 /// Result of a nonlinear solve.
 #[derive(Debug, Clone, PartialEq)]

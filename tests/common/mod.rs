@@ -24,7 +24,7 @@ pub fn check_case(id: &str) -> Outcome {
             c.paper
                 .map(|p| format!("{p:e}"))
                 .unwrap_or_else(|| "-".into()),
-            c.computed,
+            c.computed.unwrap_or(f64::NAN),
             c.unit,
             if c.informational {
                 "(info)"

@@ -1,8 +1,9 @@
 //! Output files of a Marshall run: curve.csv, summary.json, curve.svg
 //! (Fig 12 style, with the physical test point) and displacement.vtk (Fig 11).
 
-use super::{Outcome, ensemble::Stat};
+use super::ensemble::Stat;
 use crate::io::{self, IoError};
+use crate::marshall::Outcome;
 use crate::scenario::Scenario;
 
 /// Text summary.

@@ -2,7 +2,7 @@
 //! with mean, sample standard deviation and a 95 % confidence interval of the
 //! mean (Student t) of every summary value.
 
-use super::{MarshallError, simulate};
+use super::{PipelineError, simulate};
 use crate::scenario::Scenario;
 use serde::Serialize;
 
@@ -60,7 +60,7 @@ pub fn ensemble(
     sc: &Scenario,
     n: usize,
     mut progress: impl FnMut(usize),
-) -> Result<Vec<Stat>, MarshallError> {
+) -> Result<Vec<Stat>, PipelineError> {
     let mut f38 = Vec::new();
     let mut slope = Vec::new();
     let mut angle = Vec::new();

@@ -1,6 +1,6 @@
 //! What `asphalt-dem stiffness` reports: the inputs used and every phase stiffness.
 
-use super::{ContactError, ContactInput, ContactResult, element_stiffness};
+use crate::contact::{ContactError, ContactInput, ContactResult, element_stiffness};
 use crate::scenario::Scenario;
 use serde::Serialize;
 
@@ -26,7 +26,7 @@ pub fn stiffness_report(sc: &Scenario) -> Result<StiffnessReport, ContactError> 
     let input = sc.contact_input();
     Ok(StiffnessReport {
         scenario: sc.name.clone(),
-        diameter_mm: sc.diameter_mm(),
+        diameter_mm: sc.particle_diameter_mm(),
         film_thickness_um: sc.film_thickness_um(),
         interface_provenance: sc.interface.provenance.clone(),
         input,

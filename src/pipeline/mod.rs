@@ -1,0 +1,195 @@
+//! The orchestration layer: the forward sequence of §3 as plain function
+//! calls, scenario → specimen → network (element stiffness from the contact
+//! model) → Marshall test, plus what runs a scenario as a whole: memory
+//! checks, seed ensembles, the Marshall calibration and the output files.
+//! The domain modules below never see a [`Scenario`]: [`Scenario`] builds
+//! their typed inputs, this module wires them (docs/architecture.md).
+//!
+//! | file | what |
+//! |---|---|
+//! | [`ensemble`] | statistics over seeds |
+//! | [`output`] | the Marshall output files |
+//! | [`stiffness`] | what `asphalt-dem stiffness` reports |
+
+pub mod ensemble;
+pub mod output;
+pub mod stiffness;
+
+use crate::budget::{BudgetError, Need};
+use crate::marshall::{self, MarshallError, ModulusSource, Outcome};
+use crate::network::{self, Built, NetworkError};
+use crate::scenario::Scenario;
+use crate::specimen::{self, Specimen, SpecimenError};
+
+/// Why the specimen or network could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PipelineError {
+    /// Packing failed.
+    #[error(transparent)]
+    Specimen(#[from] SpecimenError),
+    /// Network failed.
+    #[error(transparent)]
+    Network(#[from] NetworkError),
+    /// The run cannot fit in the available memory.
+    #[error(transparent)]
+    Budget(#[from] BudgetError),
+    /// The Marshall test failed.
+    #[error(transparent)]
+    Marshall(#[from] MarshallError),
+    /// An iteration stopped without converging.
+    #[error(
+        "{what} did not converge in {iterations} iterations (last relative change {}); allowed: inputs for which F(3.8 mm) grows with the modulus factor",
+        crate::numfmt::fmt_num(*last_change)
+    )]
+    NotConverged {
+        /// What iterated.
+        what: &'static str,
+        /// Iterations made.
+        iterations: usize,
+        /// Relative change of the last iteration.
+        last_change: f64,
+    },
+}
+
+impl PipelineError {
+    /// Is this the user's input (exit code 2) rather than a failure of the code?
+    pub fn is_input(&self) -> bool {
+        match self {
+            PipelineError::Specimen(_) | PipelineError::Budget(_) => true,
+            PipelineError::Network(n) => n.is_input(),
+            PipelineError::Marshall(m) => m.is_input(),
+            PipelineError::NotConverged { .. } => false,
+        }
+    }
+}
+
+/// What a command computes, for its memory estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Specimen, network and its rigidity check.
+    Network,
+    /// Network, then the Marshall curve.
+    Marshall,
+}
+
+/// The memory the scenario's run of `stage` needs, by key (lower bounds: [`crate::budget`]).
+pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
+    let n = specimen::expected_particles(&sc.specimen, &sc.gradation);
+    let count_key = match sc.specimen.packing {
+        specimen::Packing::MeanSize => ("specimen.particles", sc.specimen.particles.to_string()),
+        specimen::Packing::Polydisperse => (
+            "specimen.target_volume_fraction",
+            format!(
+                "{} (about {} particles)",
+                sc.specimen.target_volume_fraction,
+                crate::numfmt::fmt_num(n.round())
+            ),
+        ),
+    };
+    let mut needs = vec![
+        Need {
+            key: "specimen.diameter_mm".into(),
+            value: crate::numfmt::fmt_num(sc.specimen.diameter_mm),
+            bytes: specimen::memory_bytes(&sc.specimen, sc.particle_diameter_mm() * 1e-3, n),
+            what: "the packing's lattice sites and cell list",
+        },
+        Need {
+            key: count_key.0.into(),
+            value: count_key.1.clone(),
+            bytes: crate::budget::network_factor_bytes(n) + crate::budget::network_build_bytes(n),
+            what: "the network and the sparse Cholesky factor of its stiffness",
+        },
+    ];
+    if stage == Stage::Marshall {
+        needs.push(Need {
+            key: "marshall.steps".into(),
+            value: sc.marshall.steps.to_string(),
+            bytes: sc.marshall.steps as f64 * crate::budget::BYTES_PER_STEP,
+            what: "the force-displacement curve and its outputs",
+        });
+    }
+    needs
+}
+
+/// Check [`memory_needs`] against the memory available now.
+pub fn check_memory(sc: &Scenario, stage: Stage) -> Result<(), BudgetError> {
+    crate::budget::check(&memory_needs(sc, stage), crate::budget::available())
+}
+
+/// Pack the specimen and build its network.
+pub fn specimen_and_network(sc: &Scenario) -> Result<(Specimen, Built), PipelineError> {
+    check_memory(sc, Stage::Network)?;
+    let sp = specimen::build(
+        &sc.specimen,
+        sc.particle_diameter_mm() * 1e-3,
+        &sc.gradation,
+    )?;
+    let built = network::build(&sp, &sc.network, &sc.contact_input())?;
+    Ok((sp, built))
+}
+
+/// Check the memory of a Marshall run, then run it on an already built network.
+pub fn simulate_on(sc: &Scenario, built: Built) -> Result<Outcome, PipelineError> {
+    simulate_path(sc, built, None)
+}
+
+/// [`simulate_on`] through a chosen solution path (`None`: the one the
+/// scenario's geometry selects); the tests compare the paths.
+pub fn simulate_path(
+    sc: &Scenario,
+    built: Built,
+    path: Option<marshall::run::Path>,
+) -> Result<Outcome, PipelineError> {
+    check_memory(sc, Stage::Marshall)?;
+    Ok(marshall::simulate(&sc.marshall_input(), built, path)?)
+}
+
+/// Build the specimen and network, then run the Marshall test.
+pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
+    check_memory(sc, Stage::Marshall)?;
+    let (_, built) = specimen_and_network(sc)?;
+    simulate_on(sc, built)
+}
+
+/// Most iterations of [`calibrate_modulus_factor`].
+pub const CALIBRATION_ITERATIONS: usize = 50;
+
+/// The declared Marshall calibration: the multiplier s of eqn (1) for which
+/// the no-film specimen gives Table 4's 10.99 kN at 3.8 mm (fixed point on
+/// s ← s · 10.99 / F(s); F is nearly proportional to s, so it converges in a
+/// few iterations to a relative change below 1e-13). An error when it does not.
+pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineError> {
+    let mut s = sc.clone();
+    s.marshall.modulus = ModulusSource::Prony;
+    s.film.thickness_um = Some(0.0);
+    let (_, built) = specimen_and_network(&s)?;
+    let mut factor = 1.0;
+    let mut change = f64::INFINITY;
+    for _ in 0..CALIBRATION_ITERATIONS {
+        s.marshall.modulus_factor = factor;
+        let f = simulate_on(&s, built.clone())?
+            .summary
+            .force_at_3_8mm_kn
+            .ok_or_else(|| {
+                MarshallError::Range(crate::material::RangeError::new(
+                    "marshall.max_displacement_mm",
+                    s.marshall.max_displacement_mm,
+                    "[3.8, specimen radius) for the Table 4 calibration (F at 3.8 mm)",
+                ))
+            })?;
+        let next = factor * marshall::TABLE4_NO_FILM_KN / f;
+        change = ((next - factor) / factor).abs();
+        if !change.is_finite() {
+            break;
+        }
+        if change < 1e-13 {
+            return Ok((next, f));
+        }
+        factor = next;
+    }
+    Err(PipelineError::NotConverged {
+        what: "the Marshall calibration (marshall.modulus_factor)",
+        iterations: CALIBRATION_ITERATIONS,
+        last_change: change,
+    })
+}

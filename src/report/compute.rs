@@ -1,0 +1,219 @@
+//! Everything the report shows, computed once: the cases' outcomes, the
+//! calibrations, the figure data, the ensemble, the boundary options, and the
+//! two files it includes (docs/errata.md, docs/crosscheck.json).
+
+use super::ReportError;
+use crate::marshall::summary::Summary;
+use crate::marshall::{Boundary, Geometry};
+use crate::pipeline::ensemble::Stat;
+use crate::scenario::Scenario;
+use crate::sweep;
+use crate::verification::{self, Case, Outcome};
+use std::path::Path;
+
+/// One Fig 13 run: a curve with its stage-II tangent and Table 3's slope.
+#[derive(Debug, Clone)]
+pub struct TangentRun {
+    /// Curve label.
+    pub label: &'static str,
+    /// Table 3's angle for it, degrees.
+    pub table3_deg: f64,
+    /// (mm, kN) points.
+    pub points: Vec<(f64, f64)>,
+    /// Stage-II slope, kN/mm.
+    pub slope: f64,
+    /// Intercept of the least-squares line, kN.
+    pub intercept: f64,
+    /// Its angle, degrees.
+    pub angle_deg: f64,
+}
+
+/// One boundary/kinematics option run.
+#[derive(Debug, Clone)]
+pub struct OptionRun {
+    /// The boundary.
+    pub boundary: Boundary,
+    /// The geometry.
+    pub geometry: Geometry,
+    /// Legend label.
+    pub label: &'static str,
+    /// Summary values.
+    pub summary: Summary,
+    /// (mm, kN) points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// What the report shows.
+#[derive(Debug, Clone)]
+pub struct ReportData {
+    /// The canonical scenario.
+    pub scenario: Scenario,
+    /// Every case with its outcome, sorted by id.
+    pub outcomes: Vec<(Case, Outcome)>,
+    /// The Table 2 calibration.
+    pub calibration: crate::calibrate::Calibration,
+    /// Fig 5 and Fig 6 curves.
+    pub fig5: Vec<sweep::Curve>,
+    /// Fig 6 curves.
+    pub fig6: Vec<sweep::Curve>,
+    /// Fig 12: (label, (mm, kN) points) per film thickness.
+    pub fig12: Vec<(String, Vec<(f64, f64)>)>,
+    /// Fig 13 runs.
+    pub fig13: Vec<TangentRun>,
+    /// Table 4 figure: (E_f Pa, F(3.8 mm) kN) at 50 µm.
+    pub table4: Vec<(f64, f64)>,
+    /// Seed ensemble statistics.
+    pub ensemble: Vec<Stat>,
+    /// Boundary and kinematics options.
+    pub options: Vec<OptionRun>,
+    /// docs/errata.md.
+    pub errata: String,
+    /// docs/crosscheck.json, when present.
+    pub crosscheck: Option<serde_json::Value>,
+}
+
+/// Fig 12's film thicknesses with their labels.
+const FIG12_FILMS: [(&str, f64); 4] = [
+    ("I - no film", 0.0),
+    ("II - 4 um", 4.0),
+    ("III - 12 um", 12.0),
+    ("IV - 50 um", 50.0),
+];
+
+/// Fig 13's runs: label, film thickness µm, Table 3's angle.
+const FIG13_RUNS: [(&str, f64, f64); 2] =
+    [("I - no film", 0.0, 71.92), ("IV - 50 um", 50.0, 73.09)];
+
+/// Table 4 figure's film moduli, Pa.
+const TABLE4_EF_PA: [f64; 6] = [4e6, 1e7, 4e7, 1e8, 4e8, 1e9];
+
+/// Seeds of the report's ensemble.
+const ENSEMBLE_SEEDS: usize = 5;
+
+/// Run everything the report shows for the cases in `cases_dir` (the
+/// repository root is its parent: docs/ is read from there).
+pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
+    let sc = Scenario::canonical();
+    let outcomes = verification::load_all(cases_dir)?
+        .into_iter()
+        .map(|c| verification::evaluate(&c, &sc).map(|o| (c, o)))
+        .collect::<Result<_, _>>()?;
+    let base = sc.contact_input();
+    let calibration = crate::calibrate::table2(&base)?;
+    let fig5 = sweep::fig5(&base)?;
+    let fig6 = sweep::fig6(&base)?;
+    let (_, built) = crate::pipeline::specimen_and_network(&sc)?;
+    let run = |s: &Scenario| crate::pipeline::simulate_on(s, built.clone());
+    let with_film = |d: f64| {
+        let mut s = sc.clone();
+        s.film.thickness_um = Some(d);
+        s
+    };
+    let mut fig12 = Vec::new();
+    for (label, d) in FIG12_FILMS {
+        let o = run(&with_film(d))?;
+        fig12.push((format!("{label} (E_f = 4e7 Pa)"), o.curve.points_mm_kn()));
+    }
+    let mut fig13 = Vec::new();
+    for (label, d, alpha) in FIG13_RUNS {
+        let o = run(&with_film(d))?;
+        fig13.push(tangent_run(&sc, label, alpha, &o));
+    }
+    let mut table4 = Vec::new();
+    for ef in TABLE4_EF_PA {
+        let mut s = with_film(50.0);
+        s.film.youngs_modulus_pa = ef;
+        let o = run(&s)?;
+        table4.push((ef, o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN)));
+    }
+    let ensemble = crate::pipeline::ensemble::ensemble(&sc, ENSEMBLE_SEEDS, |_| {})?;
+    let mut options = Vec::new();
+    for (boundary, geometry, label) in [
+        (
+            Boundary::Bands,
+            Geometry::SmallStrain,
+            "bands, small strain (default)",
+        ),
+        (
+            Boundary::Bands,
+            Geometry::Corotational,
+            "bands, co-rotational",
+        ),
+        (
+            Boundary::RigidHeads,
+            Geometry::SmallStrain,
+            "rigid heads, small strain",
+        ),
+    ] {
+        let mut s = sc.clone();
+        s.marshall.boundary = boundary;
+        s.marshall.geometry = geometry;
+        let o = run(&s)?;
+        options.push(OptionRun {
+            boundary,
+            geometry,
+            label,
+            points: o.curve.points_mm_kn(),
+            summary: o.summary,
+        });
+    }
+    let docs = cases_dir.parent().unwrap_or(Path::new(".")).join("docs");
+    let errata_path = docs.join("errata.md");
+    let errata = std::fs::read_to_string(&errata_path).map_err(|source| ReportError::Read {
+        path: "docs/errata.md".into(),
+        source,
+    })?;
+    let crosscheck = match std::fs::read_to_string(docs.join("crosscheck.json")) {
+        Ok(text) => Some(
+            serde_json::from_str(&text).map_err(|source| ReportError::Json {
+                path: "docs/crosscheck.json".into(),
+                source,
+            })?,
+        ),
+        Err(_) => None,
+    };
+    Ok(ReportData {
+        scenario: sc,
+        outcomes,
+        calibration,
+        fig5,
+        fig6,
+        fig12,
+        fig13,
+        table4,
+        ensemble,
+        options,
+        errata,
+        crosscheck,
+    })
+}
+
+/// The stage-II least-squares line of a run (its intercept from the points
+/// in the window) beside Table 3's angle.
+fn tangent_run(
+    sc: &Scenario,
+    label: &'static str,
+    alpha: f64,
+    o: &crate::marshall::Outcome,
+) -> TangentRun {
+    let pts = o.curve.points_mm_kn();
+    let w = sc.marshall.stage2_window_mm;
+    let inw: Vec<&(f64, f64)> = pts
+        .iter()
+        .filter(|p| p.0 >= w[0] - 1e-12 && p.0 <= w[1] + 1e-12)
+        .collect();
+    let n = inw.len() as f64;
+    let (sx, sy) = (
+        inw.iter().map(|p| p.0).sum::<f64>(),
+        inw.iter().map(|p| p.1).sum::<f64>(),
+    );
+    let slope = o.summary.stage2_slope_kn_per_mm;
+    TangentRun {
+        label,
+        table3_deg: alpha,
+        intercept: (sy - slope * sx) / n,
+        slope,
+        angle_deg: o.summary.tangent_angle_deg,
+        points: pts,
+    }
+}

@@ -1,0 +1,165 @@
+//! The report's figures (SVG) from its [`ReportData`].
+
+use super::{ReportData, ReportError};
+use crate::io::svg;
+use crate::scenario::Scenario;
+
+/// A force–displacement chart with the paper's physical test point.
+pub fn force_chart(title: &str, series: Vec<svg::Series>, sc: &Scenario) -> svg::Chart {
+    svg::Chart {
+        title: title.into(),
+        x_label: "displacement (mm)".into(),
+        y_label: "force (kN)".into(),
+        log_x: false,
+        series,
+        markers: vec![(sc.marshall.physical_point[0], sc.marshall.physical_point[1])],
+        marker_label: "physical test (paper): 9.5 kN at 3.8 mm".into(),
+    }
+}
+
+/// Every figure but REPORT.md, in [`super::FILE_NAMES`] order.
+pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
+    let charts = [
+        (
+            "fig5_k_vs_delta.svg",
+            "fig5",
+            crate::sweep::fig5_chart(&d.fig5),
+        ),
+        (
+            "fig6_k_vs_ef.svg",
+            "fig6",
+            crate::sweep::fig6_chart(&d.fig6),
+        ),
+        ("fig12_marshall_curves.svg", "fig12", fig12(d)),
+        ("fig13_tangents.svg", "fig13", fig13(d)),
+        ("table4_film_modulus.svg", "table4", table4(d)),
+        ("ensemble_spread.svg", "ensemble", ensemble(d)),
+        ("boundary_options.svg", "options", options(d)),
+    ];
+    charts
+        .into_iter()
+        .map(|(file, name, chart)| {
+            Ok((file.to_owned(), svg::line_chart(name, &chart)?.into_bytes()))
+        })
+        .collect()
+}
+
+/// Fig 12 equivalent: the calibrated model at four film thicknesses.
+fn fig12(d: &ReportData) -> svg::Chart {
+    let series = d
+        .fig12
+        .iter()
+        .map(|(name, points)| svg::Series {
+            name: name.clone(),
+            points: points.clone(),
+        })
+        .collect();
+    force_chart(
+        "Fig 12 equivalent: Marshall force vs displacement",
+        series,
+        &d.scenario,
+    )
+}
+
+/// Fig 13 equivalent: no film and 50 µm with their stage-II tangents and Table 3's slopes.
+fn fig13(d: &ReportData) -> svg::Chart {
+    let umax = d.scenario.marshall.max_displacement_mm;
+    let mut series = Vec::new();
+    for r in &d.fig13 {
+        series.push(svg::Series {
+            name: format!("{}: model curve", r.label),
+            points: r.points.clone(),
+        });
+        series.push(svg::Series {
+            name: format!(
+                "{}: model stage-II tangent, {:.2} deg",
+                r.label, r.angle_deg
+            ),
+            points: vec![(0.0, r.intercept), (umax, r.intercept + r.slope * umax)],
+        });
+        let ps = libm::tan(r.table3_deg.to_radians());
+        series.push(svg::Series {
+            name: format!(
+                "{}: Table 3 slope {} deg (through 0)",
+                r.label, r.table3_deg
+            ),
+            points: vec![(0.0, 0.0), (umax, ps * umax)],
+        });
+    }
+    svg::Chart {
+        title: "Fig 13 equivalent: stage-II tangents, model vs Table 3".into(),
+        x_label: "displacement (mm)".into(),
+        y_label: "force (kN)".into(),
+        log_x: false,
+        series,
+        markers: vec![],
+        marker_label: String::new(),
+    }
+}
+
+/// Film-modulus influence at 50 µm (Table 4) with the paper's values.
+fn table4(d: &ReportData) -> svg::Chart {
+    svg::Chart {
+        title: "Table 4: Marshall force at 3.8 mm vs film modulus (50 um film)".into(),
+        x_label: "film modulus E_f (Pa, log scale)".into(),
+        y_label: "force at 3.8 mm (kN)".into(),
+        log_x: true,
+        series: vec![svg::Series {
+            name: "model (calibrated at no film: 10.99 kN)".into(),
+            points: d.table4.clone(),
+        }],
+        markers: vec![(4e6, 11.11), (4e7, 11.73), (4e8, 11.75)],
+        marker_label: "Table 4 (paper)".into(),
+    }
+}
+
+/// The seed ensemble's F(3.8 mm): every specimen, the mean and its 95 % interval.
+fn ensemble(d: &ReportData) -> svg::Chart {
+    let f = &d.ensemble[0];
+    let s0 = d.scenario.specimen.seed as f64;
+    let line = |name: String, y: f64| svg::Series {
+        name,
+        points: vec![(s0, y), (s0 + 4.0, y)],
+    };
+    svg::Chart {
+        title: "Seed ensemble: force at 3.8 mm of 5 specimens (no film)".into(),
+        x_label: "specimen seed".into(),
+        y_label: "force at 3.8 mm (kN)".into(),
+        log_x: false,
+        series: vec![
+            line(format!("mean {:.3} kN", f.mean), f.mean),
+            line(
+                format!("95 % interval of the mean, low {:.3} kN", f.ci95_low),
+                f.ci95_low,
+            ),
+            line(
+                format!("95 % interval of the mean, high {:.3} kN", f.ci95_high),
+                f.ci95_high,
+            ),
+        ],
+        markers: f
+            .values
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (s0 + k as f64, *v))
+            .collect(),
+        marker_label: "one specimen".into(),
+    }
+}
+
+/// The Marshall curve under the boundary and kinematics options.
+fn options(d: &ReportData) -> svg::Chart {
+    let series = d
+        .options
+        .iter()
+        .map(|o| svg::Series {
+            name: o.label.into(),
+            points: o.points.clone(),
+        })
+        .collect();
+    force_chart(
+        "Marshall curve under the boundary and kinematics options",
+        series,
+        &d.scenario,
+    )
+}
