@@ -79,6 +79,10 @@ pub fn available() -> Option<f64> {
 
 /// Compare the sum of `needs` with `available` (`None`: no check); the
 /// error names the largest contribution's key.
+///
+/// # Errors
+///
+/// `BudgetError` naming the key of the largest need when the run cannot fit in the available memory.
 pub fn check(needs: &[Need], available: Option<f64>) -> Result<(), BudgetError> {
     let Some(avail) = available else {
         return Ok(());

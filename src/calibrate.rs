@@ -155,6 +155,10 @@ fn gap0_lower(template: &ContactInput) -> f64 {
 const GAP0_MAX_M: f64 = 0.05;
 
 /// Calibrate Lg0 and Eb to Table 2 for the readings of `template`.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn table2(template: &ContactInput) -> Result<Calibration, ContactError> {
     let lo = gap0_lower(template);
     let (ln_lo, ln_hi) = (lo.ln(), GAP0_MAX_M.ln());
@@ -289,11 +293,19 @@ fn feasible_set(
 }
 
 /// Is a given gap (e.g. Lg0 = 2h) inside the feasible set? Returns the Eb window there.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn window_at(template: &ContactInput, gap0: f64) -> Result<Option<(f64, f64)>, ContactError> {
     eb_window(template, gap0)
 }
 
 /// Calibrate every stiffness reading (72 combinations) for the reading matrix.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn all_readings(template: &ContactInput) -> Result<Vec<Calibration>, ContactError> {
     Readings::stiffness_combinations()
         .into_iter()
@@ -325,6 +337,10 @@ pub struct FixedGapFit {
 }
 
 /// Fit Eb alone at a fixed gap.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn table2_fixed_gap(template: &ContactInput, gap0: f64) -> Result<FixedGapFit, ContactError> {
     let (eb, _) = best_eb(template, gap0)?;
     let computed = all_k(template, gap0, eb)?;
@@ -355,6 +371,10 @@ pub struct Summary {
 }
 
 /// Run the calibration the CLI reports.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn summary(
     template: &ContactInput,
     matrix_thickness_m: f64,

@@ -3,6 +3,12 @@
 //! convergence, parse their reaction force and final positions, and compare
 //! with this crate's geometrically nonlinear solve of the same network.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries; engine atom ids parsed from their dumps are positive integers"
+)]
+
 use crate::decks::{self, LoadCase};
 use crate::network::Network;
 use crate::solver::corotational;
@@ -189,6 +195,10 @@ fn read_positions<'a>(
 }
 
 /// Run LAMMPS on `case` in `dir` with `np` MPI processes (1: no mpirun).
+///
+/// # Errors
+///
+/// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn run_lammps(
     case: &LoadCase,
     dir: &Path,
@@ -273,6 +283,10 @@ pub fn run_lammps(
 }
 
 /// Run YADE (`yade -n -x run.py`) on `case` in `dir`.
+///
+/// # Errors
+///
+/// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineResult, CrossError> {
     let yade = which("yade").ok_or(CrossError::Missing {
         engine: "yade",
@@ -333,6 +347,10 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
 }
 
 /// Our geometrically nonlinear answer: (upper-head force, displacements, seconds).
+///
+/// # Errors
+///
+/// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
     let net = &case.network;
     let n = net.nodes.len();
@@ -393,6 +411,10 @@ pub fn standard_columns() -> (LoadCase, f64) {
 
 /// The cross-check's load cases, defined once for the CLI, the tests and the
 /// bench: the scenario's specimen, an FCC block, simple cubic columns.
+///
+/// # Errors
+///
+/// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn standard_cases(
     sc: &crate::scenario::Scenario,
 ) -> Result<Vec<(String, LoadCase)>, CrossError> {
@@ -464,6 +486,10 @@ pub fn compare(
 
 /// The default specimen's load case: the canonical network with its Table 2
 /// element stiffness, the Marshall heads, u = 1e-5 m (an elastic step).
+///
+/// # Errors
+///
+/// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn default_case(sc: &crate::scenario::Scenario) -> Result<LoadCase, CrossError> {
     let (_, built) = crate::pipeline::specimen_and_network(sc)?;
     let radius = 0.5e-3 * sc.specimen.diameter_mm;

@@ -1,6 +1,12 @@
 //! Numbers in messages: a few significant digits, never 300 (a leaf module
 //! every layer may use).
 
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "the decimal exponent of a finite non-zero f64 lies in [-324, 308]; the decimals are clamped to [0, 12]"
+)]
+
 /// `x` with at most 6 significant digits: plain notation for 1e-4 ≤ |x| < 1e6,
 /// scientific otherwise; trailing zeros dropped; `NaN`, `inf`, `-inf` as such.
 pub fn fmt_num(x: f64) -> String {

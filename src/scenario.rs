@@ -157,6 +157,10 @@ impl Scenario {
     /// Parse YAML text laid over the canonical scenario (keys it does not
     /// give keep their canonical values), apply `--set key=value`
     /// overrides (a mapping value merges like a file section), validate.
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
     pub fn from_yaml(origin: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioError> {
         let mut value = parse_text("built-in canonical", CANONICAL_YAML)?;
         let user = parse_text(origin, text)?;
@@ -189,6 +193,10 @@ impl Scenario {
 
     /// Load from a file, or the canonical scenario when `path` is `None`.
     /// Files over [`MAX_SCENARIO_BYTES`] are refused without reading them whole.
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
     pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self, ScenarioError> {
         match path {
             None => Self::from_yaml("built-in canonical", CANONICAL_YAML, sets),
@@ -224,6 +232,10 @@ impl Scenario {
 
     /// Check every section's ranges (named keys), in the order of the file,
     /// so that the first key blamed is the one at fault.
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         Elastic::new(
             "particle",
@@ -603,4 +615,26 @@ fn apply_set(root: &mut serde_yaml::Value, arg: &str) -> Result<(), ScenarioErro
         cur = map.get_mut(&k).expect("inserted above");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{key_line, text_nesting};
+
+    #[test]
+    fn nesting_counts_flow_brackets_and_block_indentation() {
+        assert_eq!(text_nesting("a: 1\n"), 1);
+        assert_eq!(text_nesting("a:\n  b:\n    c: [1, [2]]\n"), 5);
+        // Brackets inside quotes and comments do not count.
+        assert_eq!(text_nesting("a: \"[[[[\" # [[[[\n"), 1);
+        assert!(text_nesting(&"[".repeat(100)) > 32);
+    }
+
+    #[test]
+    fn key_line_finds_block_keys_in_order() {
+        let t = "name: x\n# c\nparticle:\n  poisson_ratio: 0.2\n  youngs_modulus_pa: abc\nfilm:\n  youngs_modulus_pa: 1\n";
+        assert_eq!(key_line(t, &["particle", "youngs_modulus_pa"]), Some(5));
+        assert_eq!(key_line(t, &["film", "youngs_modulus_pa"]), Some(7));
+        assert_eq!(key_line(t, &["matrix"]), None);
+    }
 }

@@ -29,6 +29,10 @@ pub struct Curve {
 }
 
 /// k_total of `base` with δ and E_f replaced.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn k_total(base: &ContactInput, delta_um: f64, ef_pa: f64) -> Result<f64, ContactError> {
     let mut c = *base;
     c.delta_m = delta_um * 1e-6;
@@ -37,6 +41,10 @@ pub fn k_total(base: &ContactInput, delta_um: f64, ef_pa: f64) -> Result<f64, Co
 }
 
 /// Fig 5: δ = 0, 1, …, 50 µm for each E_f of [`FIG5_EF_PA`].
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn fig5(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
     FIG5_EF_PA
         .iter()
@@ -53,6 +61,10 @@ pub fn fig5(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
 }
 
 /// Fig 6: E_f = 10^5 … 10^10 Pa (10 points a decade) for each δ of [`FIG6_DELTA_UM`].
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn fig6(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
     FIG6_DELTA_UM
         .iter()

@@ -196,6 +196,10 @@ pub enum CaseError {
 }
 
 /// Read one case file.
+///
+/// # Errors
+///
+/// `CaseError` when the case file cannot be read or parsed, has no evaluator, or its model run fails.
 pub fn load_case(path: &Path) -> Result<Case, CaseError> {
     let ferr = |m: String| CaseError::File {
         path: path.display().to_string(),
@@ -229,6 +233,10 @@ pub fn load_case(path: &Path) -> Result<Case, CaseError> {
 }
 
 /// Read every `*.yaml` case in `dir`, sorted by id.
+///
+/// # Errors
+///
+/// `CaseError` when the case file cannot be read or parsed, has no evaluator, or its model run fails.
 pub fn load_all(dir: &Path) -> Result<Vec<Case>, CaseError> {
     let mut paths: Vec<_> = std::fs::read_dir(dir)
         .map_err(|source| CaseError::Read {
@@ -636,6 +644,10 @@ fn not_computable(case: &Case, _: &Scenario) -> Result<Vec<Computed>, CaseError>
 
 /// Evaluate `case` on scenario `sc` (the canonical one for the paper cases)
 /// with the case's own evaluator, and decide the verdict.
+///
+/// # Errors
+///
+/// `CaseError` when the case file cannot be read or parsed, has no evaluator, or its model run fails.
 pub fn evaluate(case: &Case, sc: &Scenario) -> Result<Outcome, CaseError> {
     let eval = evaluator(&case.id).ok_or_else(|| CaseError::Unknown(case.id.clone()))?;
     let computed = eval(case, sc)?;

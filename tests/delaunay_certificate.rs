@@ -7,6 +7,12 @@
 //! (5) V − E + F − T = 1 (a triangulated ball) with every point a vertex.
 //! Exact predicates (robust) decide (1)–(3). Five seeds, n = 1000, plus
 //! cylinders and a cube lattice (degenerate, cospherical input).
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_possible_wrap,
+    missing_docs,
+    reason = "small test sizes and ids, far below the target types' ranges; small test counts, far below i64::MAX; test helpers"
+)]
 use asphalt_dem::network::delaunay::{Delaunay, triangulate};
 use asphalt_dem::specimen::rng::{Random, Stream};
 use robust::{Coord3D, insphere, orient3d};

@@ -3,6 +3,10 @@
 //! only; ~3 s for 1000 points, too slow for the tool itself). Requirement:
 //! identical edge sets for 5 seeds at n = 1000 (random points in a cube) and
 //! for the default Marshall specimen's 1012 centres.
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "small test sizes and ids, far below the target types' ranges"
+)]
 use asphalt_dem::network::delaunay::triangulate;
 use asphalt_dem::pipeline::specimen_and_network;
 use asphalt_dem::scenario::Scenario;

@@ -1,5 +1,9 @@
 //! Eqn (2) of Rimša et al. (2014), WLF shift with c1 = 15, c2 = 160, Tref = 20 °C.
 //! Hand values: log a_T(60) = −15·40/200 = −3; log a_T(40) = −15·20/180 = −5/3.
+#![allow(
+    clippy::float_cmp,
+    reason = "exact equalities are what these checks assert (bit-identical results)"
+)]
 mod common;
 
 use approx::assert_relative_eq;

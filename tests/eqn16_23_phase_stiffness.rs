@@ -5,6 +5,10 @@
 //! * k23 = Ẽf π Rp² / δ = 50735667.174 · π · (3.55e-3)² / 50e-6 = 4.017445095572336e7 N/m (eqn 19);
 //! * k13 = k12 k23 / (k12 + k23) (series); eqn (20) as printed inverts the ratio;
 //! * eqn (23) equals eqn (6) with k45 = k23, k56 = k12.
+#![allow(
+    clippy::float_cmp,
+    reason = "exact equalities are what these checks assert (bit-identical results)"
+)]
 use approx::assert_relative_eq;
 use asphalt_dem::contact::phases::{self, Phase};
 use asphalt_dem::contact::total::{eqn23, series};

@@ -4,6 +4,10 @@
 //! (substitute u = √(R² − r²)). Requirement: agreement to ≤ 1e-12 relative
 //! for gaps 1 µm … 5 mm, R = 3.55 mm, both gap geometries; the closed form also
 //! matches a 40-digit evaluation (Python `decimal`).
+#![allow(
+    clippy::float_cmp,
+    reason = "exact equalities are what these checks assert (bit-identical results)"
+)]
 #![allow(clippy::excessive_precision)] // the 40-digit reference values are kept as computed
 
 use asphalt_dem::contact::GapGeometry;

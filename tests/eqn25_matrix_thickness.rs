@@ -1,5 +1,9 @@
 //! Eqn (25) of Rimša et al. (2014): h = r (k^(−1/3) − 1); r = 3.55 mm, k = 0.77
 //! → h = 0.32315411 mm (Python), printed 0.32 mm. Mastic factor 2 (§5.2).
+#![allow(
+    clippy::float_cmp,
+    reason = "exact equalities are what these checks assert (bit-identical results)"
+)]
 mod common;
 
 use approx::assert_relative_eq;

@@ -19,6 +19,11 @@
 //!   piecewise-linear strain is an approximation here, so the error falls
 //!   with Δt² (checked: halving Δt divides it by about 4) and is below 1e-5
 //!   relative at Δt = τ/100.
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "small test sizes and ids, far below the target types' ranges; non-negative by construction in this test"
+)]
 use asphalt_dem::solver::viscoelastic::{History, Relaxation};
 
 fn rel(a: f64, b: f64) -> f64 {

@@ -2,6 +2,10 @@
 //! unstructured grid whose sections have the announced sizes, every number
 //! parses, cells are lines (type 3) between existing points, and the data
 //! equal specimen.json's. (ParaView opens this format directly.)
+#![allow(
+    clippy::float_cmp,
+    reason = "exact equalities are what these checks assert (bit-identical results)"
+)]
 mod common;
 
 use std::process::Command;

@@ -1,4 +1,9 @@
 //! Helpers shared by the bench binaries (`mod common;`).
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "small test sizes and ids, far below the target types' ranges; non-negative by construction in this test"
+)]
 #![allow(dead_code)]
 
 use asphalt_dem::scenario::Scenario;

@@ -62,6 +62,10 @@ pub const QUADRATURE_RTOL: f64 = 1e-14;
 /// the integrand x / (g + x²/2 + …) peaks for thin gaps. The integrand is
 /// guarded: a non-finite value (which the crate silently turns into 0) is an
 /// error, and so is an error estimate above the target.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn integral_quadrature(
     geometry: GapGeometry,
     lg: f64,
@@ -118,6 +122,10 @@ pub fn integral_quadrature(
 /// `quadrature::integrate` with the integrand guarded: the crate replaces a
 /// non-finite integrand value by 0 without saying so; here the first such
 /// abscissa is recorded and the whole integration is an error.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn integrate_guarded<F: Fn(f64) -> f64>(
     f: F,
     a: f64,
@@ -150,6 +158,10 @@ pub fn integrate_guarded<F: Fn(f64) -> f64>(
 }
 
 /// The integral of eqn (22) by the chosen method, in m.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn integral(
     method: InterfaceIntegral,
     geometry: GapGeometry,

@@ -61,6 +61,10 @@ pub struct ContactResult {
 
 impl ContactInput {
     /// Check every range, naming the scenario keys.
+    ///
+    /// # Errors
+    ///
+    /// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
     pub fn validate(&self) -> Result<(), ContactError> {
         use crate::material::RangeError;
         self.particle.validate("particle")?;
@@ -111,6 +115,10 @@ impl ContactInput {
 }
 
 /// Stiffness of one connection element: every phase and k_total (eqns 6, 16–23).
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn element_stiffness(input: &ContactInput) -> Result<ContactResult, ContactError> {
     input.validate()?;
     let rd = input.readings;

@@ -144,3 +144,15 @@ pub fn non_finite_word(text: &str) -> Option<(usize, String)> {
 pub fn f17(x: f64) -> String {
     format!("{x:.16e}")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::non_finite_word;
+
+    #[test]
+    fn finds_non_finite_words_not_names_that_contain_them() {
+        assert_eq!(non_finite_word("a,b\n1,NaN\n"), Some((2, "NaN".into())));
+        assert_eq!(non_finite_word("x = -inf"), Some((1, "inf".into())));
+        assert_eq!(non_finite_word("e_inf info infinite 1e308"), None);
+    }
+}

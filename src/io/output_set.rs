@@ -283,6 +283,10 @@ fn read_record(path: &Path) -> Result<Record, IoError> {
 /// is consistent. A journal that cannot be completed (its temps were removed
 /// by hand, say) is left with its temps, unless it is `own`'s: the caller is
 /// about to write that whole set again, so it is discarded.
+///
+/// # Errors
+///
+/// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn recover(dir: &Path, own: Option<&str>) -> Result<(), IoError> {
     let list = match std::fs::read_dir(dir) {
         Ok(l) => l,
@@ -354,6 +358,10 @@ pub fn recover(dir: &Path, own: Option<&str>) -> Result<(), IoError> {
 /// existing directory. Directories it had to create for the check are removed
 /// again (a failing computation then leaves no trace; [`write_set`] creates
 /// them). Errors are [`IoError::OutDir`] (a user-input error).
+///
+/// # Errors
+///
+/// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn preflight(dir: &Path, names: &[&str]) -> Result<(), IoError> {
     if dir.exists() && !dir.is_dir() {
         return Err(out_dir(dir, "exists and is not a directory"));
@@ -408,6 +416,10 @@ fn check_targets<'a>(dir: &Path, names: impl Iterator<Item = &'a str>) -> Result
 /// commit point leaves the previous set and removes the temporaries; after it
 /// (a failed rename), the journal stays and the next write or read completes
 /// the set.
+///
+/// # Errors
+///
+/// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn write_set(
     dir: &Path,
     command: &str,
@@ -475,6 +487,10 @@ pub fn write_set(
 /// files its manifest lists, in the manifest's order, each checked against
 /// the manifest's size and hash. Errors when there is no manifest or a file
 /// does not match it.
+///
+/// # Errors
+///
+/// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn read_set(dir: &Path, command: &str) -> Result<Vec<(String, Vec<u8>)>, IoError> {
     if !valid_command(command) {
         return Err(set_err(dir, format!("invalid command name {command:?}")));

@@ -71,6 +71,10 @@ fn bounds(c: &Chart) -> (f64, f64, f64, f64) {
 }
 
 /// Draw `chart` to an SVG string (900 × 560 px).
+///
+/// # Errors
+///
+/// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
     let perr = |e: String| IoError::Plot {
         name: name.to_owned(),

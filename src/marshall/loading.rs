@@ -15,6 +15,11 @@
 //! specimen to the form of the metal plates", Fig 8). See [`rigid_heads`] for
 //! the seating and [`super::run`] for the active-set solve.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries"
+)]
+
 use super::MarshallError;
 
 /// Nodes under the heads.
@@ -27,6 +32,10 @@ pub struct Heads {
 }
 
 /// Select the head nodes of a specimen of radius `radius` (m) with band depth `band` (m).
+///
+/// # Errors
+///
+/// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn heads(
     nodes: &[[f64; 3]],
     radius: f64,
@@ -112,6 +121,10 @@ pub struct HeadGeometry {
 /// the `seat_contacts`-th particle it reaches; the particles reached by then
 /// touch it stress-free (the specimen's surface irregularity is taken up at
 /// seating), the others keep the gap g − d_s |n_z| > 0. u = 0 is this state.
+///
+/// # Errors
+///
+/// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn rigid_heads(
     nodes: &[[f64; 3]],
     radii: &[f64],

@@ -191,6 +191,10 @@ impl MarshallError {
 }
 
 /// Check the section against the specimen size.
+///
+/// # Errors
+///
+/// `RangeError` naming the key and its allowed range.
 pub fn validate(
     cfg: &MarshallConfig,
     specimen_diameter_mm: f64,
@@ -346,6 +350,10 @@ pub struct Outcome {
 
 /// Run the Marshall test on a built network through a chosen solution path
 /// (`None`: the one the input's geometry selects; the tests compare paths).
+///
+/// # Errors
+///
+/// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn simulate(
     input: &MarshallInput,
     built: Built,
@@ -384,7 +392,9 @@ pub fn simulate(
         match input.network.stiffness {
             crate::network::StiffnessRule::Uniform => {
                 let (last, k) = cache.get();
-                if last == eb {
+                #[allow(clippy::float_cmp, reason = "a cache keyed on the exact modulus")]
+                let hit = last == eb;
+                if hit {
                     return Ok(k);
                 }
                 let k = crate::contact::element_stiffness(&c)?.k_total;

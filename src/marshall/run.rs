@@ -36,6 +36,11 @@
 //! The Marshall force is the vertical force the upper head applies,
 //! F = Σ over its tied nodes of the element forces' z components (compression > 0).
 
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries"
+)]
+
 use super::loading::{Candidate, Heads, RigidHeads};
 use super::{Formulation, MarshallError};
 use crate::network::{Element, Network};
@@ -195,6 +200,10 @@ fn reference(p: &Problem) -> Result<(f64, Vec<f64>), MarshallError> {
 
 /// Run the test (bands: the fast paths of the module doc; rigid heads:
 /// [`run_stepping`]).
+///
+/// # Errors
+///
+/// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
     if p.contact.is_some() {
         return run_stepping(p);
@@ -401,6 +410,10 @@ const MAX_CONTACT_PASSES: usize = 100;
 /// The general path: per step, the incremental (hereditary) or total
 /// (secant) equilibrium with the nodes tied to the heads prescribed; with
 /// rigid heads the tie set follows the unilateral contact (module doc).
+///
+/// # Errors
+///
+/// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
     let els = &p.network.elements;
     let n_nodes = p.network.nodes.len();
@@ -591,6 +604,10 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
 ///   a_n = Σ (e^(−Δt/τ) h_m − c_m ε_n) of the recursive update (f is affine
 ///   in ε within a step), i.e. a spring of stiffness κ E_incr and rest length
 ///   L0 − a_n/E_incr; the histories are advanced with the converged ε.
+///
+/// # Errors
+///
+/// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
     let s = setup(p);
     let els = &p.network.elements;

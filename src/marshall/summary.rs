@@ -69,7 +69,12 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         .iter()
         .zip(&c.f_bottom)
         .skip(1)
-        .map(|(a, b)| if a == b { 0.0 } else { ((a - b) / a).abs() })
+        // Exactly equal (both zero before the heads touch): no mismatch.
+        .map(|(a, b)| {
+            #[allow(clippy::float_cmp, reason = "an exact tie, not a tolerance")]
+            let same = a == b;
+            if same { 0.0 } else { ((a - b) / a).abs() }
+        })
         .fold(0.0, f64::max);
     Summary {
         force_at_3_8mm_kn: f38,

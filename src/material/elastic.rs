@@ -25,6 +25,10 @@ impl Elastic {
     /// E must be finite and positive; ν must lie in the open interval (−1, 0.5)
     /// (at ν = 0.5 the confined modulus of eqn (10) is still finite, but the
     /// solid is incompressible and the bar model of §4.2 no longer applies).
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn new(
         field: &str,
         youngs_modulus_pa: f64,
@@ -47,6 +51,10 @@ impl Elastic {
     }
 
     /// Check the ranges; `field` is the scenario section, e.g. `particle`.
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
         super::require_modulus(
             &format!("{field}.youngs_modulus_pa"),

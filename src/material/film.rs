@@ -21,6 +21,10 @@ impl Default for FilmLaw {
 
 impl FilmLaw {
     /// Check: B > 0, m finite.
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
         require_positive(&format!("{field}.b"), self.b)?;
         if !self.m.is_finite() {

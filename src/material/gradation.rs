@@ -59,6 +59,10 @@ impl Gradation {
 
     /// Check the table: equal lengths, ≥ 2 sieves, sizes positive and strictly
     /// increasing, percentages within [0, 100] and non-decreasing, cutoff ≥ 0.
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
         let n = self.sieves_mm.len();
         if n < 2 {

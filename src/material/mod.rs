@@ -52,6 +52,10 @@ impl RangeError {
 pub const MAX_MODULUS_PA: f64 = 1e13;
 
 /// `Ok(())` when `value` is a modulus in (0, [`MAX_MODULUS_PA`]].
+///
+/// # Errors
+///
+/// `RangeError` naming the key and its allowed range.
 pub fn require_modulus(field: &str, value: f64) -> Result<(), RangeError> {
     if value.is_finite() && value > 0.0 && value <= MAX_MODULUS_PA {
         Ok(())
@@ -65,6 +69,10 @@ pub fn require_modulus(field: &str, value: f64) -> Result<(), RangeError> {
 }
 
 /// `Ok(())` when `value` is finite and in [lo, hi] (`what` states the range in words).
+///
+/// # Errors
+///
+/// `RangeError` naming the key and its allowed range.
 pub fn require_in(field: &str, value: f64, lo: f64, hi: f64, what: &str) -> Result<(), RangeError> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
@@ -74,6 +82,10 @@ pub fn require_in(field: &str, value: f64, lo: f64, hi: f64, what: &str) -> Resu
 }
 
 /// `Ok(())` when `value` is finite and strictly positive.
+///
+/// # Errors
+///
+/// `RangeError` naming the key and its allowed range.
 pub fn require_positive(field: &str, value: f64) -> Result<(), RangeError> {
     if value.is_finite() && value > 0.0 {
         Ok(())

@@ -59,6 +59,10 @@ impl Prony {
     }
 
     /// Check: E0 > 0, every α in [0, 1], Σα < 1, every τ > 0.
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
         super::require_modulus(&format!("{field}.e0_pa"), self.e0_pa)?;
         let mut sum = 0.0;

@@ -32,6 +32,10 @@ impl Default for Wlf {
 
 impl Wlf {
     /// Check: c1 in (0, 1e3], c2 in (0, 1e4] K, Tref in [−273.15, 1e3] °C.
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
         super::require_in(
             &format!("{field}.c1"),
@@ -60,6 +64,10 @@ impl Wlf {
     /// Check that `t_c` lies where eqn (2) gives a usable shift: c2 + T − Tref > 0
     /// (the pole) and |log10 a_T| ≤ [`MAX_LOG10_SHIFT`], so that every
     /// relaxation time τ·a_T and every ratio Δt/(τ·a_T) stays inside f64's range.
+    ///
+    /// # Errors
+    ///
+    /// `RangeError` naming the key and its allowed range.
     pub fn validate_temperature(&self, field: &str, t_c: f64) -> Result<(), RangeError> {
         let (lo, hi) = self.temperature_range();
         if t_c.is_finite() && t_c >= lo && t_c <= hi {

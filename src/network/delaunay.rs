@@ -19,6 +19,13 @@
 //! brute force (empty circumspheres, convex hull closure) and against an
 //! independent implementation.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::float_cmp,
+    reason = "point and tetrahedron ids are u32 (specimens are validated below 2^31 particles; the memory check refuses networks near 2^32 tetrahedra); Hilbert coordinates are clamped to [0, 2^BITS) before their cast; duplicate points are exactly equal coordinates"
+)]
+
 use robust::{Coord3D, insphere, orient3d};
 
 /// The symbolic vertex at infinity.
@@ -359,6 +366,10 @@ impl<'a> Builder<'a> {
 }
 
 /// Triangulate `pts`.
+///
+/// # Errors
+///
+/// `DelaunayError` when the points are degenerate, coincide, or are not finite.
 pub fn triangulate(pts: &[[f64; 3]]) -> Result<Delaunay, DelaunayError> {
     for (i, p) in pts.iter().enumerate() {
         if p.iter().any(|x| !x.is_finite()) {

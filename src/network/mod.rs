@@ -131,6 +131,10 @@ pub struct Built {
 }
 
 /// Element stiffness under the chosen rule.
+///
+/// # Errors
+///
+/// `NetworkError` when the triangulation, the selection, an element stiffness or the rigidity check fails.
 pub fn element_k(
     cfg: &NetworkConfig,
     base: &crate::contact::ContactInput,
@@ -152,6 +156,10 @@ pub fn element_k(
 }
 
 /// Check the section's ranges.
+///
+/// # Errors
+///
+/// `RangeError` naming the key and its allowed range.
 pub fn validate(cfg: &NetworkConfig) -> Result<(), crate::material::RangeError> {
     use crate::material::{RangeError, require_positive};
     if cfg.min_per_node < 3 {
@@ -167,6 +175,10 @@ pub fn validate(cfg: &NetworkConfig) -> Result<(), crate::material::RangeError> 
 }
 
 /// Triangulate the specimen, select elements, give them stiffness, check rigidity.
+///
+/// # Errors
+///
+/// `NetworkError` when the triangulation, the selection, an element stiffness or the rigidity check fails.
 pub fn build(
     sp: &crate::specimen::Specimen,
     cfg: &NetworkConfig,

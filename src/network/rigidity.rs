@@ -13,6 +13,11 @@
 //! means a mechanism; its mode shape (from inverse iteration on K + ε I)
 //! names the nodes that move.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries"
+)]
+
 use super::Element;
 use crate::solver::{Dofs, SpdSolver, assemble};
 use serde::Serialize;
@@ -175,6 +180,10 @@ fn moving_nodes(dofs: &Dofs, x: &[f64], n_nodes: usize) -> Vec<u32> {
 }
 
 /// Check that the network has exactly six zero-energy modes.
+///
+/// # Errors
+///
+/// `RigidityError` naming the nodes when the network is not rigid.
 pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport, RigidityError> {
     if nodes.len() < 4 {
         return Err(RigidityError::TooSmall(nodes.len()));

@@ -16,6 +16,10 @@ fn len(p: &[[f64; 3]], (i, j): (u32, u32)) -> f64 {
 }
 
 /// Choose the element node pairs from the Delaunay edges (sorted output).
+///
+/// # Errors
+///
+/// `NetworkError` when the triangulation, the selection, an element stiffness or the rigidity check fails.
 pub fn select(
     cfg: &NetworkConfig,
     nodes: &[[f64; 3]],

@@ -1,5 +1,11 @@
 //! Statistics of a network: counts, coordination, length and gap distributions.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "histogram bins: a value in [min, max] maps to 0..=10 before the cast"
+)]
+
 use super::Network;
 use serde::Serialize;
 

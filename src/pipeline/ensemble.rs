@@ -56,6 +56,10 @@ pub fn stat(name: &'static str, v: Vec<f64>) -> Stat {
 }
 
 /// Run `n` seeds starting at the scenario's seed; `progress(k)` is called after each.
+///
+/// # Errors
+///
+/// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn ensemble(
     sc: &Scenario,
     n: usize,

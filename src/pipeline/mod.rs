@@ -112,11 +112,19 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
 }
 
 /// Check [`memory_needs`] against the memory available now.
+///
+/// # Errors
+///
+/// `BudgetError` naming the key of the largest need when the run cannot fit in the available memory.
 pub fn check_memory(sc: &Scenario, stage: Stage) -> Result<(), BudgetError> {
     crate::budget::check(&memory_needs(sc, stage), crate::budget::available())
 }
 
 /// Pack the specimen and build its network.
+///
+/// # Errors
+///
+/// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn specimen_and_network(sc: &Scenario) -> Result<(Specimen, Built), PipelineError> {
     check_memory(sc, Stage::Network)?;
     let sp = specimen::build(
@@ -129,12 +137,20 @@ pub fn specimen_and_network(sc: &Scenario) -> Result<(Specimen, Built), Pipeline
 }
 
 /// Check the memory of a Marshall run, then run it on an already built network.
+///
+/// # Errors
+///
+/// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn simulate_on(sc: &Scenario, built: Built) -> Result<Outcome, PipelineError> {
     simulate_path(sc, built, None)
 }
 
 /// [`simulate_on`] through a chosen solution path (`None`: the one the
 /// scenario's geometry selects); the tests compare the paths.
+///
+/// # Errors
+///
+/// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn simulate_path(
     sc: &Scenario,
     built: Built,
@@ -145,6 +161,10 @@ pub fn simulate_path(
 }
 
 /// Build the specimen and network, then run the Marshall test.
+///
+/// # Errors
+///
+/// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
     check_memory(sc, Stage::Marshall)?;
     let (_, built) = specimen_and_network(sc)?;
@@ -158,6 +178,10 @@ pub const CALIBRATION_ITERATIONS: usize = 50;
 /// the no-film specimen gives Table 4's 10.99 kN at 3.8 mm (fixed point on
 /// s ← s · 10.99 / F(s); F is nearly proportional to s, so it converges in a
 /// few iterations to a relative change below 1e-13). An error when it does not.
+///
+/// # Errors
+///
+/// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineError> {
     let mut s = sc.clone();
     s.marshall.modulus = ModulusSource::Prony;

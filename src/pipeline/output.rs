@@ -53,6 +53,10 @@ pub fn ensemble_text(st: &[Stat]) -> String {
 }
 
 /// All output files, prepared in memory.
+///
+/// # Errors
+///
+/// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoError> {
     let c = &o.curve;
     let rows: Vec<Vec<f64>> = (0..c.t.len())

@@ -22,6 +22,10 @@ pub struct StiffnessReport {
 }
 
 /// Evaluate the scenario's connection element.
+///
+/// # Errors
+///
+/// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn stiffness_report(sc: &Scenario) -> Result<StiffnessReport, ContactError> {
     let input = sc.contact_input();
     Ok(StiffnessReport {

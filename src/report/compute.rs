@@ -92,6 +92,10 @@ const ENSEMBLE_SEEDS: usize = 5;
 
 /// Run everything the report shows for the cases in `cases_dir` (the
 /// repository root is its parent: docs/ is read from there).
+///
+/// # Errors
+///
+/// `ReportError` when a case, a model run, a figure or an included file fails.
 pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
     let sc = Scenario::canonical();
     let outcomes = verification::load_all(cases_dir)?

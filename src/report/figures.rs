@@ -18,6 +18,10 @@ pub fn force_chart(title: &str, series: Vec<svg::Series>, sc: &Scenario) -> svg:
 }
 
 /// Every figure but REPORT.md, in [`super::FILE_NAMES`] order.
+///
+/// # Errors
+///
+/// `ReportError` when a case, a model run, a figure or an included file fails.
 pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let charts = [
         (

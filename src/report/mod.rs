@@ -61,6 +61,10 @@ pub const FILE_NAMES: &[&str] = &[
 ];
 
 /// Build the report files (name, bytes) for the cases in `cases_dir`.
+///
+/// # Errors
+///
+/// `ReportError` when a case, a model run, a figure or an included file fails.
 pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let data = compute(cases_dir)?;
     let mut files = vec![("REPORT.md".to_owned(), render::markdown(&data).into_bytes())];

@@ -107,6 +107,10 @@ fn analyse(
 
 impl SpdSolver {
     /// Factorise the n × n matrix given by its lower-triangle triplets (duplicates are summed).
+    ///
+    /// # Errors
+    ///
+    /// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
     pub fn new(n: usize, lower: &[(usize, usize, f64)]) -> Result<Self, SolveError> {
         let matrix = build(n, lower)?;
         let (symbolic, ordering) = analyse(n, lower, &matrix)?;
@@ -124,6 +128,10 @@ impl SpdSolver {
     }
 
     /// Refactorise a matrix with the same pattern, reusing the symbolic analysis.
+    ///
+    /// # Errors
+    ///
+    /// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
     pub fn refactor(&mut self, lower: &[(usize, usize, f64)]) -> Result<(), SolveError> {
         let matrix = build(self.n, lower)?;
         self.values = factor(&self.symbolic, &matrix, self.n)?;

@@ -35,6 +35,10 @@ pub fn geometry(nodes: &[[f64; 3]], u: &[f64], e: &Element) -> ([f64; 3], f64) {
 /// Solve for equilibrium with the dofs marked in `prescribed` (3 per node) held at
 /// the values of `u0`; free dofs start from `u0` too. Stops when the largest
 /// free-dof residual is below `tol` (N) or after `max_iter` iterations.
+///
+/// # Errors
+///
+/// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
 pub fn solve(
     nodes: &[[f64; 3]],
     elements: &[Element],

@@ -1,5 +1,12 @@
 //! A uniform cell list for overlap queries between spheres.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_possible_wrap,
+    reason = "cell coordinates are clamped to [0, dims) before their casts, and the grid is bounded by the lattice and memory checks"
+)]
+
 /// Spheres binned into cubic cells of side `h` (≥ the largest diameter).
 ///
 /// The grid is dense (a vector of cells) when it has at most [`DENSE_CELLS`]
@@ -108,5 +115,38 @@ impl Cells {
             }
         }
         false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Cells, DENSE_CELLS, cell_count};
+
+    #[test]
+    fn dense_and_sparse_grids_answer_alike() {
+        let pts = [[0.1, 0.2, 0.3], [0.15, 0.2, 0.3], [0.9, 0.9, 0.9]];
+        // Side 0.1 → 1000 cells (dense); side 1e-3 over a 1 m box → 1e9 cells (sparse).
+        for (h, dense) in [(0.1, true), (1e-3, false)] {
+            let mut c = Cells::new([0.0; 3], [1.0; 3], h);
+            assert_eq!(cell_count([0.0; 3], [1.0; 3], h) <= DENSE_CELLS as f64, dense);
+            for (i, p) in pts.iter().enumerate() {
+                c.insert(i as u32, *p);
+            }
+            let near = |c: &Cells, p| {
+                let mut ids = Vec::new();
+                c.any_near(p, |id| {
+                    ids.push(id);
+                    false
+                });
+                ids.sort_unstable();
+                ids
+            };
+            if dense {
+                assert_eq!(near(&c, pts[0]), vec![0, 1]);
+            }
+            assert_eq!(near(&c, pts[2]), vec![2]);
+            c.remove(2, pts[2]);
+            assert!(near(&c, pts[2]).is_empty());
+        }
     }
 }

@@ -158,6 +158,10 @@ pub enum SpecimenError {
 pub const RANDOM_CLOSE_PACKING: f64 = 0.64;
 
 /// Build the specimen of a scenario.
+///
+/// # Errors
+///
+/// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn build(
     cfg: &SpecimenConfig,
     diameter_m: f64,
@@ -243,6 +247,10 @@ pub const MAX_LATTICE_SITES: f64 = 1e9;
 
 /// Checks that need the particle diameter `d_m` (m): the mean-size packing's
 /// lattice scan stays within [`MAX_LATTICE_SITES`].
+///
+/// # Errors
+///
+/// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn validate_with_diameter(cfg: &SpecimenConfig, d_m: f64) -> Result<(), SpecimenError> {
     validate(cfg)?;
     let scan = lattice_sites_estimate(cfg, d_m);
@@ -263,6 +271,10 @@ pub fn validate_with_diameter(cfg: &SpecimenConfig, d_m: f64) -> Result<(), Spec
 }
 
 /// Check the section's ranges.
+///
+/// # Errors
+///
+/// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn validate(cfg: &SpecimenConfig) -> Result<(), SpecimenError> {
     use crate::material::{RangeError, require_in, require_positive};
     require_in(

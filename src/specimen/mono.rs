@@ -11,6 +11,11 @@
 //! The density (≈ 37 % for the paper's 1012 spheres of 7.1 mm) is well below
 //! hard-sphere freezing (49 %), so the result is a random, liquid-like packing.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries; lattice counts are bounded by MAX_LATTICE_SITES; u64 draws index a usize range on 64-bit targets"
+)]
+
 use super::cells::Cells;
 use super::rng::{Random, Stream};
 use super::{Cylinder, RANDOM_CLOSE_PACKING, Specimen, SpecimenConfig, SpecimenError};
@@ -108,6 +113,10 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// Build the mean-size packing.
+///
+/// # Errors
+///
+/// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, SpecimenError> {
     let n = cfg.particles;
     let r = 0.5 * d;

@@ -10,12 +10,21 @@
 //! first admissible one without overlap is kept. When a particle finds no
 //! place the packing fails, reporting the fraction reached.
 
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries"
+)]
+
 use super::cells::Cells;
 use super::rng::{Random, Stream};
 use super::{Cylinder, Specimen, SpecimenConfig, SpecimenError};
 use crate::material::Gradation;
 
 /// Draw the diameters (m), largest first.
+///
+/// # Errors
+///
+/// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn draw_sizes(
     cfg: &SpecimenConfig,
     cyl: Cylinder,
@@ -62,6 +71,10 @@ pub fn draw_sizes(
 }
 
 /// Build the polydisperse packing.
+///
+/// # Errors
+///
+/// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, g: &Gradation) -> Result<Specimen, SpecimenError> {
     let sizes = draw_sizes(cfg, cyl, g)?;
     let dmax = sizes.first().copied().unwrap_or(0.0);
