@@ -2,13 +2,13 @@
 //! the mean diameter 7.1 mm in a 101.6 × 63.5 mm cylinder, "1012 nodes and
 //! 4812 elements". Requirements: exactly 1012 nodes and 4812 elements; no two
 //! centres closer than D; every centre inside the cylinder; the network rigid
-//! (exactly 6 zero-energy modes); specimen.json bit-identical across runs and
-//! thread counts, and equal to the golden hash.
+//! (exactly 6 zero-energy modes); specimen.json and specimen.vtk bit-identical
+//! across runs and equal to the golden hash (up to the solver's last bits in
+//! the rigidity ratio, see the hash test).
 mod common;
 
 use asphalt_dem::pipeline::specimen_and_network;
 use asphalt_dem::scenario::Scenario;
-use std::process::Command;
 
 /// FNV-1a, 64 bit (stable across Rust versions, unlike std's hasher).
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -41,20 +41,56 @@ fn default_specimen_has_the_papers_counts_and_is_rigid() {
     // Volume fraction: 1012 spheres of 7.1 mm in the cylinder = 36.84 % (errata E-77).
     assert!((b.stats.volume_fraction - 0.36838603506603335).abs() < 1e-12);
     assert!(b.stats.coordination_min >= 6);
-    insta::with_settings!({snapshot_path => common::root().join("golden"), prepend_module_to_snapshot => false, omit_expression => true}, {
-        insta::assert_json_snapshot!("specimen_default_stats", b.stats);
-    });
+    common::assert_golden_json("specimen_default_stats", &b.stats);
 }
 
+/// The keys of specimen.json that carry the rigidity ratio λ_min/max K_ii: an
+/// inverse iteration with faer's Cholesky, so its last bits depend on the CPU
+/// (4.3e-14 relative between AVX2 and Nehalem).
+const SOLVER_KEYS: [&str; 2] = ["\"rigidity_lambda_min_ratio\": ", "\"lambda_min_ratio\": "];
+
+/// specimen.json with the solver's numbers ([`SOLVER_KEYS`]) checked against
+/// the golden network stats within [`common::GOLDEN_REL_TOL`] and replaced by
+/// the golden's, so that the hash guards every other byte exactly.
+fn without_solver_noise(json: &[u8]) -> Vec<u8> {
+    let golden = common::golden_json("specimen_default_stats")["rigidity_lambda_min_ratio"]
+        .as_f64()
+        .unwrap();
+    let mut text = String::from_utf8(json.to_vec()).unwrap();
+    for key in SOLVER_KEYS {
+        let at = text
+            .find(key)
+            .unwrap_or_else(|| panic!("specimen.json has no {key}"))
+            + key.len();
+        let len = text[at..].find([',', '\n', '}']).unwrap();
+        let ours: f64 = text[at..at + len].parse().unwrap();
+        let r = common::rel_diff(golden, ours);
+        assert!(
+            r <= common::GOLDEN_REL_TOL,
+            "specimen.json {key}{ours:?}, golden {golden:?}: relative difference {r:.2e}"
+        );
+        text.replace_range(at..at + len, &serde_json::to_string(&golden).unwrap());
+    }
+    text.into_bytes()
+}
+
+/// Three runs give the same bytes (exact: one machine, one thread: faer is
+/// built without rayon and the tool spawns no threads, see
+/// tests/marshall_outputs.rs). The golden hash: specimen.vtk is hashed as it
+/// is, because it is the same on every CPU (positions and radii come from the
+/// packing, which is sequential f64 arithmetic with `libm` and no solver:
+/// identical bytes under an emulated Nehalem); specimen.json carries the
+/// rigidity ratio, which differs in its last bits, so that number is compared
+/// within the golden tolerance and the rest hashed. Under a cargo runner
+/// (`qemu-x86_64 -cpu Nehalem`) the CLI runs emulated too (`common::cli`).
 #[test]
-fn specimen_json_is_bit_identical_across_runs_and_threads() {
+fn specimen_json_is_bit_identical_across_runs_and_equal_to_the_golden_hash() {
     let base = std::env::temp_dir().join(format!("asphalt-dem-spec-{}", std::process::id()));
     let mut outs = Vec::new();
-    for (run, threads) in [(0, "1"), (1, "2"), (2, "2")] {
+    for run in 0..3 {
         let d = base.join(format!("r{run}"));
-        let o = Command::new(common::bin())
+        let o = common::cli()
             .args(["specimen", "--out", d.to_str().unwrap()])
-            .env("RAYON_NUM_THREADS", threads)
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -66,7 +102,7 @@ fn specimen_json_is_bit_identical_across_runs_and_threads() {
     assert!(outs.windows(2).all(|w| w[0] == w[1]));
     let h = format!(
         "specimen.json fnv1a64 {:016x}, specimen.vtk fnv1a64 {:016x}",
-        fnv1a(&outs[0].0),
+        fnv1a(&without_solver_noise(&outs[0].0)),
         fnv1a(&outs[0].1)
     );
     insta::with_settings!({snapshot_path => common::root().join("golden"), prepend_module_to_snapshot => false, omit_expression => true}, {

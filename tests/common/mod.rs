@@ -43,10 +43,170 @@ pub fn check_case(id: &str) -> Outcome {
     if case.verdict == Verdict::NotReproducible {
         assert!(case.reason.is_some());
     }
-    insta::with_settings!({snapshot_path => root().join("golden"), prepend_module_to_snapshot => false, omit_expression => true}, {
-        insta::assert_json_snapshot!(id, out);
-    });
+    assert_golden_json(id, &out);
     out
+}
+
+/// Relative tolerance of a golden number. faer picks its SIMD kernels (AVX2,
+/// SSE2, ...) at run time, so what goes through the linear solver differs in
+/// the last bits from CPU to CPU: between AVX2 and an emulated Nehalem (no AVX)
+/// the golden numbers differ by at most 2.1e-13 relative (a percentage that is
+/// the difference of two forces, `text_marshall_percentages`), F(3.8 mm) by
+/// 8.1e-16 (docs/model.md, "Determinism"). 1e-11 leaves a factor 50. No golden
+/// number is near zero (the smallest, a gap of 4.5e-7 m, is geometry without
+/// the solver), so there is no absolute floor.
+pub const GOLDEN_REL_TOL: f64 = 1e-11;
+
+/// Should the golden files be rewritten (through insta, as before)? Yes when
+/// `UPDATE_GOLDEN=1` or `INSTA_UPDATE` is set (other than `no`): insta then
+/// compares exactly and writes `.snap.new` (`INSTA_UPDATE=always`: the `.snap`).
+pub fn golden_update() -> bool {
+    std::env::var("UPDATE_GOLDEN").as_deref() == Ok("1")
+        || std::env::var("INSTA_UPDATE").is_ok_and(|v| v != "no")
+}
+
+/// Compare `value`, serialised to JSON, with `golden/<name>.snap`: keys,
+/// array lengths, strings, booleans, nulls and integers exactly, floating-point
+/// numbers within [`GOLDEN_REL_TOL`] (relative to the larger magnitude); the
+/// worst difference is printed. Without the file, or under [`golden_update`],
+/// insta's `assert_json_snapshot!` runs as before (it writes the file).
+pub fn assert_golden_json<T: serde::Serialize>(name: &str, value: &T) {
+    let path = root().join("golden").join(format!("{name}.snap"));
+    if golden_update() || !path.exists() {
+        insta::with_settings!({snapshot_path => root().join("golden"), prepend_module_to_snapshot => false, omit_expression => true}, {
+            insta::assert_json_snapshot!(name, value);
+        });
+        return;
+    }
+    let text = std::fs::read_to_string(&path).unwrap();
+    let golden: serde_json::Value = serde_json::from_str(snap_body(&text))
+        .unwrap_or_else(|e| panic!("golden/{name}.snap: the body is not JSON: {e}"));
+    let ours = serde_json::to_value(value).unwrap();
+    let worst = compare_json(&golden, &ours).unwrap_or_else(|e| {
+        panic!(
+            "golden/{name}.snap differs at {e} (numbers within {GOLDEN_REL_TOL:e} relative); \
+             rewrite with INSTA_UPDATE=always if the change is intended"
+        )
+    });
+    if worst.rel == 0.0 {
+        eprintln!("golden/{name}.snap: matches, every number identical");
+    } else {
+        eprintln!(
+            "golden/{name}.snap: matches; worst relative difference {:.2e} at {} (tolerance {GOLDEN_REL_TOL:e})",
+            worst.rel, worst.at
+        );
+    }
+}
+
+/// Compare a golden JSON value with ours as [`assert_golden_json`] does:
+/// the worst relative difference of the numbers, or where they differ.
+pub fn compare_json(golden: &serde_json::Value, ours: &serde_json::Value) -> Result<Worst, String> {
+    let mut worst = Worst::default();
+    json_close(golden, ours, "$", &mut worst)?;
+    Ok(worst)
+}
+
+/// The golden JSON of `golden/<name>.snap`.
+pub fn golden_json(name: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(root().join("golden").join(format!("{name}.snap"))).unwrap();
+    serde_json::from_str(snap_body(&text)).unwrap()
+}
+
+/// The CLI as a command. Under a cargo runner for the target
+/// (`CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER`, e.g. `qemu-x86_64 -cpu
+/// Nehalem`, which the test process inherits) the CLI runs through the same
+/// runner, so an emulated test run emulates the CLI too.
+pub fn cli() -> std::process::Command {
+    let runner = std::env::var("CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER").unwrap_or_default();
+    let mut words = runner.split_whitespace();
+    match words.next() {
+        Some(program) => {
+            let mut c = std::process::Command::new(program);
+            c.args(words).arg(bin());
+            c
+        }
+        None => std::process::Command::new(bin()),
+    }
+}
+
+/// The body of an insta snapshot file: what follows the `---` header.
+pub fn snap_body(text: &str) -> &str {
+    let rest = text
+        .strip_prefix("---\n")
+        .expect("an insta snapshot starts with a `---` header");
+    let end = rest
+        .find("\n---\n")
+        .expect("an insta snapshot's header ends with `---`");
+    &rest[end + 5..]
+}
+
+/// The largest relative difference seen so far and where.
+#[derive(Default)]
+pub struct Worst {
+    pub rel: f64,
+    pub at: String,
+}
+
+/// Relative difference of two numbers (0 when equal, including both zero).
+pub fn rel_diff(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+fn json_close(
+    g: &serde_json::Value,
+    o: &serde_json::Value,
+    at: &str,
+    worst: &mut Worst,
+) -> Result<(), String> {
+    use serde_json::Value as V;
+    match (g, o) {
+        (V::Object(a), V::Object(b)) => {
+            let (ka, kb): (Vec<_>, Vec<_>) = (a.keys().collect(), b.keys().collect());
+            if ka != kb {
+                return Err(format!("{at}: keys {ka:?} golden, {kb:?} now"));
+            }
+            for (k, v) in a {
+                json_close(v, &b[k], &format!("{at}.{k}"), worst)?;
+            }
+            Ok(())
+        }
+        (V::Array(a), V::Array(b)) => {
+            if a.len() != b.len() {
+                return Err(format!("{at}: {} items golden, {} now", a.len(), b.len()));
+            }
+            for (i, (x, y)) in a.iter().zip(b).enumerate() {
+                json_close(x, y, &format!("{at}[{i}]"), worst)?;
+            }
+            Ok(())
+        }
+        (V::Number(a), V::Number(b)) => {
+            if (a.is_f64() || b.is_f64()) && a.as_f64().is_some() && b.as_f64().is_some() {
+                let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+                let r = rel_diff(x, y);
+                if r > worst.rel || worst.at.is_empty() {
+                    worst.rel = r;
+                    worst.at = at.to_string();
+                }
+                if r <= GOLDEN_REL_TOL {
+                    return Ok(());
+                }
+                return Err(format!(
+                    "{at}: {x:?} golden, {y:?} now (relative difference {r:.2e})"
+                ));
+            }
+            if a == b {
+                Ok(())
+            } else {
+                Err(format!("{at}: {a} golden, {b} now"))
+            }
+        }
+        _ if g == o => Ok(()),
+        _ => Err(format!("{at}: {g} golden, {o} now")),
+    }
 }
 
 /// Path of the built binary.
