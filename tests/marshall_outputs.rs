@@ -1,17 +1,20 @@
 //! `asphalt-dem marshall` writes curve.csv, summary.json, curve.svg and
-//! displacement.vtk, byte-identical across runs and thread counts; a seed
-//! ensemble reports mean, sd and 95 % interval; bad input exits 2 with the
-//! key named and nothing written.
+//! displacement.vtk, byte-identical across runs; a seed ensemble reports mean,
+//! sd and 95 % interval; bad input exits 2 with the key named and nothing
+//! written.
+//!
+//! The tool is single-threaded, so there is no thread count to vary: faer is
+//! built without its `rayon` feature (no rayon in Cargo.lock) and called with
+//! `Par::Seq` (src/solver/cholesky.rs), and src/ spawns no threads;
+//! `the_tool_is_single_threaded` keeps it so. Across CPUs the bytes differ in
+//! the last bits of the forces (faer's run-time SIMD dispatch, docs/model.md
+//! "Determinism"); on one machine they are identical, as tested here.
 mod common;
 
 use std::process::Command;
 
-fn run(args: &[&str], threads: &str) -> std::process::Output {
-    Command::new(common::bin())
-        .args(args)
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .unwrap()
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(common::bin()).args(args).output().unwrap()
 }
 
 #[test]
@@ -19,9 +22,9 @@ fn marshall_outputs_are_complete_and_deterministic() {
     let base = std::env::temp_dir().join(format!("asphalt-dem-marshall-{}", std::process::id()));
     let names = ["curve.csv", "summary.json", "curve.svg", "displacement.vtk"];
     let mut all = Vec::new();
-    for (k, th) in ["1", "2"].iter().enumerate() {
+    for k in 0..2 {
         let d = base.join(format!("r{k}"));
-        let o = run(&["marshall", "--out", d.to_str().unwrap()], th);
+        let o = run(&["marshall", "--out", d.to_str().unwrap()]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         all.push(
             names
@@ -50,10 +53,7 @@ fn marshall_outputs_are_complete_and_deterministic() {
 #[test]
 fn seed_ensemble_reports_statistics() {
     let d = std::env::temp_dir().join(format!("asphalt-dem-ens-{}", std::process::id()));
-    let o = run(
-        &["marshall", "--seeds", "3", "--out", d.to_str().unwrap()],
-        "1",
-    );
+    let o = run(&["marshall", "--seeds", "3", "--out", d.to_str().unwrap()]);
     assert!(o.status.success());
     let v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(d.join("ensemble.json")).unwrap()).unwrap();
@@ -109,10 +109,39 @@ fn bad_marshall_input() {
             args.extend(["--set", kv]);
         }
         args.extend(["--out", d.to_str().unwrap()]);
-        let o = run(&args, "1");
+        let o = run(&args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{set}: {err}");
         assert!(err.contains(needle), "{set}: {err}");
         assert!(!d.exists());
+    }
+}
+
+/// No parallelism can enter unnoticed: should rayon (faer's `rayon` feature)
+/// or a thread appear, the determinism tests above need a thread-count half.
+#[test]
+fn the_tool_is_single_threaded() {
+    let lock = std::fs::read_to_string(common::root().join("Cargo.lock")).unwrap();
+    assert!(
+        !lock.contains("name = \"rayon\""),
+        "rayon is in Cargo.lock: test the outputs at several thread counts"
+    );
+    let mut stack = vec![common::root().join("src")];
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let text = std::fs::read_to_string(&p).unwrap();
+                for needle in ["thread::spawn", "thread::scope", "rayon::", "Par::rayon"] {
+                    assert!(
+                        !text.contains(needle),
+                        "{} uses {needle}: test the outputs at several thread counts",
+                        p.display()
+                    );
+                }
+            }
+        }
     }
 }
