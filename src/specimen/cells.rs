@@ -128,7 +128,10 @@ mod tests {
         // Side 0.1 → 1000 cells (dense); side 1e-3 over a 1 m box → 1e9 cells (sparse).
         for (h, dense) in [(0.1, true), (1e-3, false)] {
             let mut c = Cells::new([0.0; 3], [1.0; 3], h);
-            assert_eq!(cell_count([0.0; 3], [1.0; 3], h) <= DENSE_CELLS as f64, dense);
+            assert_eq!(
+                cell_count([0.0; 3], [1.0; 3], h) <= DENSE_CELLS as f64,
+                dense
+            );
             for (i, p) in pts.iter().enumerate() {
                 c.insert(i as u32, *p);
             }
