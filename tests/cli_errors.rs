@@ -25,17 +25,17 @@ fn bad_values_exit_2_naming_key_and_range() {
         (
             "particle.youngs_modulus_pa=-3e10",
             "particle.youngs_modulus_pa",
-            "(0, 1e13]",
+            "[1, 1e13]",
         ),
         (
             "film.youngs_modulus_pa=0",
             "film.youngs_modulus_pa",
-            "(0, 1e13]",
+            "[1, 1e13]",
         ),
         (
             "interface.youngs_modulus_pa=-1",
             "interface.youngs_modulus_pa",
-            "(0, 1e13]",
+            "[1, 1e13]",
         ),
         (
             "particle.poisson_ratio=0.5",

@@ -114,7 +114,7 @@ fn huge_particle_modulus_is_an_error_for_every_command() {
     ] {
         rejects(
             &args,
-            &["particle.youngs_modulus_pa = 1e308", "(0, 1e13]"],
+            &["particle.youngs_modulus_pa = 1e308", "[1, 1e13]"],
             Some(&d),
         );
     }

@@ -4,11 +4,15 @@
 //! commands that run in well under a second (not the engines). Properties:
 //! never a panic, a hang, a non-finite output or a partial output set; every
 //! rejection exits 2 and names a key. Case counts are bounded (256 library
-//! cases, 48 `stiffness` runs, 12 `marshall` runs) to keep CI to about a minute.
+//! cases, 48 `stiffness` runs, 12 `marshall` runs) to keep CI to about a minute,
+//! and the seed is fixed (2014) so that every run tries the same cases; change
+//! the seed locally to explore further. Found so far: a particle modulus of
+//! 1e-308 underflowed k_total to 0 (now refused below 1 Pa).
 mod common;
 
 use asphalt_dem::scenario::{CANONICAL_YAML, Scenario};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::process::Command;
 
 /// Every scalar leaf of the canonical scenario as a dotted key (sequence
@@ -69,32 +73,60 @@ fn nasty() -> impl Strategy<Value = String> {
     ]
 }
 
-/// A `--set` for one random key (a sequence key gets a sequence of the value).
+/// The canonical value at a dotted key (a sequence item with `item`).
+fn canonical_at(key: &str, item: Option<usize>) -> serde_yaml::Value {
+    let canon: serde_yaml::Value = serde_yaml::from_str(CANONICAL_YAML).unwrap();
+    let mut cur = &canon;
+    for p in key.split('.') {
+        cur = &cur[p];
+    }
+    match item {
+        Some(i) => cur[i].clone(),
+        None => cur.clone(),
+    }
+}
+
+/// A `--set` for one random key: half the time a nasty value (a sequence
+/// key gets a sequence of it), half the time a plausible one (a numeric
+/// canonical value scaled by 0.5–2), so that runs also succeed.
 fn random_set() -> impl Strategy<Value = String> {
     let keys = leaf_keys();
-    (0..keys.len(), nasty(), any::<bool>()).prop_map(move |(i, v, whole)| {
-        let (k, item) = &keys[i];
-        match item {
-            Some(_) if whole => format!("{k}=[{v}]"),
-            Some(i) => {
-                // Replace one item of the canonical sequence.
-                let canon: serde_yaml::Value = serde_yaml::from_str(CANONICAL_YAML).unwrap();
-                let mut cur = &canon;
-                for p in k.split('.') {
-                    cur = &cur[p];
+    (
+        0..keys.len(),
+        nasty(),
+        any::<bool>(),
+        any::<bool>(),
+        0.5f64..2.0,
+    )
+        .prop_map(move |(i, v, whole, plausible, f)| {
+            let (k, item) = &keys[i];
+            let canon = canonical_at(k, *item);
+            let v = match canon.as_f64() {
+                Some(c) if plausible && !canon.is_u64() => format!("{}", c * f),
+                Some(c) if plausible => format!("{}", (c * f).round()),
+                _ => v,
+            };
+            match item {
+                Some(_) if whole => format!("{k}=[{v}]"),
+                Some(i) => {
+                    // Replace one item of the canonical sequence.
+                    let canon: serde_yaml::Value = serde_yaml::from_str(CANONICAL_YAML).unwrap();
+                    let mut cur = &canon;
+                    for p in k.split('.') {
+                        cur = &cur[p];
+                    }
+                    let mut items: Vec<String> = cur
+                        .as_sequence()
+                        .unwrap()
+                        .iter()
+                        .map(|x| serde_yaml::to_string(x).unwrap().trim().to_owned())
+                        .collect();
+                    items[*i] = v;
+                    format!("{k}=[{}]", items.join(", "))
                 }
-                let mut items: Vec<String> = cur
-                    .as_sequence()
-                    .unwrap()
-                    .iter()
-                    .map(|x| serde_yaml::to_string(x).unwrap().trim().to_owned())
-                    .collect();
-                items[*i] = v;
-                format!("{k}=[{}]", items.join(", "))
+                None => format!("{k}={v}"),
             }
-            None => format!("{k}={v}"),
-        }
-    })
+        })
 }
 
 fn names_a_key(msg: &str) -> bool {
@@ -112,7 +144,7 @@ fn names_a_key(msg: &str) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, rng_seed: RngSeed::Fixed(2014), ..ProptestConfig::default() })]
 
     /// Validation never panics; an accepted scenario gives a finite element stiffness.
     #[test]
@@ -137,7 +169,7 @@ fn run(args: &[String]) -> (i32, String, String) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, rng_seed: RngSeed::Fixed(2014), ..ProptestConfig::default() })]
 
     /// `stiffness --json`: exit 0 with finite numbers, or exit 2 naming a key.
     #[test]
@@ -157,7 +189,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, rng_seed: RngSeed::Fixed(2014), ..ProptestConfig::default() })]
 
     /// `marshall` (20 steps): the whole output set, all finite, or exit 2 and nothing written.
     #[test]

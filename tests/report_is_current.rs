@@ -13,7 +13,11 @@
 //! quoted paper values) are compared within 1e-9 relative, i.e. exactly. A
 //! stale report differs in its text or by more than that; the first
 //! difference is reported with its line.
-#![allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap, reason = "decimals of a printed number: a handful of digits")]
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_possible_wrap,
+    reason = "decimals of a printed number: a handful of digits"
+)]
 mod common;
 
 /// Relative tolerance of any number in the report.

@@ -30,14 +30,45 @@ pub fn interface_length(geometry: GapGeometry, lg: f64, big_r: f64, r: f64) -> f
 
 /// Closed form of ∫₀^R r / L_int(r) dr (m) for eqn (22).
 ///
-/// One-sided: (Lg + R) ln(1 + R/Lg) − R (log1p keeps it accurate for large gaps).
+/// One-sided: (Lg + R) ln(1 + R/Lg) − R = Lg [(1 + x) ln(1 + x) − x], x = R/Lg.
+/// For a gap much wider than the radius (x < 0.1) the two terms nearly cancel,
+/// so the bracket is summed as its series Σ_{n≥2} (−x)^n / (n (n − 1)).
 pub fn integral_closed_form(geometry: GapGeometry, lg: f64, big_r: f64) -> f64 {
     match geometry {
-        GapGeometry::OneSided => (lg + big_r) * libm::log1p(big_r / lg) - big_r,
+        GapGeometry::OneSided => {
+            let x = big_r / lg;
+            if x < 0.1 {
+                lg * wide_gap_series(x)
+            } else {
+                (lg + big_r) * libm::log1p(x) - big_r
+            }
+        }
         GapGeometry::TwoSphere => {
             0.5 * integral_closed_form(GapGeometry::OneSided, 0.5 * lg, big_r)
         }
     }
+}
+
+/// (1 + x) ln(1 + x) − x for 0 ≤ x < 0.1 without cancellation: the series
+/// Σ_{n≥2} (−x)^n / (n (n − 1)), summed until a term no longer changes the sum.
+fn wide_gap_series(x: f64) -> f64 {
+    let mut sum = 0.0;
+    let mut p = -x;
+    for n in 2..60 {
+        p *= -x;
+        let term = p / f64::from(n * (n - 1));
+        let next = sum + term;
+        #[allow(
+            clippy::float_cmp,
+            reason = "stop when the term is below the sum's last bit"
+        )]
+        let converged = next == sum;
+        sum = next;
+        if converged {
+            break;
+        }
+    }
+    sum
 }
 
 /// Result of the numerical evaluation of eqn (22)'s integral.
@@ -177,4 +208,33 @@ pub fn integral(
 /// Eqn (22): k34 = c Ẽb ∫₀^R r / L_int dr.
 pub fn k34(c: f64, eb_conf: f64, integral: f64) -> f64 {
     c * eb_conf * integral
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{integral_closed_form, wide_gap_series};
+    use crate::contact::GapGeometry;
+
+    #[test]
+    fn wide_gaps_keep_their_digits() {
+        // Both branches agree where they meet (x = 0.1).
+        let x = 0.1;
+        let direct = (1.0 + x) * libm::log1p(x) - x;
+        assert!(((wide_gap_series(x) - direct) / direct).abs() < 1e-14);
+        // At x = 1e-6 the series' leading term x²/2 is the whole answer to 1e-6;
+        // the direct form (cancellation of two terms ≈ x) would keep ~4 digits.
+        let x = 1e-6;
+        let s = wide_gap_series(x);
+        // Reference to 30 digits (mpmath, 50-digit arithmetic).
+        let exact = 4.999_998_333_334_166_666_166_667e-13;
+        assert!(((s - exact) / exact).abs() < 1e-15, "{s}");
+        let cancelled = (1.0 + x) * libm::log1p(x) - x;
+        assert!(
+            ((cancelled - exact) / exact).abs() > 1e-12,
+            "the direct form loses digits here"
+        );
+        // The integral is positive and falls like R²/(2 Lg) for a wide gap.
+        let i = integral_closed_form(GapGeometry::OneSided, 1.0, 1e-4);
+        assert!(((i - 0.5e-8) / 0.5e-8).abs() < 1e-4, "{i}");
+    }
 }

@@ -153,7 +153,11 @@ pub fn element_stiffness(input: &ContactInput) -> Result<ContactResult, ContactE
             "particle.youngs_modulus_pa, film.youngs_modulus_pa, film.thickness_um",
         ),
         ("k34", k34, "interface.youngs_modulus_pa, interface.gap_mm"),
-        ("k_total", k_total, "particle, film and interface moduli"),
+        (
+            "k_total",
+            k_total,
+            "particle.youngs_modulus_pa, film.youngs_modulus_pa, interface.youngs_modulus_pa",
+        ),
     ] {
         if !(k.is_finite() && k > 0.0) {
             return Err(ContactError::NonFinite {

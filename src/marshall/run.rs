@@ -407,6 +407,93 @@ struct Tie {
 /// Largest number of active-set passes in one step before giving up.
 const MAX_CONTACT_PASSES: usize = 100;
 
+/// The prescribed dofs of a step and their values: the extra fixed dofs at
+/// zero and every tied node at its anchor plus its head's displacement; for
+/// the hereditary formulation as increments over the previous state `u`.
+fn prescribed(
+    p: &Problem,
+    ties: &[Option<Tie>],
+    head_u: &[[f64; 3]; 2],
+    u: &[f64],
+) -> (Vec<bool>, Vec<f64>) {
+    let n = u.len();
+    let mut fixed = vec![false; n];
+    let mut x = vec![0.0; n];
+    for &d in &p.extra_fixed {
+        fixed[d] = true;
+    }
+    for (i, tie) in ties.iter().enumerate() {
+        if let Some(tie) = tie {
+            for a in 0..3 {
+                fixed[3 * i + a] = true;
+                x[3 * i + a] = tie.anchor[a] + head_u[tie.head][a];
+            }
+        }
+    }
+    if p.formulation == Formulation::Hereditary {
+        // Increments: prescribed minus previous.
+        for d in 0..n {
+            if fixed[d] {
+                x[d] -= u[d];
+            }
+        }
+    }
+    (fixed, x)
+}
+
+/// One active-set pass of the unilateral heads (module doc): a tied particle
+/// the head would pull (P·n > 1e-9 of the largest contact force) leaves; a
+/// free candidate whose gap has closed (g < −`gap_tol`) is tied at its
+/// projection onto the head. Returns whether the tie set changed.
+fn update_ties(
+    cands: &[&[Candidate]; 2],
+    ties: &mut [Option<Tie>],
+    r: &[f64],
+    u_new: &[f64],
+    head_u: &[[f64; 3]; 2],
+    gap_tol: f64,
+) -> bool {
+    let mut changed = false;
+    // Leave: the head would pull the particle (P·n > 0).
+    let pull = |c: &Candidate| -> f64 {
+        let i = 3 * c.node as usize;
+        (0..3).map(|a| r[i + a] * c.normal[a]).sum()
+    };
+    let scale = cands
+        .iter()
+        .flat_map(|c| c.iter())
+        .filter(|c| ties[c.node as usize].is_some())
+        .fold(0.0_f64, |m, c| m.max(pull(c).abs()));
+    for (head, cs) in cands.iter().enumerate() {
+        for c in cs.iter() {
+            let i = c.node as usize;
+            match ties[i] {
+                Some(_) if pull(c) > 1e-9 * scale => {
+                    ties[i] = None;
+                    changed = true;
+                }
+                Some(_) => {}
+                None => {
+                    // Enter: the gap has closed.
+                    let g = c.gap
+                        - (0..3)
+                            .map(|a| c.normal[a] * (u_new[3 * i + a] - head_u[head][a]))
+                            .sum::<f64>();
+                    if g < -gap_tol {
+                        let mut anchor = [0.0; 3];
+                        for a in 0..3 {
+                            anchor[a] = u_new[3 * i + a] + g * c.normal[a] - head_u[head][a];
+                        }
+                        ties[i] = Some(Tie { head, anchor });
+                        changed = true;
+                    }
+                }
+            }
+        }
+    }
+    changed
+}
+
 /// The general path: per step, the incremental (hereditary) or total
 /// (secant) equilibrium with the nodes tied to the heads prescribed; with
 /// rigid heads the tie set follows the unilateral contact (module doc).
@@ -476,27 +563,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         };
         let mut passes = 0;
         let (u_new, r) = loop {
-            let mut fixed = vec![false; 3 * n_nodes];
-            let mut x = vec![0.0; 3 * n_nodes];
-            for &d in &p.extra_fixed {
-                fixed[d] = true;
-            }
-            for (i, tie) in ties.iter().enumerate() {
-                if let Some(tie) = tie {
-                    for a in 0..3 {
-                        fixed[3 * i + a] = true;
-                        x[3 * i + a] = tie.anchor[a] + head_u[tie.head][a];
-                    }
-                }
-            }
-            if p.formulation == Formulation::Hereditary {
-                // Increments: prescribed minus previous.
-                for d in 0..3 * n_nodes {
-                    if fixed[d] {
-                        x[d] -= u[d];
-                    }
-                }
-            }
+            let (fixed, mut x) = prescribed(p, &ties, &head_u, &u);
             solve_linear(&mut sys, els, &k_now, &fixed, &b, &mut x, &mut curve.timing)?;
             let u_new: Vec<f64> = match p.formulation {
                 Formulation::Hereditary => u.iter().zip(&x).map(|(a, b)| a + b).collect(),
@@ -519,46 +586,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             if p.contact.is_none() {
                 break (u_new, r);
             }
-            let mut changed = false;
-            // Leave: the head would pull the particle (P·n > 0).
-            let pull = |c: &Candidate| -> f64 {
-                let i = 3 * c.node as usize;
-                (0..3).map(|a| r[i + a] * c.normal[a]).sum()
-            };
-            let scale = cands
-                .iter()
-                .flat_map(|c| c.iter())
-                .filter(|c| ties[c.node as usize].is_some())
-                .fold(0.0_f64, |m, c| m.max(pull(c).abs()));
-            for (head, cs) in cands.iter().enumerate() {
-                for c in cs.iter() {
-                    let i = c.node as usize;
-                    match ties[i] {
-                        Some(_) if pull(c) > 1e-9 * scale => {
-                            ties[i] = None;
-                            changed = true;
-                        }
-                        Some(_) => {}
-                        None => {
-                            // Enter: the gap has closed.
-                            let g = c.gap
-                                - (0..3)
-                                    .map(|a| c.normal[a] * (u_new[3 * i + a] - head_u[head][a]))
-                                    .sum::<f64>();
-                            if g < -gap_tol {
-                                let mut anchor = [0.0; 3];
-                                for a in 0..3 {
-                                    anchor[a] =
-                                        u_new[3 * i + a] + g * c.normal[a] - head_u[head][a];
-                                }
-                                ties[i] = Some(Tie { head, anchor });
-                                changed = true;
-                            }
-                        }
-                    }
-                }
-            }
-            if !changed {
+            if !update_ties(&cands, &mut ties, &r, &u_new, &head_u, gap_tol) {
                 break (u_new, r);
             }
             passes += 1;

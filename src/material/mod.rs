@@ -50,20 +50,23 @@ impl RangeError {
 /// Largest modulus any input may have, Pa: 1e13 is ten times diamond's
 /// (1.2e12); beyond it the products of eqns (10)–(23) leave f64's range.
 pub const MAX_MODULUS_PA: f64 = 1e13;
+/// Smallest modulus any input may have, Pa: softer than any binder at any
+/// temperature; far below it (1e-308) the stiffnesses underflow to 0.
+pub const MIN_MODULUS_PA: f64 = 1.0;
 
-/// `Ok(())` when `value` is a modulus in (0, [`MAX_MODULUS_PA`]].
+/// `Ok(())` when `value` is a modulus in [[`MIN_MODULUS_PA`], [`MAX_MODULUS_PA`]].
 ///
 /// # Errors
 ///
 /// `RangeError` naming the key and its allowed range.
 pub fn require_modulus(field: &str, value: f64) -> Result<(), RangeError> {
-    if value.is_finite() && value > 0.0 && value <= MAX_MODULUS_PA {
+    if value.is_finite() && (MIN_MODULUS_PA..=MAX_MODULUS_PA).contains(&value) {
         Ok(())
     } else {
         Err(RangeError::new(
             field,
             value,
-            "(0, 1e13] Pa (1e13 = ten times diamond's modulus)",
+            "[1, 1e13] Pa (1 Pa: softer than any binder; 1e13: ten times diamond's modulus)",
         ))
     }
 }

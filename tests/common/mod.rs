@@ -1,6 +1,10 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
-#![allow(missing_docs, clippy::float_cmp, reason = "test helpers; exact equality is the first branch of the relative comparison")]
+#![allow(
+    missing_docs,
+    clippy::float_cmp,
+    reason = "test helpers; exact equality is the first branch of the relative comparison"
+)]
 
 use asphalt_dem::scenario::Scenario;
 use asphalt_dem::verification::{self, Outcome, Verdict};
