@@ -225,8 +225,8 @@ mod tests {
         // the direct form (cancellation of two terms ≈ x) would keep ~4 digits.
         let x = 1e-6;
         let s = wide_gap_series(x);
-        // Reference to 30 digits (mpmath, 50-digit arithmetic).
-        let exact = 4.999_998_333_334_166_666_166_667e-13;
+        // Reference (mpmath, 50-digit arithmetic), rounded to f64.
+        let exact = 4.999_998_333_334_167e-13;
         assert!(((s - exact) / exact).abs() < 1e-15, "{s}");
         let cancelled = (1.0 + x) * libm::log1p(x) - x;
         assert!(
