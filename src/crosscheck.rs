@@ -40,6 +40,16 @@ pub enum CrossError {
         /// Log file.
         log: String,
     },
+    /// An engine's log could not be made or read.
+    #[error("engine {engine}: {path}: {source}")]
+    Log {
+        /// Engine.
+        engine: &'static str,
+        /// The log file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
     /// Writing the deck failed.
     #[error(transparent)]
     Io(#[from] crate::io::IoError),
@@ -60,7 +70,7 @@ impl CrossError {
     pub fn is_input(&self) -> bool {
         match self {
             CrossError::Missing { .. } => true,
-            CrossError::Failed { .. } | CrossError::Ours(_) => false,
+            CrossError::Failed { .. } | CrossError::Log { .. } | CrossError::Ours(_) => false,
             CrossError::Io(e) => e.is_input(),
             CrossError::Pipeline(e) => e.is_input(),
             CrossError::Marshall(e) => e.is_input(),
@@ -133,8 +143,13 @@ fn run_with_timeout(
         why,
         log: log.display().to_string(),
     };
-    let logf = std::fs::File::create(log).map_err(|e| fail(e.to_string()))?;
-    let errf = logf.try_clone().map_err(|e| fail(e.to_string()))?;
+    let log_err = |source| CrossError::Log {
+        engine,
+        path: log.display().to_string(),
+        source,
+    };
+    let logf = std::fs::File::create(log).map_err(log_err)?;
+    let errf = logf.try_clone().map_err(log_err)?;
     let mut child = cmd
         .stdin(Stdio::null())
         .stdout(Stdio::from(logf))
@@ -254,7 +269,11 @@ pub fn run_lammps(
         why,
         log: log.display().to_string(),
     };
-    let text = std::fs::read_to_string(&log).map_err(|e| fail(e.to_string()))?;
+    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
+        engine: "lammps",
+        path: log.display().to_string(),
+        source,
+    })?;
     let grab = |key: &str| {
         last_value(&text, key).ok_or_else(|| fail(format!("no `{key}` line in the output")))
     };
@@ -314,7 +333,11 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
         why,
         log: log.display().to_string(),
     };
-    let text = std::fs::read_to_string(&log).map_err(|e| fail(e.to_string()))?;
+    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
+        engine: "yade",
+        path: log.display().to_string(),
+        source,
+    })?;
     let converged = match status {
         Ok(()) => true,
         Err(CrossError::Failed { why, .. }) if why.contains("exit status: 3") => false,

@@ -407,6 +407,12 @@ struct Tie {
 /// Largest number of active-set passes in one step before giving up.
 const MAX_CONTACT_PASSES: usize = 100;
 
+/// A run long enough to show a progress bar (on a terminal): more than
+/// 1e7 element-steps of the stepping paths.
+fn long_run(p: &Problem) -> bool {
+    p.steps as f64 * p.network.elements.len() as f64 > 1e7
+}
+
 /// The prescribed dofs of a step and their values: the extra fixed dofs at
 /// zero and every tied node at its anchor plus its head's displacement; for
 /// the hereditary formulation as increments over the previous state `u`.
@@ -538,7 +544,11 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         .collect();
     let mut sys: Option<System> = None;
     let gap_tol = 1e-9 * du;
+    let bar = long_run(p).then(|| crate::progress::bar(p.steps as u64, "load steps"));
     for n in 1..=p.steps {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
         let t = n as f64 * dt;
         let un = n as f64 * du;
         let head_u = [[0.0, 0.0, -un], [0.0; 3]];
@@ -618,6 +628,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             curve.head_nodes[tie.head].push(i as u32);
         }
     }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     curve.set_displacement(&u);
     Ok(curve)
 }
@@ -655,7 +668,11 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
         .collect();
     let mut curve = Curve::start(n_nodes, [p.heads.top.len(), p.heads.bottom.len()]);
     let mut u = vec![0.0; 3 * n_nodes];
+    let bar = long_run(p).then(|| crate::progress::bar(p.steps as u64, "load steps"));
     for n in 1..=p.steps {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
         let t = n as f64 * dt;
         let un = n as f64 * du;
         let kels: Vec<Element> = match p.formulation {
@@ -711,6 +728,9 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
             -s.bottom_dof.iter().map(|&d| fz[d / 3]).sum::<f64>(),
             curve.contacts[0],
         );
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
     }
     curve.head_nodes = [p.heads.top.clone(), p.heads.bottom.clone()];
     curve.set_displacement(&u);

@@ -62,7 +62,7 @@ pub enum RigidityError {
     TooSmall(usize),
     /// Linear algebra failure.
     #[error("rigidity check failed: {0}")]
-    Solver(String),
+    Solver(#[from] crate::solver::SolveError),
 }
 
 fn d2(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -234,14 +234,13 @@ pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport,
             for k in 0..dofs.n_free {
                 lower.push((k, k, 1e-9 * maxd));
             }
-            let s = SpdSolver::new(dofs.n_free, &lower)
-                .map_err(|e| RigidityError::Solver(e.to_string()))?;
+            let s = SpdSolver::new(dofs.n_free, &lower)?;
             let (lambda, x) = inverse_iteration(&s);
             Err(RigidityError::Mechanism {
                 nodes: moving_nodes(&dofs, &x, nodes.len()),
                 ratio: lambda / s.max_diagonal(),
             })
         }
-        Err(e) => Err(RigidityError::Solver(e.to_string())),
+        Err(e) => Err(RigidityError::Solver(e)),
     }
 }

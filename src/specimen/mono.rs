@@ -152,7 +152,13 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, Spe
     let mut mc = Random::new(cfg.seed, Stream::MonteCarlo);
     let mut step = 0.5 * d;
     let d2 = d * d;
+    // Long randomisations show progress on a terminal (hidden otherwise).
+    let bar = (n as f64 * cfg.mc_sweeps as f64 > 5e7)
+        .then(|| crate::progress::bar(cfg.mc_sweeps as u64, "Monte Carlo sweeps"));
     for _ in 0..cfg.mc_sweeps {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
         let mut accepted = 0usize;
         for i in 0..n {
             let old = sites[i];
@@ -181,6 +187,9 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, Spe
         } else if rate > 0.5 {
             step = (step * 1.25).min(d);
         }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
     }
     Ok(Specimen {
         cylinder: cyl,

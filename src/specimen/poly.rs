@@ -84,7 +84,12 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, g: &Gradation) -> Result<Specim
     let mut centres: Vec<[f64; 3]> = Vec::with_capacity(sizes.len());
     let mut radii: Vec<f64> = Vec::with_capacity(sizes.len());
     let mut placed_volume = 0.0;
+    let bar = (sizes.len() > 100_000)
+        .then(|| crate::progress::bar(sizes.len() as u64, "particles placed"));
     for (k, &d) in sizes.iter().enumerate() {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
         let r = 0.5 * d;
         let (blo, bhi) = cyl.centre_box(r, cfg.containment);
         let mut ok = None;
@@ -130,6 +135,9 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, g: &Gradation) -> Result<Specim
                 });
             }
         }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
     }
     Ok(Specimen {
         cylinder: cyl,
