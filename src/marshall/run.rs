@@ -413,6 +413,32 @@ fn long_run(p: &Problem) -> bool {
     p.steps as f64 * p.network.elements.len() as f64 > 1e7
 }
 
+/// Element tensions at the trial displacement `u_new`: the hereditary force
+/// κ [E∞ ε + Σ h_m] with the histories peeked (not advanced), or the secant k ε.
+fn element_forces(
+    p: &Problem,
+    kappa: &[f64],
+    hist: &[History],
+    decay: &crate::solver::viscoelastic::Decay,
+    k_now: &[f64],
+    u_new: &[f64],
+) -> Vec<f64> {
+    let els = &p.network.elements;
+    match p.formulation {
+        Formulation::Hereditary => (0..els.len())
+            .map(|k| {
+                let eps = elongation(&els[k], u_new);
+                kappa[k] * hist[k].peek(&p.relaxation, decay, eps)
+            })
+            .collect(),
+        Formulation::Secant => els
+            .iter()
+            .zip(k_now)
+            .map(|(e, k)| k * elongation(e, u_new))
+            .collect(),
+    }
+}
+
 /// The prescribed dofs of a step and their values: the extra fixed dofs at
 /// zero and every tied node at its anchor plus its head's displacement; for
 /// the hereditary formulation as increments over the previous state `u`.
@@ -579,19 +605,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 Formulation::Hereditary => u.iter().zip(&x).map(|(a, b)| a + b).collect(),
                 Formulation::Secant => x,
             };
-            let f: Vec<f64> = match p.formulation {
-                Formulation::Hereditary => (0..els.len())
-                    .map(|k| {
-                        let eps = elongation(&els[k], &u_new);
-                        kappa[k] * hist[k].peek(&p.relaxation, &decay, eps)
-                    })
-                    .collect(),
-                Formulation::Secant => els
-                    .iter()
-                    .zip(&k_now)
-                    .map(|(e, k)| k * elongation(e, &u_new))
-                    .collect(),
-            };
+            let f = element_forces(p, &kappa, &hist, &decay, &k_now, &u_new);
             let r = resisting(els, &f, n_nodes);
             if p.contact.is_none() {
                 break (u_new, r);
