@@ -23,12 +23,14 @@ pub struct Need {
     pub bytes: f64,
     /// What the memory holds.
     pub what: &'static str,
+    /// How to make it smaller, in words.
+    pub advice: &'static str,
 }
 
 /// A run that cannot fit in the available memory.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "{key} = {value}: the run would need at least {} ({what}), more than the {} this machine has available; allowed range: values whose run fits in memory (a smaller {key})",
+    "{key} = {value}: the run would need at least {} ({what}), more than the {} this machine has available; allowed range: values whose run fits in memory ({advice})",
     human_bytes(*need_bytes),
     human_bytes(*available_bytes)
 )]
@@ -43,6 +45,8 @@ pub struct BudgetError {
     pub available_bytes: f64,
     /// What the largest contribution holds.
     pub what: &'static str,
+    /// How to make it smaller.
+    pub advice: &'static str,
 }
 
 /// Bytes as "12.9 GB" (decimal units).
@@ -98,6 +102,7 @@ pub fn check(needs: &[Need], available: Option<f64>) -> Result<(), BudgetError> 
                 value: String::new(),
                 bytes: total,
                 what: "the run",
+                advice: "a smaller run",
             });
         return Err(BudgetError {
             key: big.key,
@@ -105,6 +110,7 @@ pub fn check(needs: &[Need], available: Option<f64>) -> Result<(), BudgetError> 
             need_bytes: total,
             available_bytes: avail,
             what: big.what,
+            advice: big.advice,
         });
     }
     Ok(())
@@ -139,12 +145,14 @@ mod tests {
                 value: "1".into(),
                 bytes: 1e9,
                 what: "x",
+                advice: "less",
             },
             Need {
                 key: "b".into(),
                 value: "2".into(),
                 bytes: 2e10,
                 what: "y",
+                advice: "less",
             },
         ];
         let e = check(&needs, Some(8e9)).unwrap_err();
@@ -167,6 +175,7 @@ mod tests {
             value: "1000000".into(),
             bytes: b,
             what: "factor",
+            advice: "less",
         }];
         assert!(check(&need, Some(1e11)).is_ok());
         assert!(check(&need, Some(2.4e10)).is_err());

@@ -380,12 +380,26 @@ pub fn summary(
     matrix_thickness_m: f64,
     all: bool,
 ) -> Result<Summary, ContactError> {
+    let beyond = |e: ContactError| match e {
+        // The search left the modulus range: the inputs cannot give Table 2.
+        ContactError::Range(r) if r.field == "interface.youngs_modulus_pa" => {
+            ContactError::Range(crate::material::RangeError::new(
+                "film.youngs_modulus_pa",
+                template.film.youngs_modulus_pa,
+                format!(
+                    "inputs with which Table 2 can be fitted: the fit would need E_b = {} Pa, outside [1, 1e13] Pa (check film.youngs_modulus_pa, particle.youngs_modulus_pa, particle.diameter_mm)",
+                    crate::numfmt::fmt_num(r.value)
+                ),
+            ))
+        }
+        other => other,
+    };
     Ok(Summary {
-        fit: table2(template)?,
+        fit: table2(template).map_err(beyond)?,
         matrix_thickness_m,
-        at_two_h: table2_fixed_gap(template, 2.0 * matrix_thickness_m)?,
+        at_two_h: table2_fixed_gap(template, 2.0 * matrix_thickness_m).map_err(beyond)?,
         readings: if all {
-            all_readings(template)?
+            all_readings(template).map_err(beyond)?
         } else {
             Vec::new()
         },

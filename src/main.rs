@@ -101,8 +101,8 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// Run this many specimens (seeds s, s+1, ...) and report statistics.
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        /// Run this many specimens (seeds s, s+1, ...) and report statistics (at least 2).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         seeds: Option<u32>,
     },
     /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m).
@@ -280,7 +280,7 @@ fn calibrate_marshall(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
         outln!("{}", json(&v)?);
     } else {
         outln!(
-            "Marshall calibration: marshall.modulus_factor = {factor:.9} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN)"
+            "Marshall calibration (modulus: prony, no film, as Table 4's calibration point): marshall.modulus_factor = {factor:.9e} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN)"
         );
     }
     Ok(())
@@ -480,6 +480,8 @@ fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
 
 fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     let s = load(sc)?;
+    // What `marshall` would need: the memory of its specimen, network and curve.
+    pipeline::check_memory(&s, pipeline::Stage::Marshall).map_err(pipeline::PipelineError::from)?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
     Ok(())

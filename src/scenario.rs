@@ -243,13 +243,7 @@ impl Scenario {
             self.particle.poisson_ratio,
         )?;
         if let Some(d) = self.particle.diameter_mm {
-            crate::material::require_in(
-                "particle.diameter_mm",
-                d,
-                f64::MIN_POSITIVE,
-                1e3,
-                "(0, 1000] mm",
-            )?;
+            crate::material::require_in("particle.diameter_mm", d, 1e-3, 1e3, "[0.001, 1000] mm")?;
         }
         self.gradation.validate("gradation")?;
         Elastic::new("film", self.film.youngs_modulus_pa, self.film.poisson_ratio)?;
@@ -257,6 +251,23 @@ impl Scenario {
             crate::material::require_in("film.thickness_um", t, 0.0, 1e4, "[0, 1e4] um")?;
         }
         self.film.law.validate("film.law")?;
+        if self.film.thickness_um.is_none() {
+            // Eqn (3) gives the film: it must land in the film's own range.
+            let t = self.film_thickness_um();
+            if !(t.is_finite() && (0.0..=1e4).contains(&t)) {
+                return Err(RangeError::new(
+                    "film.law.b",
+                    self.film.law.b,
+                    format!(
+                        "values for which eqn (3) gives a film in [0, 1e4] um at D = {} mm (it gives {} um with film.law.m = {})",
+                        crate::numfmt::fmt_num(self.particle_diameter_mm()),
+                        crate::numfmt::fmt_num(t),
+                        crate::numfmt::fmt_num(self.film.law.m)
+                    ),
+                )
+                .into());
+            }
+        }
         self.matrix.binder.validate("matrix.binder")?;
         Elastic::new("matrix", 1.0, self.matrix.poisson_ratio)?;
         self.matrix.wlf.validate("matrix.wlf")?;
@@ -277,9 +288,9 @@ impl Scenario {
         crate::material::require_in(
             "interface.gap_mm",
             self.interface.gap_mm,
-            f64::MIN_POSITIVE,
+            1e-6,
             1e3,
-            "(0, 1000] mm",
+            "[1e-6, 1000] mm",
         )?;
         crate::material::require_modulus(
             "interface.youngs_modulus_pa",
@@ -293,12 +304,46 @@ impl Scenario {
         }
         // The element stiffness itself: every phase finite (names the keys otherwise).
         crate::contact::element_stiffness(&self.contact_input())?;
+        if self.specimen.packing == crate::specimen::Packing::Polydisperse {
+            crate::specimen::poly::check_min_diameter(&self.specimen, &self.gradation)?;
+        }
         crate::specimen::validate_with_diameter(
             &self.specimen,
             self.particle_diameter_mm() * 1e-3,
         )?;
         crate::network::validate(&self.network)?;
         crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?;
+        self.validate_marshall_modulus()?;
+        Ok(())
+    }
+
+    /// The Marshall matrix modulus E(t) × `marshall.modulus_factor` stays a
+    /// modulus ([1, 1e13] Pa) at every time: the element stiffness is the
+    /// two-particle model at that interface modulus.
+    fn validate_marshall_modulus(&self) -> Result<(), ScenarioError> {
+        if self.marshall.modulus != crate::marshall::ModulusSource::Prony {
+            return Ok(());
+        }
+        let e0 = self.matrix.binder.e0_pa;
+        // Both forms of eqn (1) lie between E0 (1 − Σα) and E0.
+        let lowest = e0 * (1.0 - self.matrix.binder.alpha_sum());
+        let (lo, hi) = (
+            crate::material::MIN_MODULUS_PA / lowest,
+            crate::material::MAX_MODULUS_PA / e0,
+        );
+        let f = self.marshall.modulus_factor;
+        if !(lo..=hi).contains(&f) {
+            return Err(RangeError::new(
+                "marshall.modulus_factor",
+                f,
+                format!(
+                    "[{}, {}] with matrix.binder (the Marshall modulus factor x E(t) must stay in [1, 1e13] Pa)",
+                    crate::numfmt::fmt_num(lo),
+                    crate::numfmt::fmt_num(hi)
+                ),
+            )
+            .into());
+        }
         Ok(())
     }
 
@@ -490,6 +535,12 @@ fn blame_origin(
     let dotted = plain.join(".");
     for s in sets.iter().rev() {
         let k = s.split_once('=').map(|(k, _)| k.trim()).unwrap_or("");
+        let k: String = k
+            .split('.')
+            .map(|p| p.split('[').next().unwrap_or(p))
+            .collect::<Vec<_>>()
+            .join(".");
+        let k = k.as_str();
         if dotted == k
             || dotted.starts_with(&format!("{k}."))
             || k.starts_with(&format!("{dotted}."))
@@ -592,14 +643,53 @@ fn apply_set(root: &mut serde_yaml::Value, arg: &str) -> Result<(), ScenarioErro
             "YAML tag `{tag}` is not allowed: a scenario holds plain values"
         )));
     }
-    let mut cur = root;
     let parts: Vec<&str> = key.split('.').collect();
+    let mut cur = root;
     for (i, part) in parts.iter().enumerate() {
+        // `name[k]` addresses item k of a sequence (e.g. matrix.binder.terms[0].alpha).
+        let (name, index) = match part.split_once('[') {
+            Some((n, rest)) => {
+                let k = rest
+                    .strip_suffix(']')
+                    .and_then(|k| k.parse::<usize>().ok())
+                    .ok_or_else(|| {
+                        err(&format!(
+                            "`{part}`: an index is written name[k], k = 0, 1, …"
+                        ))
+                    })?;
+                (n, Some(k))
+            }
+            None => (*part, None),
+        };
         let map = cur
             .as_mapping_mut()
             .ok_or_else(|| err(&format!("`{}` is not a section", parts[..i].join("."))))?;
-        let k = serde_yaml::Value::String((*part).to_owned());
-        if i + 1 == parts.len() {
+        let k = serde_yaml::Value::String(name.to_owned());
+        let last = i + 1 == parts.len();
+        if let Some(idx) = index {
+            let seq = map
+                .get_mut(&k)
+                .and_then(serde_yaml::Value::as_sequence_mut)
+                .ok_or_else(|| err(&format!("`{name}` is not a list")))?;
+            let len = seq.len();
+            let item = seq.get_mut(idx).ok_or_else(|| {
+                err(&format!(
+                    "`{part}`: the list has {len} items (indices 0 to {})",
+                    len.saturating_sub(1)
+                ))
+            })?;
+            if last {
+                if item.is_mapping() && value.is_mapping() {
+                    merge(item, value);
+                } else {
+                    *item = value;
+                }
+                return Ok(());
+            }
+            cur = item;
+            continue;
+        }
+        if last {
             match map.get_mut(&k) {
                 // A mapping merges key by key, as a file section does.
                 Some(slot) if slot.is_mapping() && value.is_mapping() => merge(slot, value),

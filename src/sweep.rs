@@ -14,6 +14,25 @@ pub const FILE_NAMES: &[&str] = &[
     "fig6_k_vs_ef.svg",
 ];
 
+/// The sweeps put films of up to 50 µm into the gap: it must leave room.
+fn room_for_films(base: &ContactInput) -> Result<(), ContactError> {
+    let need = base.readings.film_gap.shrink_factor() * 50e-6;
+    if base.gap0_m > need {
+        Ok(())
+    } else {
+        Err(crate::material::RangeError::new(
+            "interface.gap_mm",
+            base.gap0_m * 1e3,
+            format!(
+                "({}, 1000] mm for the sweeps: Figs 5 and 6 put films of up to 50 um into the gap (readings.film_gap = {})",
+                crate::numfmt::fmt_num(need * 1e3),
+                base.readings.film_gap.name()
+            ),
+        )
+        .into())
+    }
+}
+
 /// Fig 5 curves I–III: E_f in Pa.
 pub const FIG5_EF_PA: [f64; 3] = [4e6, 4e7, 4e8];
 /// Fig 6 curves I–III: δ in µm.
@@ -46,6 +65,7 @@ pub fn k_total(base: &ContactInput, delta_um: f64, ef_pa: f64) -> Result<f64, Co
 ///
 /// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn fig5(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
+    room_for_films(base)?;
     FIG5_EF_PA
         .iter()
         .map(|&ef| {
@@ -66,6 +86,7 @@ pub fn fig5(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
 ///
 /// `ContactError` when an input is outside its range (naming the key), the film fills the gap, a phase stiffness is not finite, or the eqn (22) quadrature fails.
 pub fn fig6(base: &ContactInput) -> Result<Vec<Curve>, ContactError> {
+    room_for_films(base)?;
     FIG6_DELTA_UM
         .iter()
         .map(|&d| {

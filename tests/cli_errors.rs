@@ -55,12 +55,12 @@ fn bad_values_exit_2_naming_key_and_range() {
         (
             "particle.diameter_mm=0",
             "particle.diameter_mm",
-            "(0, 1000] mm",
+            "[0.001, 1000] mm",
         ),
         (
             "particle.diameter_mm=-7",
             "particle.diameter_mm",
-            "(0, 1000] mm",
+            "[0.001, 1000] mm",
         ),
         ("film.bogus=1", "unknown field `bogus`", "expected one of"),
         (

@@ -414,3 +414,133 @@ fn outputs_carry_their_provenance_and_validate_prints_the_resolved_scenario() {
     assert_eq!(again.stdout, v.stdout);
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn derived_quantities_blame_the_key_that_makes_them() {
+    // Each used to blame a key the user never set (or none), or print an empty range.
+    for (args, words) in [
+        (
+            vec!["marshall", "--set", "marshall.modulus_factor=1e6"],
+            vec!["marshall.modulus_factor = 1e6", "[1.67224e-6, 217391]"],
+        ),
+        (
+            vec!["calibrate", "--set", "film.youngs_modulus_pa=1"],
+            vec!["film.youngs_modulus_pa = 1", "Table 2 can be fitted"],
+        ),
+        (
+            vec!["stiffness", "--set", "particle.diameter_mm=1e-300"],
+            vec!["particle.diameter_mm = 1e-300"],
+        ),
+        (
+            vec![
+                "validate",
+                "--set",
+                "network.stiffness=gap_dependent",
+                "--set",
+                "network.min_gap_mm=1e300",
+            ],
+            vec!["network.min_gap_mm = 1e300"],
+        ),
+        (
+            vec![
+                "stiffness",
+                "--set",
+                "film.thickness_um=null",
+                "--set",
+                "film.law.b=1e308",
+            ],
+            vec!["film.law.b = 1e308"],
+        ),
+        (
+            vec!["validate", "--set", "interface.gap_mm=1e-300"],
+            vec!["interface.gap_mm = 1e-300"],
+        ),
+        (
+            vec!["sweep", "--set", "interface.gap_mm=0.01"],
+            vec!["interface.gap_mm = 0.01", "films of up to 50 um"],
+        ),
+        (
+            vec![
+                "deck",
+                "yade",
+                "--set",
+                "specimen.packing=polydisperse",
+                "--set",
+                "network.selection=gap_cutoff",
+                "--set",
+                "specimen.target_volume_fraction=0.001",
+            ],
+            vec![
+                "specimen.target_volume_fraction = 0.001",
+                "at least 4 particles",
+            ],
+        ),
+        (
+            vec!["validate", "--set", "particle.diameter_mm=1000"],
+            vec!["specimen.particles = 1012", "at least 4 must fit"],
+        ),
+        (
+            vec![
+                "marshall",
+                "--set",
+                "marshall.boundary=rigid_heads",
+                "--set",
+                "marshall.head_half_angle_deg=1e-300",
+            ],
+            vec!["only 0 particles", "a wider marshall.head_half_angle_deg"],
+        ),
+        (
+            vec![
+                "validate",
+                "--set",
+                "marshall.boundary=rigid_heads",
+                "--set",
+                "marshall.geometry=corotational",
+            ],
+            vec!["marshall.geometry = corotational"],
+        ),
+        (
+            vec![
+                "validate",
+                "--set",
+                "specimen.packing=polydisperse",
+                "--set",
+                "specimen.min_diameter_mm=0.1",
+            ],
+            vec![
+                "specimen.min_diameter_mm = 0.1",
+                "gradation.cutoff_mm = 1 mm",
+            ],
+        ),
+        (
+            vec!["validate", "--set", "specimen.mc_sweeps=100000000000"],
+            vec!["specimen.mc_sweeps = 1e11", "[0, 1e5]"],
+        ),
+        (
+            vec!["validate", "--set", "specimen.max_attempts=1000000000000"],
+            vec!["specimen.max_attempts = 1e12", "[1, 1e7]"],
+        ),
+        (
+            vec!["stiffness", "--set", "matrix.binder.terms[5].alpha=0.5"],
+            vec!["terms[5]", "the list has 2 items"],
+        ),
+    ] {
+        let r = rejects(&args, &words, None);
+        assert!(
+            !r.stderr.contains("[4, 0]") && !r.stderr.contains("= NaN"),
+            "{args:?}: {}",
+            r.stderr
+        );
+    }
+    // Indexed keys set one item of a list.
+    let v = run(&["validate", "--set", "matrix.binder.terms[0].alpha=0.5"]);
+    assert_eq!(v.code, 0, "{}", v.stderr);
+    assert!(v.stdout.contains("alpha: 0.5"), "{}", v.stdout);
+    // validate checks what marshall would need (memory), and --seeds needs 2 for statistics.
+    rejects(
+        &["validate", "--set", "marshall.steps=1000000000"],
+        &["marshall.steps", "would need at least"],
+        None,
+    );
+    rejects(&["marshall", "--seeds", "1"], &["--seeds"], None);
+}

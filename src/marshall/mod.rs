@@ -119,7 +119,8 @@ pub enum MarshallError {
     },
     /// Too few particles under a rigid head to seat it.
     #[error(
-        "marshall.seat_contacts = {needed}: only {found} particles lie under the {head} head's arc; allowed range: [2, {found}] (or widen marshall.head_half_angle_deg)"
+        "marshall.seat_contacts = {needed}: only {found} particles lie under the {head} head's arc; {}",
+        if *found >= 2 { format!("allowed range: [2, {found}] (or widen marshall.head_half_angle_deg)") } else { "allowed: a wider marshall.head_half_angle_deg (at least 2 particles under each arc)".to_owned() }
     )]
     Seating {
         /// "top" or "bottom".
@@ -251,9 +252,9 @@ pub fn validate(
             ));
         }
         if cfg.geometry == Geometry::Corotational {
-            return Err(RangeError::new(
+            return Err(RangeError::choice(
                 "marshall.geometry",
-                f64::NAN,
+                "corotational",
                 "small_strain with boundary rigid_heads (corotational supports boundary: bands)",
             ));
         }

@@ -1,6 +1,6 @@
 //! Bitumen film thickness law (paper eqn 3, after Koroliov 1986).
 
-use super::{RangeError, require_positive};
+use super::RangeError;
 use serde::{Deserialize, Serialize};
 
 /// δ = B · D^m with δ in µm and D in mm (eqn 3).
@@ -20,20 +20,20 @@ impl Default for FilmLaw {
 }
 
 impl FilmLaw {
-    /// Check: B > 0, m finite.
+    /// Check: B in (0, 1000], m in [−10, 10].
     ///
     /// # Errors
     ///
     /// `RangeError` naming the key and its allowed range.
     pub fn validate(&self, field: &str) -> Result<(), RangeError> {
-        require_positive(&format!("{field}.b"), self.b)?;
-        if !self.m.is_finite() {
-            return Err(RangeError::new(
-                format!("{field}.m"),
-                self.m,
-                "a finite number",
-            ));
-        }
+        super::require_in(
+            &format!("{field}.b"),
+            self.b,
+            f64::MIN_POSITIVE,
+            1e3,
+            "(0, 1000] um/mm^m",
+        )?;
+        super::require_in(&format!("{field}.m"), self.m, -10.0, 10.0, "[-10, 10]")?;
         Ok(())
     }
 

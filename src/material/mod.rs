@@ -26,14 +26,16 @@ pub use wlf::Wlf;
 
 /// A material input outside its allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field} = {}: allowed range is {allowed}", crate::numfmt::fmt_num(*value))]
+#[error("{field} = {}: allowed range is {allowed}", shown.clone().unwrap_or_else(|| crate::numfmt::fmt_num(*value)))]
 pub struct RangeError {
     /// Dotted scenario key (or parameter name) of the offending value.
     pub field: String,
-    /// The value given.
+    /// The value given (NaN for a choice, see `shown`).
     pub value: f64,
     /// The allowed range, in words.
     pub allowed: String,
+    /// The value as text, for a choice (an enum value) rather than a number.
+    pub shown: Option<String>,
 }
 
 impl RangeError {
@@ -43,6 +45,17 @@ impl RangeError {
             field: field.into(),
             value,
             allowed: allowed.into(),
+            shown: None,
+        }
+    }
+
+    /// A choice (enum value) `field = shown` that is not allowed here.
+    pub fn choice(field: impl Into<String>, shown: &str, allowed: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            value: f64::NAN,
+            allowed: allowed.into(),
+            shown: Some(shown.to_owned()),
         }
     }
 }

@@ -161,7 +161,7 @@ pub fn element_k(
 ///
 /// `RangeError` naming the key and its allowed range.
 pub fn validate(cfg: &NetworkConfig) -> Result<(), crate::material::RangeError> {
-    use crate::material::{RangeError, require_positive};
+    use crate::material::RangeError;
     if cfg.min_per_node < 3 {
         return Err(RangeError::new(
             "network.min_per_node",
@@ -169,8 +169,20 @@ pub fn validate(cfg: &NetworkConfig) -> Result<(), crate::material::RangeError> 
             "[3, +inf) (a node needs 3 bars)",
         ));
     }
-    require_positive("network.max_gap_mm", cfg.max_gap_mm)?;
-    require_positive("network.min_gap_mm", cfg.min_gap_mm)?;
+    crate::material::require_in(
+        "network.max_gap_mm",
+        cfg.max_gap_mm,
+        f64::MIN_POSITIVE,
+        1e3,
+        "(0, 1000] mm",
+    )?;
+    crate::material::require_in(
+        "network.min_gap_mm",
+        cfg.min_gap_mm,
+        1e-6,
+        1e3,
+        "[1e-6, 1000] mm",
+    )?;
     Ok(())
 }
 

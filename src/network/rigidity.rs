@@ -41,7 +41,7 @@ pub struct RigidityReport {
 pub enum RigidityError {
     /// Nodes held by fewer than three elements.
     #[error(
-        "network is not rigid: nodes {nodes:?} have fewer than 3 connection elements (floating or under-constrained)"
+        "network is not rigid: nodes {nodes:?} have fewer than 3 connection elements (floating or under-constrained); allowed: more elements per node (network.min_per_node, network.max_gap_mm) or a denser specimen"
     )]
     UnderConnected {
         /// Node ids.
@@ -49,7 +49,8 @@ pub enum RigidityError {
     },
     /// A mechanism beyond the six rigid-body modes.
     #[error(
-        "network is not rigid: it has more than 6 zero-energy modes (lambda_min/max K_ii = {ratio:e}); nodes that move in the mechanism: {nodes:?}"
+        "network is not rigid: it has more than 6 zero-energy modes (lambda_min/max K_ii = {}); nodes that move in the mechanism: {nodes:?}; allowed: a denser specimen (specimen.particles, specimen.diameter_mm, specimen.height_mm) or more elements per node (network.min_per_node, network.target_elements, network.max_gap_mm)",
+        crate::numfmt::fmt_num(*ratio)
     )]
     Mechanism {
         /// The nodes with the largest motion in the mode.

@@ -75,29 +75,44 @@ pub enum Stage {
 /// The memory the scenario's run of `stage` needs, by key (lower bounds: [`crate::budget`]).
 pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
     let n = specimen::expected_particles(&sc.specimen, &sc.gradation);
-    let count_key = match sc.specimen.packing {
-        specimen::Packing::MeanSize => ("specimen.particles", sc.specimen.particles.to_string()),
-        specimen::Packing::Polydisperse => (
-            "specimen.target_volume_fraction",
-            format!(
-                "{} (about {} particles)",
-                sc.specimen.target_volume_fraction,
-                crate::numfmt::fmt_num(n.round())
-            ),
+    let count = crate::numfmt::fmt_num(n.round());
+    let (count_key, count_value, advice) = match sc.specimen.packing {
+        specimen::Packing::MeanSize => (
+            "specimen.particles",
+            sc.specimen.particles.to_string(),
+            "fewer particles",
         ),
+        // The count grows like φ V / d_min³: the smallest size drives it.
+        specimen::Packing::Polydisperse => match sc.specimen.min_diameter_mm {
+            Some(d) => (
+                "specimen.min_diameter_mm",
+                format!("{} (about {count} particles)", crate::numfmt::fmt_num(d)),
+                "a larger smallest particle, a lower target_volume_fraction or a smaller cylinder",
+            ),
+            None => (
+                "gradation.cutoff_mm",
+                format!(
+                    "{} (about {count} particles)",
+                    crate::numfmt::fmt_num(sc.gradation.cutoff_mm)
+                ),
+                "a larger cut-off, a lower target_volume_fraction or a smaller cylinder",
+            ),
+        },
     };
     let mut needs = vec![
         Need {
             key: "specimen.diameter_mm".into(),
             value: crate::numfmt::fmt_num(sc.specimen.diameter_mm),
             bytes: specimen::memory_bytes(&sc.specimen, sc.particle_diameter_mm() * 1e-3, n),
-            what: "the packing's lattice sites and cell list",
+            what: "the packing's particles and cell list",
+            advice: "a smaller cylinder",
         },
         Need {
-            key: count_key.0.into(),
-            value: count_key.1.clone(),
+            key: count_key.into(),
+            value: count_value,
             bytes: crate::budget::network_factor_bytes(n) + crate::budget::network_build_bytes(n),
             what: "the network and the sparse Cholesky factor of its stiffness",
+            advice,
         },
     ];
     if stage == Stage::Marshall {
@@ -106,6 +121,7 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             value: sc.marshall.steps.to_string(),
             bytes: sc.marshall.steps as f64 * crate::budget::BYTES_PER_STEP,
             what: "the force-displacement curve and its outputs",
+            advice: "fewer steps",
         });
     }
     needs

@@ -46,27 +46,28 @@ pub fn report_text(r: &StiffnessReport) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "scenario: {}", r.scenario);
     let _ = writeln!(o, "inputs:");
+    let n = crate::numfmt::fmt_num;
     let _ = writeln!(
         o,
         "  D = {} mm (Rp = {} mm), delta = {} um",
-        r.diameter_mm,
-        i.rp_m * 1e3,
-        r.film_thickness_um
+        n(r.diameter_mm),
+        n(i.rp_m * 1e3),
+        n(r.film_thickness_um)
     );
     let _ = writeln!(
         o,
-        "  particle E = {:e} Pa, nu = {}; film E_f = {:e} Pa, nu_f = {}; interface E_b = {:e} Pa, nu_b = {}",
-        i.particle.youngs_modulus_pa,
-        i.particle.poisson_ratio,
-        i.film.youngs_modulus_pa,
-        i.film.poisson_ratio,
-        i.bond.youngs_modulus_pa,
-        i.bond.poisson_ratio
+        "  particle E = {} Pa, nu = {}; film E_f = {} Pa, nu_f = {}; interface E_b = {} Pa, nu_b = {}",
+        n(i.particle.youngs_modulus_pa),
+        n(i.particle.poisson_ratio),
+        n(i.film.youngs_modulus_pa),
+        n(i.film.poisson_ratio),
+        n(i.bond.youngs_modulus_pa),
+        n(i.bond.poisson_ratio)
     );
     let _ = writeln!(
         o,
         "  Lg0 = {} mm ({})",
-        i.gap0_m * 1e3,
+        n(i.gap0_m * 1e3),
         r.interface_provenance
     );
     let _ = writeln!(
@@ -78,8 +79,8 @@ pub fn report_text(r: &StiffnessReport) -> String {
     let _ = writeln!(
         o,
         "geometry: R = {} mm, Lg = {} mm",
-        c.radius_m * 1e3,
-        c.gap_m * 1e3
+        n(c.radius_m * 1e3),
+        n(c.gap_m * 1e3)
     );
     let _ = writeln!(o, "stiffness (N/m):");
     let _ = writeln!(o, "  k12     = {:.6e}  particle (eqn 18)", c.k12);
@@ -88,7 +89,10 @@ pub fn report_text(r: &StiffnessReport) -> String {
             let _ = writeln!(o, "  k23     = {k:.6e}  film (eqn 19)");
         }
         None => {
-            let _ = writeln!(o, "  k23     = inf           no film (delta = 0)");
+            let _ = writeln!(
+                o,
+                "  k23     = —             no film (delta = 0): no film spring"
+            );
         }
     }
     let _ = writeln!(

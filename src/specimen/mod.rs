@@ -130,7 +130,9 @@ pub enum SpecimenError {
     Range(#[from] crate::material::RangeError),
     /// The requested particles cannot fit.
     #[error(
-        "specimen.particles = {n}: at most {max} spheres of {d_mm} mm fit on the densest lattice in this cylinder (containment {containment:?}); allowed range is [4, {max}]"
+        "specimen.particles = {n}: at most {max} spheres of {} mm fit on the densest lattice in this cylinder (containment {containment:?}); {}",
+        crate::numfmt::fmt_num(*d_mm),
+        if *max >= 4 { format!("allowed range is [4, {max}]") } else { "allowed: smaller particles (particle.diameter_mm) or a larger cylinder (specimen.diameter_mm, height_mm): at least 4 must fit".to_owned() }
     )]
     CannotFit {
         /// Requested.
@@ -153,6 +155,11 @@ pub enum SpecimenError {
         why: String,
     },
 }
+
+/// Most trial positions per particle of the polydisperse packing.
+pub const MAX_ATTEMPTS: usize = 10_000_000;
+/// Most Monte Carlo sweeps of the mean-size packing.
+pub const MAX_MC_SWEEPS: usize = 100_000;
 
 /// Upper bound of random packings of equal spheres (random close packing).
 pub const RANDOM_CLOSE_PACKING: f64 = 0.64;
@@ -253,6 +260,9 @@ pub const MAX_LATTICE_SITES: f64 = 1e9;
 /// `SpecimenError` when a value is out of range or the packing cannot reach what is asked.
 pub fn validate_with_diameter(cfg: &SpecimenConfig, d_m: f64) -> Result<(), SpecimenError> {
     validate(cfg)?;
+    if cfg.packing == Packing::MeanSize {
+        mono::check_density(cfg, d_m)?;
+    }
     let scan = lattice_sites_estimate(cfg, d_m);
     if cfg.packing == Packing::MeanSize && (scan.is_nan() || scan > MAX_LATTICE_SITES) {
         return Err(crate::material::RangeError::new(
@@ -319,8 +329,22 @@ pub fn validate(cfg: &SpecimenConfig) -> Result<(), SpecimenError> {
     if let Some(d) = cfg.min_diameter_mm {
         require_positive("specimen.min_diameter_mm", d)?;
     }
-    if cfg.max_attempts == 0 {
-        return Err(RangeError::new("specimen.max_attempts", 0.0, "[1, +inf)").into());
+    // Counts of work, not memory: bounded where no packing needs more.
+    if cfg.max_attempts == 0 || cfg.max_attempts > MAX_ATTEMPTS {
+        return Err(RangeError::new(
+            "specimen.max_attempts",
+            cfg.max_attempts as f64,
+            "[1, 1e7] (trial positions per particle; 5000 places 55 % by volume)",
+        )
+        .into());
+    }
+    if cfg.mc_sweeps > MAX_MC_SWEEPS {
+        return Err(RangeError::new(
+            "specimen.mc_sweeps",
+            cfg.mc_sweeps as f64,
+            "[0, 1e5] (sweeps of the Monte Carlo randomisation; 200 decorrelate the lattice)",
+        )
+        .into());
     }
     Ok(())
 }

@@ -112,6 +112,39 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
 }
 
+/// The mean-size packing cannot pass random close packing (~64 % by volume).
+///
+/// # Errors
+///
+/// `SpecimenError::Unreachable` naming `specimen.particles`.
+pub fn check_density(cfg: &SpecimenConfig, d: f64) -> Result<(), SpecimenError> {
+    let n = cfg.particles;
+    let cyl = Cylinder {
+        radius: 0.5e-3 * cfg.diameter_mm,
+        height: 1e-3 * cfg.height_mm,
+    };
+    let fraction = n as f64 * std::f64::consts::PI / 6.0 * d * d * d / cyl.volume();
+    if fraction >= RANDOM_CLOSE_PACKING {
+        let max = (RANDOM_CLOSE_PACKING * cyl.volume() / (std::f64::consts::PI / 6.0 * d * d * d))
+            .floor();
+        let allowed = if max >= 4.0 {
+            format!("allowed range is [4, {}]", crate::numfmt::fmt_num(max))
+        } else {
+            "allowed: smaller particles (particle.diameter_mm) or a larger cylinder (specimen.diameter_mm, height_mm): at least 4 must fit".to_owned()
+        };
+        return Err(SpecimenError::Unreachable {
+            field: "specimen.particles",
+            value: n.to_string(),
+            why: format!(
+                "{n} spheres of {} mm would fill {} % of the cylinder; random packings of equal spheres cannot pass ~64 %; {allowed}",
+                crate::numfmt::fmt_num(d * 1e3),
+                crate::numfmt::fmt_num((1000.0 * fraction).round() / 10.0),
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Build the mean-size packing.
 ///
 /// # Errors
@@ -120,20 +153,7 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, SpecimenError> {
     let n = cfg.particles;
     let r = 0.5 * d;
-    let fraction = n as f64 * std::f64::consts::PI / 6.0 * d * d * d / cyl.volume();
-    if fraction >= RANDOM_CLOSE_PACKING {
-        return Err(SpecimenError::Unreachable {
-            field: "specimen.particles",
-            value: n.to_string(),
-            why: format!(
-                "{n} spheres of {} mm would fill {:.1} % of the cylinder; random packings of equal spheres cannot pass ~64 %; allowed range is [4, {}]",
-                d * 1e3,
-                100.0 * fraction,
-                (RANDOM_CLOSE_PACKING * cyl.volume() / (std::f64::consts::PI / 6.0 * d * d * d))
-                    .floor()
-            ),
-        });
-    }
+    check_density(cfg, d)?;
     let mut pick = Random::new(cfg.seed, Stream::LatticeChoice);
     let (mut sites, len) = choose_sites(cyl, d, cfg.containment, n, &mut pick);
     if len < n {

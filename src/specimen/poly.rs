@@ -20,6 +20,28 @@ use super::rng::{Random, Stream};
 use super::{Cylinder, Specimen, SpecimenConfig, SpecimenError};
 use crate::material::Gradation;
 
+/// The smallest size drawn is not below the gradation's cut-off.
+///
+/// # Errors
+///
+/// `SpecimenError` naming `specimen.min_diameter_mm`.
+pub fn check_min_diameter(cfg: &SpecimenConfig, g: &Gradation) -> Result<(), SpecimenError> {
+    if let Some(d) = cfg.min_diameter_mm {
+        if d < g.cutoff_mm {
+            return Err(crate::material::RangeError::new(
+                "specimen.min_diameter_mm",
+                d,
+                format!(
+                    "[gradation.cutoff_mm = {} mm, largest sieve) (or lower gradation.cutoff_mm too)",
+                    crate::numfmt::fmt_num(g.cutoff_mm)
+                ),
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
 /// Draw the diameters (m), largest first.
 ///
 /// # Errors
@@ -30,6 +52,7 @@ pub fn draw_sizes(
     cyl: Cylinder,
     g: &Gradation,
 ) -> Result<Vec<f64>, SpecimenError> {
+    check_min_diameter(cfg, g)?;
     let dmin = cfg.min_diameter_mm.unwrap_or(g.cutoff_mm).max(g.cutoff_mm);
     let mut fr: Vec<(f64, f64, f64)> = Vec::new();
     for i in 1..g.sieves_mm.len() {
@@ -64,6 +87,17 @@ pub fn draw_sizes(
             have += v;
             sizes.push(d);
         }
+    }
+    if sizes.len() < 4 {
+        return Err(crate::material::RangeError::new(
+            "specimen.target_volume_fraction",
+            cfg.target_volume_fraction,
+            format!(
+                "a fraction that gives at least 4 particles in this cylinder (it gives {})",
+                sizes.len()
+            ),
+        )
+        .into());
     }
     // Largest first; equal sizes keep their draw order (stable sort).
     sizes.sort_by(|a, b| b.total_cmp(a));
