@@ -10,7 +10,9 @@
  * ignored by hypre), CG with the unpreconditioned residual norm, stopping at
  * ||b - Ax|| / ||b|| <= 1e-10. Prints setup s, solve s, iterations and the
  * true final relative residual.
- * Build: mpicc -O2 petsc_eval.c $(pkg-config --cflags --libs PETSc) */
+ * Build (Debian petsc-dev 3.18):
+ *   PKG_CONFIG_PATH=/usr/lib/petscdir/petsc3.18/x86_64-linux-gnu-real/lib/pkgconfig \
+ *   mpicc -O2 petsc_eval.c $(pkg-config --cflags --libs PETSc) */
 #include <petscksp.h>
 
 int main(int argc, char **argv) {
