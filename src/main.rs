@@ -191,6 +191,7 @@ classify! {
     contact::ContactError => |e| e.is_input(),
     io::IoError => |e| e.is_input(),
     asphalt_dem::pipeline::PipelineError => |e| e.is_input(),
+    asphalt_dem::budget::BudgetError => |_| true,
     marshall::MarshallError => |e| e.is_input(),
     cc::CrossError => |e| e.is_input(),
     asphalt_dem::report::ReportError => |_| false,
@@ -481,7 +482,7 @@ fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
 fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     let s = load(sc)?;
     // What `marshall` would need: the memory of its specimen, network and curve.
-    pipeline::check_memory(&s, pipeline::Stage::Marshall).map_err(pipeline::PipelineError::from)?;
+    pipeline::check_memory(&s, pipeline::Stage::Marshall)?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
     Ok(())

@@ -103,7 +103,12 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
         Need {
             key: "specimen.diameter_mm".into(),
             value: crate::numfmt::fmt_num(sc.specimen.diameter_mm),
-            bytes: specimen::memory_bytes(&sc.specimen, sc.particle_diameter_mm() * 1e-3, n),
+            bytes: specimen::memory_bytes(
+                &sc.specimen,
+                &sc.gradation,
+                sc.particle_diameter_mm() * 1e-3,
+                n,
+            ),
             what: "the packing's particles and cell list",
             advice: "a smaller cylinder",
         },
@@ -143,6 +148,11 @@ pub fn check_memory(sc: &Scenario, stage: Stage) -> Result<(), BudgetError> {
 /// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn specimen_and_network(sc: &Scenario) -> Result<(Specimen, Built), PipelineError> {
     check_memory(sc, Stage::Network)?;
+    build_network(sc)
+}
+
+/// [`specimen_and_network`] without its memory check (the caller made it).
+fn build_network(sc: &Scenario) -> Result<(Specimen, Built), PipelineError> {
     let sp = specimen::build(
         &sc.specimen,
         sc.particle_diameter_mm() * 1e-3,
@@ -183,8 +193,8 @@ pub fn simulate_path(
 /// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
     check_memory(sc, Stage::Marshall)?;
-    let (_, built) = specimen_and_network(sc)?;
-    simulate_on(sc, built)
+    let (_, built) = build_network(sc)?;
+    Ok(marshall::simulate(&sc.marshall_input(), built, None)?)
 }
 
 /// Most iterations of [`calibrate_modulus_factor`].
@@ -202,12 +212,13 @@ pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineErr
     let mut s = sc.clone();
     s.marshall.modulus = ModulusSource::Prony;
     s.film.thickness_um = Some(0.0);
-    let (_, built) = specimen_and_network(&s)?;
+    check_memory(&s, Stage::Marshall)?;
+    let (_, built) = build_network(&s)?;
     let mut factor = 1.0;
     let mut change = f64::INFINITY;
     for _ in 0..CALIBRATION_ITERATIONS {
         s.marshall.modulus_factor = factor;
-        let f = simulate_on(&s, built.clone())?
+        let f = marshall::simulate(&s.marshall_input(), built.clone(), None)?
             .summary
             .force_at_3_8mm_kn
             .ok_or_else(|| {

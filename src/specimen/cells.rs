@@ -28,6 +28,11 @@ enum Store {
     Sparse(std::collections::HashMap<[usize; 3], Vec<u32>>),
 }
 
+/// Position of cell `c` in a dense grid of `dims` cells.
+fn dense_index(dims: [usize; 3], c: [usize; 3]) -> usize {
+    (c[2] * dims[1] + c[1]) * dims[0] + c[0]
+}
+
 /// Cells of the grid covering [lo, hi] with side `h` (saturating).
 pub fn cell_count(lo: [f64; 3], hi: [f64; 3], h: f64) -> f64 {
     (0..3)
@@ -52,15 +57,14 @@ impl Cells {
 
     fn cell(&self, c: [usize; 3]) -> &[u32] {
         match &self.heads {
-            Store::Dense(v) => &v[self.index(c)],
+            Store::Dense(v) => &v[dense_index(self.dims, c)],
             Store::Sparse(m) => m.get(&c).map(Vec::as_slice).unwrap_or(&[]),
         }
     }
 
     fn cell_mut(&mut self, c: [usize; 3]) -> &mut Vec<u32> {
-        let i = self.index(c);
         match &mut self.heads {
-            Store::Dense(v) => &mut v[i],
+            Store::Dense(v) => &mut v[dense_index(self.dims, c)],
             Store::Sparse(m) => m.entry(c).or_default(),
         }
     }
@@ -72,13 +76,6 @@ impl Cells {
             c[a] = (v.max(0.0) as usize).min(self.dims[a] - 1);
         }
         c
-    }
-
-    fn index(&self, c: [usize; 3]) -> usize {
-        match self.heads {
-            Store::Dense(_) => (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0],
-            Store::Sparse(_) => 0,
-        }
     }
 
     /// Add sphere `id` at `p`.

@@ -197,16 +197,11 @@ pub fn expected_particles(cfg: &SpecimenConfig, gradation: &crate::material::Gra
                 radius: 0.5e-3 * cfg.diameter_mm,
                 height: 1e-3 * cfg.height_mm,
             };
-            let g = gradation;
-            let dmin = cfg.min_diameter_mm.unwrap_or(g.cutoff_mm).max(g.cutoff_mm);
-            let mut fr = Vec::new();
-            for i in 1..g.sieves_mm.len().min(g.passing_percent.len()) {
-                let (lo, hi) = (g.sieves_mm[i - 1].max(dmin) * 1e-3, g.sieves_mm[i] * 1e-3);
-                let w = g.passing_percent[i] - g.passing_percent[i - 1];
-                if hi > lo && w > 0.0 {
-                    fr.push((lo, hi, w));
-                }
-            }
+            // The fractions poly::draw_sizes draws from (mm → m).
+            let fr: Vec<(f64, f64, f64)> = poly::size_fractions(cfg, gradation)
+                .into_iter()
+                .map(|(lo, hi, w)| (lo * 1e-3, hi * 1e-3, w))
+                .collect();
             let total_w: f64 = fr.iter().map(|f| f.2).sum();
             let target = cfg.target_volume_fraction * cyl.volume();
             fr.iter()
@@ -221,16 +216,23 @@ pub fn expected_particles(cfg: &SpecimenConfig, gradation: &crate::material::Gra
     }
 }
 
-/// Lower bound of the packing's memory, bytes, for `n` expected particles of
-/// mean diameter `d_m`: the particles and the cell list (dense up to
-/// [`cells::DENSE_CELLS`] cells, sparse beyond). The mean-size packing's
+/// Lower bound of the packing's memory, bytes, for `n` expected particles
+/// (mean-size: of diameter `d_m`): the particles and the cell list (dense up
+/// to [`cells::DENSE_CELLS`] cells, sparse beyond). The mean-size packing's
 /// lattice is scanned, not stored ([`mono`]).
-pub fn memory_bytes(cfg: &SpecimenConfig, d_m: f64, n: f64) -> f64 {
+pub fn memory_bytes(
+    cfg: &SpecimenConfig,
+    gradation: &crate::material::Gradation,
+    d_m: f64,
+    n: f64,
+) -> f64 {
     let (r, h) = (0.5e-3 * cfg.diameter_mm, 1e-3 * cfg.height_mm);
     let cell_side = match cfg.packing {
         Packing::MeanSize => d_m,
-        // The largest sieve bounds the largest particle.
-        Packing::Polydisperse => d_m.max(1e-9),
+        // The cells are as large as the largest particle, at most the largest sieve.
+        Packing::Polydisperse => {
+            1e-3 * gradation.sieves_mm.last().copied().unwrap_or(0.0).max(1e-6)
+        }
     };
     let grid = cells::cell_count([-r, -0.5 * h, -r], [r, 0.5 * h, r], cell_side);
     let cells = if grid <= cells::DENSE_CELLS as f64 {

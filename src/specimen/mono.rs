@@ -20,15 +20,9 @@ use super::cells::Cells;
 use super::rng::{Random, Stream};
 use super::{Cylinder, RANDOM_CLOSE_PACKING, Specimen, SpecimenConfig, SpecimenError};
 
-/// FCC sites with nearest-neighbour distance `d` admissible for radius `d/2`.
-pub fn lattice_sites(cyl: Cylinder, d: f64, c: super::Containment) -> Vec<[f64; 3]> {
-    let mut out = Vec::new();
-    each_lattice_site(cyl, d, c, |p| out.push(p));
-    out
-}
-
-/// Call `f` on every admissible FCC site in the order of [`lattice_sites`]
-/// (z, then y, then x, then the basis), storing nothing.
+/// Call `f` on every FCC site with nearest-neighbour distance `d` admissible
+/// for radius `d/2`, in a fixed order (z, then y, then x, then the basis),
+/// storing nothing.
 pub fn each_lattice_site(
     cyl: Cylinder,
     d: f64,
@@ -64,7 +58,7 @@ pub fn each_lattice_site(
 
 /// `n` sites drawn without replacement from the admissible lattice sites by
 /// a partial Fisher–Yates shuffle on stream `pick`, in draw order, with the
-/// number of sites: the same draw as shuffling the stored list, but holding
+/// number of sites: the same draw as shuffling the list of all sites, but holding
 /// only the `n` chosen sites (two passes over the lattice, O(n) memory), so
 /// a few particles in a very large cylinder need no memory for its lattice.
 fn choose_sites(

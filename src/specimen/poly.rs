@@ -42,6 +42,27 @@ pub fn check_min_diameter(cfg: &SpecimenConfig, g: &Gradation) -> Result<(), Spe
     Ok(())
 }
 
+/// The smallest diameter drawn, mm: `min_diameter_mm`, or the gradation's cut-off.
+pub fn smallest_mm(cfg: &SpecimenConfig, g: &Gradation) -> f64 {
+    cfg.min_diameter_mm.unwrap_or(g.cutoff_mm).max(g.cutoff_mm)
+}
+
+/// The sieve fractions the packing draws from, as (lower mm, upper mm, mass %):
+/// every fraction with mass above the smallest diameter, its lower sieve
+/// raised to that diameter.
+pub fn size_fractions(cfg: &SpecimenConfig, g: &Gradation) -> Vec<(f64, f64, f64)> {
+    let dmin = smallest_mm(cfg, g);
+    let mut fr = Vec::new();
+    for i in 1..g.sieves_mm.len().min(g.passing_percent.len()) {
+        let (lo, hi) = (g.sieves_mm[i - 1], g.sieves_mm[i]);
+        let w = g.passing_percent[i] - g.passing_percent[i - 1];
+        if hi > dmin && w > 0.0 {
+            fr.push((lo.max(dmin), hi, w));
+        }
+    }
+    fr
+}
+
 /// Draw the diameters (m), largest first.
 ///
 /// # Errors
@@ -53,15 +74,8 @@ pub fn draw_sizes(
     g: &Gradation,
 ) -> Result<Vec<f64>, SpecimenError> {
     check_min_diameter(cfg, g)?;
-    let dmin = cfg.min_diameter_mm.unwrap_or(g.cutoff_mm).max(g.cutoff_mm);
-    let mut fr: Vec<(f64, f64, f64)> = Vec::new();
-    for i in 1..g.sieves_mm.len() {
-        let (lo, hi) = (g.sieves_mm[i - 1], g.sieves_mm[i]);
-        let w = g.passing_percent[i] - g.passing_percent[i - 1];
-        if hi > dmin && w > 0.0 {
-            fr.push((lo.max(dmin), hi, w));
-        }
-    }
+    let dmin = smallest_mm(cfg, g);
+    let fr = size_fractions(cfg, g);
     let total_w: f64 = fr.iter().map(|f| f.2).sum();
     if fr.is_empty() || total_w <= 0.0 {
         return Err(crate::material::RangeError::new(
