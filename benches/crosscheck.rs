@@ -1,22 +1,39 @@
 //! Bench (not a test): our co-rotational solve against LAMMPS and YADE on the
-//! same load case (upper head −1e-5 m) for the default specimen and a scaled
-//! 10^4-node specimen; prints wall times and ratios. Needs `lmp` and `yade`.
-//! Run: `cargo bench --bench crosscheck`.
+//! same load case (upper head −1e-5 m) for the default specimen and scaled
+//! 10^4- and 10^5-node specimens (10^5 when `CROSSCHECK_BENCH_1E5=1`); ours
+//! with the direct solve (up to 10^4 nodes; about a minute there) and with the
+//! iterative one (PCG + smoothed aggregation); prints wall times, the forces'
+//! relative difference and LAMMPS' time over ours (iterative), all measured
+//! in the same run. Needs `lmp` and `yade`. Run: `cargo bench --bench crosscheck`.
 
 mod common;
 
-use asphalt_dem::crosscheck::{default_case, ours, run_lammps, run_yade};
+use asphalt_dem::crosscheck::{default_case, ours_with, run_lammps, run_yade};
+use asphalt_dem::solver::{SolverConfig, SolverKind};
 use std::time::Duration;
 
 fn main() {
     println!(
-        "| nodes | elements | asphalt-dem s | LAMMPS s | YADE s | LAMMPS / ours | YADE / ours |"
+        "| nodes | elements | ours direct s | ours iterative s | LAMMPS s | YADE s | LAMMPS / ours (iterative) | YADE / ours | |F_ours − F_LAMMPS|/F |"
     );
-    println!("|---|---|---|---|---|---|---|");
-    for n in [1012usize, 10_000] {
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let mut sizes = vec![1012usize, 10_000];
+    if std::env::var("CROSSCHECK_BENCH_1E5").is_ok_and(|v| v == "1") {
+        sizes.push(100_000);
+    }
+    let cfg = |kind| SolverConfig {
+        kind,
+        ..SolverConfig::default()
+    };
+    for n in sizes {
         let sc = common::scaled(n);
         let case = default_case(&sc).expect("case");
-        let (_, _, t_ours) = ours(&case).expect("ours");
+        let t_direct = if n <= 10_000 {
+            Some(ours_with(&case, &cfg(SolverKind::Direct)).expect("ours").2)
+        } else {
+            None
+        };
+        let (f_ours, _, t_ours) = ours_with(&case, &cfg(SolverKind::Iterative)).expect("ours");
         let dir = std::env::temp_dir().join(format!("asphalt-dem-bench-cc-{n}"));
         let l =
             run_lammps(&case, &dir.join("lammps"), 1, Duration::from_secs(1800)).expect("lammps");
@@ -32,8 +49,9 @@ fn main() {
             None
         };
         println!(
-            "| {n} | {} | {t_ours:.3} | {:.3} | {} | {:.1} | {} |",
+            "| {n} | {} | {} | {t_ours:.3} | {:.3} | {} | {:.2} | {} | {:.1e} |",
             case.network.elements.len(),
+            t_direct.map_or_else(|| "not run".into(), |t| format!("{t:.3}")),
             l.seconds,
             y.as_ref()
                 .map(|y| format!("{:.3}", y.seconds))
@@ -41,7 +59,8 @@ fn main() {
             l.seconds / t_ours,
             y.as_ref()
                 .map(|y| format!("{:.1}", y.seconds / t_ours))
-                .unwrap_or_else(|| "—".into())
+                .unwrap_or_else(|| "—".into()),
+            ((f_ours - l.force_top) / l.force_top).abs()
         );
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -35,11 +35,13 @@ fn one(n: usize) {
     let rig = rigidity::check(&sp.centres, &els).expect("rigid");
     let t_rig = t3.elapsed().as_secs_f64();
     println!(
-        "| {n} | {} | {} | {pack:.3} | {del:.3} | {sel:.3} | {rig:.3} | {:.1} | {} |",
+        "| {n} | {} | {} | {pack:.3} | {del:.3} | {sel:.3} | {rig:.3} | {:.1} | {} | {:?} | {:?} |",
         tri.tets.len(),
         els.len(),
         common::peak_rss_mib(),
         rig.zero_modes,
+        rig.iterations,
+        rig.eigen_residual_ratio,
         pack = t_pack,
         del = t_del,
         sel = t_sel,
@@ -60,8 +62,8 @@ fn main() {
             .unwrap_or(1)
     );
     println!(
-        "| particles | tetrahedra | elements | packing s | Delaunay s | selection s | rigidity s | peak MiB | zero modes |"
+        "| particles | tetrahedra | elements | packing s | Delaunay s | selection s | rigidity s | peak MiB | zero modes | LOBPCG iterations | eigen-residual / max K_ii |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     common::run_each_size(&[1_000, 10_000, 100_000]);
 }

@@ -375,6 +375,18 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
 ///
 /// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
+    ours_with(case, &crate::solver::SolverConfig::default())
+}
+
+/// [`ours`] with a chosen linear solver (the bench compares them).
+///
+/// # Errors
+///
+/// `CrossError` when the Newton solve fails.
+pub fn ours_with(
+    case: &LoadCase,
+    cfg: &crate::solver::SolverConfig,
+) -> Result<(f64, Vec<f64>, f64), CrossError> {
     let net = &case.network;
     let n = net.nodes.len();
     let mut pres = vec![false; 3 * n];
@@ -403,7 +415,16 @@ pub fn ours(case: &LoadCase) -> Result<(f64, Vec<f64>, f64), CrossError> {
     let umax = u0.iter().fold(case.u, |m, v| m.max(v.abs()));
     let scale = net.elements.iter().map(|e| e.k_n).fold(0.0, f64::max) * umax;
     let t0 = Instant::now();
-    let eq = corotational::solve(&net.nodes, &net.elements, &pres, &u0, 1e-13 * scale, 50)?;
+    let eq = corotational::solve(
+        &net.nodes,
+        &net.elements,
+        &pres,
+        &u0,
+        1e-13 * scale,
+        50,
+        cfg,
+        &mut None,
+    )?;
     let secs = t0.elapsed().as_secs_f64();
     let fz = corotational::node_forces_z(&net.nodes, &eq.u, &net.elements, &eq.force);
     let top: f64 = case.top.iter().map(|&i| fz[i as usize]).sum();

@@ -34,6 +34,11 @@ pub struct Scenario {
     pub network: crate::network::NetworkConfig,
     /// The virtual Marshall test.
     pub marshall: crate::marshall::MarshallConfig,
+    /// The linear solver of every path and of the rigidity check (an
+    /// extension; absent: `kind: auto`, the defaults of
+    /// [`crate::solver::linear`]).
+    #[serde(default)]
+    pub solver: crate::solver::SolverConfig,
 }
 
 /// Particle solid and size.
@@ -314,6 +319,7 @@ impl Scenario {
         crate::network::validate(&self.network)?;
         crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?;
         self.validate_marshall_modulus()?;
+        self.solver.validate()?;
         Ok(())
     }
 
@@ -398,6 +404,7 @@ impl Scenario {
             contact: self.contact_input(),
             network: self.network.clone(),
             relaxation: self.relaxation(),
+            solver: self.solver,
         }
     }
 

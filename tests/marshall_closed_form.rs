@@ -83,6 +83,7 @@ fn single_inclined_bar() {
         steps: 10,
         contact: None,
         extra_fixed: vec![],
+        solver: Default::default(),
     };
     // Small strain only: the co-rotational bar turns as it shortens.
     for (name, path) in &PATHS[..2] {
@@ -114,6 +115,7 @@ fn cubic_lattice_columns_in_series() {
             steps: 19,
             contact: None,
             extra_fixed: rollers.clone(),
+            solver: Default::default(),
         };
         for (name, path) in PATHS {
             let c = path(&p).unwrap();
@@ -152,6 +154,7 @@ fn viscoelastic_lattice_matches_the_closed_form_ramp_response() {
         steps: 400,
         contact: None,
         extra_fixed: rollers,
+        solver: Default::default(),
     };
     for (name, path) in PATHS {
         let c = path(&p).unwrap();
@@ -199,6 +202,7 @@ fn two_element_chain_and_secant_form() {
         steps: 300,
         contact: None,
         extra_fixed: rollers.clone(),
+        solver: Default::default(),
     };
     let keq = k1 * k2 / (k1 + k2);
     for (name, path) in PATHS {

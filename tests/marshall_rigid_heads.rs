@@ -98,6 +98,7 @@ fn delayed_contact_of_a_second_column() {
             steps,
             contact: Some(&contact),
             extra_fixed: rollers.clone(),
+            solver: Default::default(),
         };
         let curve = run(&p).unwrap();
         let tc = g0 / rate;

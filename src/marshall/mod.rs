@@ -332,6 +332,8 @@ pub struct MarshallInput {
     pub network: NetworkConfig,
     /// The matrix modulus history E(t) in physical time.
     pub relaxation: Relaxation,
+    /// The linear solver (scenario `solver`).
+    pub solver: crate::solver::SolverConfig,
 }
 
 /// A whole Marshall run.
@@ -428,6 +430,7 @@ pub fn simulate(
         steps: cfg.steps,
         contact: rigid.as_ref(),
         extra_fixed: Vec::new(),
+        solver: input.solver,
     };
     let path = path.unwrap_or(match cfg.geometry {
         Geometry::SmallStrain => run::run,

@@ -44,8 +44,9 @@
 use super::loading::{Candidate, Heads, RigidHeads};
 use super::{Formulation, MarshallError};
 use crate::network::{Element, Network};
+use crate::solver::amg::rigid_body_modes;
 use crate::solver::viscoelastic::{History, Relaxation};
-use crate::solver::{Dofs, SolveError, SpdSolver, Triplets, assemble};
+use crate::solver::{Dofs, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble};
 
 /// A force–displacement curve with the final displacement field.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,6 +68,8 @@ pub struct Curve {
     /// Wall-clock seconds in assembly, factorisation and solves (for the
     /// bench; never written to an output file).
     pub timing: [f64; 3],
+    /// What the linear solves did (`summary.json` → `solver`).
+    pub solver: SolveStats,
 }
 
 impl Curve {
@@ -81,6 +84,7 @@ impl Curve {
             head_nodes: [Vec::new(), Vec::new()],
             displacement: vec![[0.0; 3]; n_nodes],
             timing: [0.0; 3],
+            solver: SolveStats::default(),
         }
     }
 
@@ -137,6 +141,8 @@ pub struct Problem<'a> {
     /// Further dofs (3·node + axis) held at zero, e.g. lateral rollers of a
     /// verification lattice; empty for the Marshall test.
     pub extra_fixed: Vec<usize>,
+    /// The linear solver (scenario `solver`).
+    pub solver: SolverConfig,
 }
 
 struct Setup {
@@ -217,14 +223,19 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
     let mut curve = Curve::start(n_nodes, [p.heads.top.len(), p.heads.bottom.len()]);
     let clock = std::time::Instant::now;
     // Displacement field for the head at −1 m under the stiffnesses `k`.
-    let unit = |k: &[f64], solver: &mut Option<SpdSolver>, curve: &mut Curve| {
+    let mut last: Option<Vec<f64>> = None;
+    let mut unit = |k: &[f64], solver: &mut Option<LinearSolver>, curve: &mut Curve| {
         let t0 = clock();
         let (lower, coupling) = assemble(&with_k(els, k), &s.dofs);
         curve.timing[0] += t0.elapsed().as_secs_f64();
         let t0 = clock();
         if s.dofs.n_free > 0 {
             match solver.as_mut() {
-                None => *solver = Some(SpdSolver::new(s.dofs.n_free, &lower)?),
+                None => {
+                    *solver = Some(LinearSolver::new(s.dofs.n_free, &lower, &p.solver, || {
+                        rigid_body_modes(&s.dofs.eq, s.dofs.n_free, &p.network.nodes)
+                    })?);
+                }
                 Some(sv) => sv.refactor(&lower)?,
             }
         }
@@ -236,8 +247,12 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
             }
         }
         let t0 = clock();
-        let x = solver.as_ref().map(|sv| sv.solve(&rhs)).unwrap_or_default();
+        let x = match solver.as_mut() {
+            Some(sv) => sv.solve(&rhs, last.as_deref())?,
+            None => Vec::new(),
+        };
         curve.timing[2] += t0.elapsed().as_secs_f64();
+        last = Some(x.clone());
         let full: Vec<f64> = s
             .dofs
             .eq
@@ -298,6 +313,9 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
             }
         }
     }
+    if let Some(sv) = &solver {
+        curve.solver = sv.stats().clone();
+    }
     curve.head_nodes = [p.heads.top.clone(), p.heads.bottom.clone()];
     let g = p.steps as f64 * du;
     u1.iter_mut().for_each(|x| *x *= g);
@@ -306,26 +324,64 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
 }
 
 /// The factorised system of the current tie set and element stiffnesses.
+///
+/// Direct: the free dofs of the current tie set (a new numbering and a new
+/// factorisation when the set changes, the symbolic analysis reused while it
+/// does not). Iterative: one numbering for the whole run — every dof but the
+/// `extra_fixed` ones — with a tied dof's row and column reduced to its
+/// diagonal entry (d x = d x_prescribed), so a change of the contact set or
+/// of the stiffnesses only replaces the matrix and the multigrid hierarchy is
+/// kept (rebuilt only when it stops converging fast, [`crate::solver::linear`]);
+/// each solve starts from the previous solution.
 struct System {
     fixed: Vec<bool>,
     k: Vec<f64>,
     dofs: Dofs,
     coupling: Triplets,
-    solver: Option<SpdSolver>,
+    solver: Option<LinearSolver>,
+    /// Iterative: the tied dofs of the current matrix (equation numbers).
+    tied: Vec<bool>,
+    /// Iterative: the previous solution.
+    last: Option<Vec<f64>>,
+    /// Statistics of replaced direct solvers.
+    stats: SolveStats,
+}
+
+impl System {
+    fn stats(&self) -> SolveStats {
+        let mut s = self.stats.clone();
+        if let Some(sv) = &self.solver {
+            s.merge(sv.stats());
+        }
+        s
+    }
 }
 
 /// Solve K_ff x_f = −(b_f + K_fp x_p) for the full vector x (x_p taken from
-/// `x` at the fixed dofs), reusing the factorisation while the fixed set and
-/// the stiffnesses stay the same (the symbolic analysis while the set does).
+/// `x` at the fixed dofs), as [`System`] describes.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one solve of the stepping loop: its state and inputs"
+)]
 fn solve_linear(
     sys: &mut Option<System>,
-    els: &[Element],
+    p: &Problem,
     k: &[f64],
     fixed: &[bool],
     b: &[f64],
     x: &mut [f64],
     timing: &mut [f64; 3],
 ) -> Result<(), SolveError> {
+    let els = &p.network.elements;
+    let n_dofs = fixed.len();
+    let mut base = vec![false; n_dofs];
+    for &d in &p.extra_fixed {
+        base[d] = true;
+    }
+    let n_base = base.iter().filter(|f| !**f).count();
+    if p.solver.iterative_for(n_base) {
+        return solve_iterative(sys, p, k, fixed, &base, b, x, timing);
+    }
     let clock = std::time::Instant::now;
     let same_set = sys.as_ref().is_some_and(|s| s.fixed == fixed);
     if !(same_set && sys.as_ref().is_some_and(|s| s.k == k)) {
@@ -334,18 +390,25 @@ fn solve_linear(
         let (lower, coupling) = assemble(&with_k(els, k), &dofs);
         timing[0] += t0.elapsed().as_secs_f64();
         let t0 = clock();
+        let mut stats = sys.as_ref().map(System::stats).unwrap_or_default();
         let solver = match (same_set, sys.take()) {
             (
                 true,
                 Some(System {
                     solver: Some(mut sv),
+                    stats: old,
                     ..
                 }),
             ) => {
+                stats = old;
                 sv.refactor(&lower)?;
                 Some(sv)
             }
-            _ if dofs.n_free > 0 => Some(SpdSolver::new(dofs.n_free, &lower)?),
+            _ if dofs.n_free > 0 => {
+                Some(LinearSolver::new(dofs.n_free, &lower, &p.solver, || {
+                    rigid_body_modes(&dofs.eq, dofs.n_free, &p.network.nodes)
+                })?)
+            }
             _ => None,
         };
         timing[1] += t0.elapsed().as_secs_f64();
@@ -355,9 +418,12 @@ fn solve_linear(
             dofs,
             coupling,
             solver,
+            tied: Vec::new(),
+            last: None,
+            stats,
         });
     }
-    let Some(s) = sys.as_ref() else {
+    let Some(s) = sys.as_mut() else {
         return Ok(());
     };
     let mut rhs = vec![0.0; s.dofs.n_free];
@@ -370,11 +436,10 @@ fn solve_linear(
         rhs[q] -= v * x[d];
     }
     let t0 = clock();
-    let xf = s
-        .solver
-        .as_ref()
-        .map(|sv| sv.solve(&rhs))
-        .unwrap_or_default();
+    let xf = match s.solver.as_mut() {
+        Some(sv) => sv.solve(&rhs, None)?,
+        None => Vec::new(),
+    };
     timing[2] += t0.elapsed().as_secs_f64();
     for (d, eq) in s.dofs.eq.iter().enumerate() {
         if let Some(q) = eq {
@@ -382,6 +447,131 @@ fn solve_linear(
         }
     }
     Ok(())
+}
+
+/// The iterative branch of [`solve_linear`] (one numbering, tied rows
+/// reduced to their diagonal; [`System`]).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one solve of the stepping loop: its state and inputs"
+)]
+fn solve_iterative(
+    sys: &mut Option<System>,
+    p: &Problem,
+    k: &[f64],
+    fixed: &[bool],
+    base: &[bool],
+    b: &[f64],
+    x: &mut [f64],
+    timing: &mut [f64; 3],
+) -> Result<(), SolveError> {
+    let clock = std::time::Instant::now;
+    let els = &p.network.elements;
+    let unchanged = sys.as_ref().is_some_and(|s| s.fixed == fixed && s.k == k);
+    if !unchanged {
+        let t0 = clock();
+        let dofs = Dofs::new(base);
+        let (lower, coupling) = assemble(&with_k(els, k), &dofs);
+        let mut tied = vec![false; dofs.n_free];
+        for (d, eq) in dofs.eq.iter().enumerate() {
+            if let Some(q) = eq {
+                tied[*q] = fixed[d];
+            }
+        }
+        // Tied rows and columns keep their diagonal entry only; the entries
+        // coupling a free row to a tied dof go to the right-hand side.
+        let eq_dof: Vec<usize> = (0..dofs.eq.len())
+            .filter(|&d| dofs.eq[d].is_some())
+            .collect();
+        let mut all = coupling;
+        let mut reduced: Triplets = Vec::with_capacity(lower.len());
+        for (r, c, v) in lower {
+            if r == c || !(tied[r] || tied[c]) {
+                reduced.push((r, c, v));
+            } else if tied[c] && !tied[r] {
+                all.push((r, eq_dof[c], v));
+            } else if tied[r] && !tied[c] {
+                all.push((c, eq_dof[r], v));
+            }
+        }
+        timing[0] += t0.elapsed().as_secs_f64();
+        let t0 = clock();
+        let (solver, stats, last) = match sys.take() {
+            Some(System {
+                solver: Some(mut sv),
+                stats,
+                last,
+                ..
+            }) => {
+                sv.refactor(&reduced)?;
+                (Some(sv), stats, last)
+            }
+            _ if dofs.n_free > 0 => (
+                Some(LinearSolver::new(dofs.n_free, &reduced, &p.solver, || {
+                    rigid_body_modes(&dofs.eq, dofs.n_free, &p.network.nodes)
+                })?),
+                SolveStats::default(),
+                None,
+            ),
+            _ => (None, SolveStats::default(), None),
+        };
+        timing[1] += t0.elapsed().as_secs_f64();
+        *sys = Some(System {
+            fixed: fixed.to_vec(),
+            k: k.to_vec(),
+            dofs,
+            coupling: all,
+            solver,
+            tied,
+            last,
+            stats,
+        });
+    }
+    let Some(s) = sys.as_mut() else {
+        return Ok(());
+    };
+    let Some(sv) = s.solver.as_mut() else {
+        return Ok(());
+    };
+    let diag = diagonal_of(&s.dofs, els, k);
+    let mut rhs = vec![0.0; s.dofs.n_free];
+    for (d, eq) in s.dofs.eq.iter().enumerate() {
+        if let Some(q) = eq {
+            rhs[*q] = if s.tied[*q] { diag[*q] * x[d] } else { -b[d] };
+        }
+    }
+    for &(q, d, v) in &s.coupling {
+        if !s.tied[q] {
+            rhs[q] -= v * x[d];
+        }
+    }
+    let t0 = clock();
+    let xf = sv.solve(&rhs, s.last.as_deref())?;
+    timing[2] += t0.elapsed().as_secs_f64();
+    for (d, eq) in s.dofs.eq.iter().enumerate() {
+        if let Some(q) = eq {
+            if !s.tied[*q] {
+                x[d] = xf[*q];
+            }
+        }
+    }
+    s.last = Some(xf);
+    Ok(())
+}
+
+/// Diagonal of K on the equations of `dofs`.
+fn diagonal_of(dofs: &Dofs, els: &[Element], k: &[f64]) -> Vec<f64> {
+    let mut d = vec![0.0; dofs.n_free];
+    for (e, &ke) in els.iter().zip(k) {
+        for node in [e.i as usize, e.j as usize] {
+            for a in 0..3 {
+                if let Some(q) = dofs.eq[3 * node + a] {
+                    d[q] += ke * e.normal[a] * e.normal[a];
+                }
+            }
+        }
+    }
+    d
 }
 
 /// Internal (resisting) force vector of element tensions `f`: node i gets
@@ -600,7 +790,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         let mut passes = 0;
         let (u_new, r) = loop {
             let (fixed, mut x) = prescribed(p, &ties, &head_u, &u);
-            solve_linear(&mut sys, els, &k_now, &fixed, &b, &mut x, &mut curve.timing)?;
+            solve_linear(&mut sys, p, &k_now, &fixed, &b, &mut x, &mut curve.timing)?;
             let u_new: Vec<f64> = match p.formulation {
                 Formulation::Hereditary => u.iter().zip(&x).map(|(a, b)| a + b).collect(),
                 Formulation::Secant => x,
@@ -641,6 +831,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         if let Some(tie) = tie {
             curve.head_nodes[tie.head].push(i as u32);
         }
+    }
+    if let Some(s) = &sys {
+        curve.solver = s.stats();
     }
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -683,6 +876,7 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
     let mut curve = Curve::start(n_nodes, [p.heads.top.len(), p.heads.bottom.len()]);
     let mut u = vec![0.0; 3 * n_nodes];
     let bar = long_run(p).then(|| crate::progress::bar(p.steps as u64, "load steps"));
+    let mut linear: Option<LinearSolver> = None;
     for n in 1..=p.steps {
         if let Some(b) = &bar {
             b.inc(1);
@@ -721,6 +915,8 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
             &u,
             1e-12 * scale,
             50,
+            &p.solver,
+            &mut linear,
         )
         .map_err(|source| MarshallError::Newton {
             step: n,
@@ -745,6 +941,9 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
     }
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    if let Some(sv) = &linear {
+        curve.solver = sv.stats().clone();
     }
     curve.head_nodes = [p.heads.top.clone(), p.heads.bottom.clone()];
     curve.set_displacement(&u);

@@ -27,6 +27,9 @@ pub struct Summary {
     pub steps: usize,
     /// Nodes on the (upper, lower) head at the end of the curve.
     pub head_contacts: [usize; 2],
+    /// The linear solves of the run: solver kind, unknowns, iterations and
+    /// final relative residual (iterative), setups.
+    pub solver: crate::solver::SolveStats,
 }
 
 /// Force (kN) at displacement `u_mm` by linear interpolation.
@@ -87,5 +90,6 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         head_force_mismatch: mismatch,
         steps: c.u.len() - 1,
         head_contacts: c.contacts.last().copied().unwrap_or_default(),
+        solver: c.solver.clone(),
     }
 }

@@ -195,6 +195,7 @@ pub fn build(
     sp: &crate::specimen::Specimen,
     cfg: &NetworkConfig,
     base: &crate::contact::ContactInput,
+    solver: &crate::solver::SolverConfig,
 ) -> Result<Built, NetworkError> {
     validate(cfg)?;
     let tri = delaunay::triangulate(&sp.centres)?;
@@ -214,7 +215,7 @@ pub fn build(
         )?;
         elements.push(e);
     }
-    let rig = rigidity::check(&sp.centres, &elements)?;
+    let rig = rigidity::check_with(&sp.centres, &elements, solver)?;
     let network = Network {
         nodes: sp.centres.clone(),
         radii: sp.radii.clone(),

@@ -12,6 +12,21 @@
 //! eigenvalue λ_min. λ_min / max(K_ii) < 1e-10, or a failed factorisation,
 //! means a mechanism; its mode shape (from inverse iteration on K + ε I)
 //! names the nodes that move.
+//!
+//! Large networks (from `solver.kind`'s switch, [`crate::solver::linear`]):
+//! the same 3-2-1-constrained unit-stiffness matrix K_c, but its
+//! [`SPECTRAL_PAIRS`] smallest eigenpairs by LOBPCG
+//! ([`crate::solver::lobpcg`]) preconditioned by smoothed-aggregation AMG
+//! of K_c + 1e-8 max(K_ii) I (the shift keeps the hierarchy's coarse
+//! factorisation defined when K_c is singular, i.e. for a mechanism), each
+//! pair converged to ‖K_c x − θ x‖ ≤ [`EIGEN_RESIDUAL_TOL`] · max(K_ii), a
+//! hundredth of the zero threshold. Every Ritz value below
+//! ZERO_MODE_TOL · max(K_ii) is a zero mode beyond the six rigid-body ones;
+//! the nodes of a mechanism are those that move most in the first such mode.
+//! The Ritz values bound the eigenvalues from above (Courant–Fischer), so a
+//! zero mode found is certain; that none was missed rests, as with inverse
+//! iteration, on the start block (fixed pseudo-random vectors) having a
+//! component along it.
 
 #![allow(
     clippy::cast_possible_truncation,
@@ -19,11 +34,19 @@
 )]
 
 use super::Element;
-use crate::solver::{Dofs, SpdSolver, assemble};
+use crate::solver::amg::{Amg, rigid_body_modes};
+use crate::solver::sparse::Csr;
+use crate::solver::{Dofs, SolverConfig, SpdSolver, assemble};
 use serde::Serialize;
 
 /// Relative size of λ_min below which the network counts as a mechanism.
 pub const ZERO_MODE_TOL: f64 = 1e-10;
+/// Eigenpairs the spectral check of large networks computes.
+pub const SPECTRAL_PAIRS: usize = 4;
+/// Largest eigen-residual ‖K_c x − θ x‖ / max(K_ii) of the spectral check.
+pub const EIGEN_RESIDUAL_TOL: f64 = 1e-12;
+/// Most LOBPCG iterations of the spectral check.
+pub const SPECTRAL_MAX_ITERATIONS: usize = 1000;
 
 /// A rigid network's certificate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -34,6 +57,15 @@ pub struct RigidityReport {
     pub lambda_min_ratio: f64,
     /// The six constrained (node, axis) pairs.
     pub constrained: Vec<(u32, u8)>,
+    /// Spectral check (large networks): the smallest Ritz values / max(K_ii).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ritz_ratios: Option<Vec<f64>>,
+    /// Spectral check: the largest eigen-residual / max(K_ii).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eigen_residual_ratio: Option<f64>,
+    /// Spectral check: LOBPCG iterations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
 }
 
 /// Why a network is not rigid.
@@ -180,12 +212,28 @@ fn moving_nodes(dofs: &Dofs, x: &[f64], n_nodes: usize) -> Vec<u32> {
     idx.into_iter().map(|i| i as u32).collect()
 }
 
-/// Check that the network has exactly six zero-energy modes.
+/// Check that the network has exactly six zero-energy modes, with the
+/// solver the default `solver` section picks for its size.
 ///
 /// # Errors
 ///
 /// `RigidityError` naming the nodes when the network is not rigid.
 pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport, RigidityError> {
+    check_with(nodes, elements, &SolverConfig::default())
+}
+
+/// [`check`] with the solver choice of `cfg`: a node with fewer than three
+/// elements is reported at once; then the spectral check (direct: inverse
+/// iteration on the Cholesky factor; iterative: LOBPCG, module doc).
+///
+/// # Errors
+///
+/// `RigidityError` naming the nodes when the network is not rigid.
+pub fn check_with(
+    nodes: &[[f64; 3]],
+    elements: &[Element],
+    cfg: &SolverConfig,
+) -> Result<RigidityReport, RigidityError> {
     if nodes.len() < 4 {
         return Err(RigidityError::TooSmall(nodes.len()));
     }
@@ -201,6 +249,23 @@ pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport,
     if !weak.is_empty() {
         return Err(RigidityError::UnderConnected { nodes: weak });
     }
+    spectral(nodes, elements, cfg)
+}
+
+/// The spectral part of [`check_with`] alone (no count of elements per
+/// node): the tests show it finds an under-connected node by itself.
+///
+/// # Errors
+///
+/// `RigidityError::Mechanism` naming the nodes when the network is not rigid.
+pub fn spectral(
+    nodes: &[[f64; 3]],
+    elements: &[Element],
+    cfg: &SolverConfig,
+) -> Result<RigidityReport, RigidityError> {
+    if nodes.len() < 4 {
+        return Err(RigidityError::TooSmall(nodes.len()));
+    }
     let constrained = three_two_one(nodes);
     let mut fixed = vec![false; 3 * nodes.len()];
     for &(n, a) in &constrained {
@@ -209,6 +274,9 @@ pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport,
     let dofs = Dofs::new(&fixed);
     let unit = unit_elements(elements);
     let (mut lower, _) = assemble(&unit, &dofs);
+    if cfg.iterative_for(dofs.n_free) {
+        return lobpcg_check(nodes, &dofs, &lower, constrained, cfg);
+    }
     match SpdSolver::new(dofs.n_free, &lower) {
         Ok(s) => {
             let (lambda, x) = inverse_iteration(&s);
@@ -223,6 +291,9 @@ pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport,
                 zero_modes: 6,
                 lambda_min_ratio: ratio,
                 constrained,
+                ritz_ratios: None,
+                eigen_residual_ratio: None,
+                iterations: None,
             })
         }
         Err(crate::solver::SolveError::NotPositiveDefinite { .. }) => {
@@ -244,4 +315,46 @@ pub fn check(nodes: &[[f64; 3]], elements: &[Element]) -> Result<RigidityReport,
         }
         Err(e) => Err(RigidityError::Solver(e)),
     }
+}
+
+/// The spectral check of large networks (module doc).
+fn lobpcg_check(
+    nodes: &[[f64; 3]],
+    dofs: &Dofs,
+    lower: &[(usize, usize, f64)],
+    constrained: Vec<(u32, u8)>,
+    cfg: &SolverConfig,
+) -> Result<RigidityReport, RigidityError> {
+    let k = Csr::from_lower(dofs.n_free, lower);
+    let maxd = k.diagonal().into_iter().fold(0.0, f64::max);
+    let mut shifted = lower.to_vec();
+    for q in 0..dofs.n_free {
+        shifted.push((q, q, 1e-8 * maxd));
+    }
+    let nn = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
+    let amg = Amg::new(Csr::from_lower(dofs.n_free, &shifted), &nn)?;
+    let _ = cfg;
+    let e = crate::solver::lobpcg::smallest(
+        &k,
+        &|r| amg.apply(r),
+        SPECTRAL_PAIRS,
+        EIGEN_RESIDUAL_TOL * maxd,
+        SPECTRAL_MAX_ITERATIONS,
+    )?;
+    let ratios: Vec<f64> = e.values.iter().map(|v| v / maxd).collect();
+    let residual = e.residuals.iter().cloned().fold(0.0, f64::max) / maxd;
+    if ratios[0] < ZERO_MODE_TOL {
+        return Err(RigidityError::Mechanism {
+            nodes: moving_nodes(dofs, &e.vectors[0], nodes.len()),
+            ratio: ratios[0],
+        });
+    }
+    Ok(RigidityReport {
+        zero_modes: 6,
+        lambda_min_ratio: ratios[0],
+        constrained,
+        ritz_ratios: Some(ratios),
+        eigen_residual_ratio: Some(residual),
+        iterations: Some(e.iterations),
+    })
 }

@@ -158,7 +158,7 @@ fn build_network(sc: &Scenario) -> Result<(Specimen, Built), PipelineError> {
         sc.particle_diameter_mm() * 1e-3,
         &sc.gradation,
     )?;
-    let built = network::build(&sp, &sc.network, &sc.contact_input())?;
+    let built = network::build(&sp, &sc.network, &sc.contact_input(), &sc.solver)?;
     Ok((sp, built))
 }
 

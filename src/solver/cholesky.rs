@@ -43,6 +43,20 @@ pub enum SolveError {
     /// faer could not build the matrix or its factorisation.
     #[error("sparse factorisation failed: {0}")]
     Faer(String),
+    /// The iterative solve did not reach its tolerance.
+    #[error(
+        "the iterative solve did not converge: relative residual {} after {iterations} iterations (solver.rtol = {}); allowed: more iterations (solver.max_iterations, at most 100000), a looser solver.rtol (at most 1e-3), or solver.kind = direct",
+        crate::numfmt::fmt_num(*residual),
+        crate::numfmt::fmt_num(*rtol)
+    )]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// True relative residual ‖b − Ax‖/‖b‖ at the end.
+        residual: f64,
+        /// The tolerance asked for.
+        rtol: f64,
+    },
 }
 
 /// A factorised SPD matrix; the symbolic part can be reused for a new

@@ -3,10 +3,13 @@
 //! and rest length L0 (its initial length), force f = k_n (L − L0) along the
 //! current direction n = (x_j − x_i)/L. Newton's method on the free nodes with
 //! the consistent tangent k n nᵀ + (f/L)(I − n nᵀ) per element block, the
-//! sparse pattern and symbolic factorisation reused across iterations.
+//! linear solver ([`super::linear`]) kept across iterations and steps: the
+//! direct one reuses its symbolic factorisation, the iterative one its
+//! multigrid hierarchy while it converges fast, each solve from zero (the
+//! Newton correction).
 
 use super::element::Element;
-use super::{Dofs, SolveError, SpdSolver};
+use super::{Dofs, LinearSolver, SolveError, SolverConfig};
 
 /// Result of a nonlinear solve.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,10 +38,17 @@ pub fn geometry(nodes: &[[f64; 3]], u: &[f64], e: &Element) -> ([f64; 3], f64) {
 /// Solve for equilibrium with the dofs marked in `prescribed` (3 per node) held at
 /// the values of `u0`; free dofs start from `u0` too. Stops when the largest
 /// free-dof residual is below `tol` (N) or after `max_iter` iterations.
+/// `solver` carries the linear solver from one call to the next (the same
+/// prescribed set each time; `None` on the first call).
 ///
 /// # Errors
 ///
-/// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
+/// `SolveError` when the matrix is not positive definite (a mechanism or a
+/// floating part), faer fails or an iterative solve does not converge.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the problem, its tolerances and the solver carried between calls"
+)]
 pub fn solve(
     nodes: &[[f64; 3]],
     elements: &[Element],
@@ -46,11 +56,12 @@ pub fn solve(
     u0: &[f64],
     tol: f64,
     max_iter: usize,
+    cfg: &SolverConfig,
+    solver: &mut Option<LinearSolver>,
 ) -> Result<Equilibrium, SolveError> {
     let dofs = Dofs::new(prescribed);
     let rest: Vec<f64> = elements.iter().map(|e| e.length).collect();
     let mut u = u0.to_vec();
-    let mut solver: Option<SpdSolver> = None;
     let mut iterations = 0;
     loop {
         // Forces and residual.
@@ -104,10 +115,17 @@ pub fn solve(
             });
         }
         match solver.as_mut() {
-            None => solver = Some(SpdSolver::new(dofs.n_free, &lower)?),
-            Some(s) => s.refactor(&lower)?,
+            Some(s) if s.n() == dofs.n_free => s.refactor(&lower)?,
+            _ => {
+                *solver = Some(LinearSolver::new(dofs.n_free, &lower, cfg, || {
+                    super::amg::rigid_body_modes(&dofs.eq, dofs.n_free, nodes)
+                })?);
+            }
         }
-        let dx = solver.as_ref().map(|s| s.solve(&r)).unwrap_or_default();
+        let dx = match solver.as_mut() {
+            Some(s) => s.solve(&r, None)?,
+            None => Vec::new(),
+        };
         for (d, eq) in dofs.eq.iter().enumerate() {
             if let Some(q) = eq {
                 u[d] -= dx[*q];

@@ -1,0 +1,509 @@
+//! Smoothed-aggregation algebraic multigrid (Vaněk, Mandel & Brezina 1996)
+//! for the network stiffness, used as the preconditioner of [`super::pcg`].
+//!
+//! The standard choice for 3D elasticity-like systems, on nodal blocks:
+//!
+//! * **near-null space** B: the six rigid-body modes of the free nodes
+//!   ([`rigid_body_modes`]: three translations, three rotations about the
+//!   centroid), restricted to each node's free dofs;
+//! * **aggregation** of the node graph (every block coupling counts, θ = 0)
+//!   in three passes (Vaněk et al. §3: roots with all neighbours free take
+//!   them; leftovers join a neighbouring aggregate; the rest form their own),
+//!   in node order;
+//! * **tentative prolongator** T: per aggregate the thin QR B_agg = Q R
+//!   (modified Gram–Schmidt twice; a column that is dependent to 1e-10 is
+//!   dropped, so coarse blocks hold ≤ 6 dofs), T = blockdiag(Q), coarse B = R;
+//! * **smoothed prolongator** P = (I − ω D⁻¹ A) T, ω = 4/(3 ρ(D⁻¹A)), ρ by
+//!   20 power iterations;
+//! * **Galerkin** coarse operator A_c = Pᵀ A P (symmetrised against rounding),
+//!   down to at most [`MAX_COARSE`] unknowns, then a sparse Cholesky (faer);
+//! * **V-cycle** with one forward Gauss–Seidel sweep before the coarse
+//!   correction and one backward sweep (its adjoint) after it: a symmetric
+//!   positive definite preconditioner, as conjugate gradients needs.
+//!
+//! Every loop runs sequentially in a fixed order, so the preconditioner and
+//! every solve are bit-identical for any thread count.
+
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "block and column indices are u32: the memory check refuses systems anywhere near 2^32 unknowns"
+)]
+
+use super::SolveError;
+use super::cholesky::SpdSolver;
+use super::sparse::{Csr, dot};
+
+/// Unknowns at or below which the hierarchy stops and the level is factorised.
+pub const MAX_COARSE: usize = 1000;
+/// Most levels.
+pub const MAX_LEVELS: usize = 12;
+/// Columns of the near-null space (rigid-body modes of 3D).
+pub const MODES: usize = 6;
+
+/// A near-null space: `MODES` values per row, rows grouped into nodal blocks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NearNull {
+    /// Block b holds rows `block_ptr[b]..block_ptr[b + 1]` (consecutive).
+    pub block_ptr: Vec<usize>,
+    /// Row-major, `MODES` per row.
+    pub modes: Vec<f64>,
+}
+
+/// The six rigid-body modes of the free dofs `eq` (3 per node, as
+/// [`super::Dofs`]) of nodes at `coords`: translations along x, y, z and
+/// rotations e_c × (x − x̄)/ℓ about the centroid x̄ (ℓ the largest distance
+/// from it, so all six columns have comparable size).
+pub fn rigid_body_modes(eq: &[Option<usize>], n_free: usize, coords: &[[f64; 3]]) -> NearNull {
+    let n = coords.len().max(1) as f64;
+    let mut cen = [0.0; 3];
+    for p in coords {
+        for a in 0..3 {
+            cen[a] += p[a] / n;
+        }
+    }
+    let ell = coords
+        .iter()
+        .map(|p| {
+            ((p[0] - cen[0]).powi(2) + (p[1] - cen[1]).powi(2) + (p[2] - cen[2]).powi(2)).sqrt()
+        })
+        .fold(0.0_f64, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut modes = vec![0.0; n_free * MODES];
+    let mut block_ptr = vec![0];
+    for (node, p) in coords.iter().enumerate() {
+        let x = [
+            (p[0] - cen[0]) / ell,
+            (p[1] - cen[1]) / ell,
+            (p[2] - cen[2]) / ell,
+        ];
+        let mut any = false;
+        for a in 0..3 {
+            if let Some(q) = eq[3 * node + a] {
+                any = true;
+                let row = &mut modes[q * MODES..(q + 1) * MODES];
+                row[a] = 1.0;
+                // (e_c × x)_a for c = 0, 1, 2.
+                let rot = match a {
+                    0 => [0.0, x[2], -x[1]],
+                    1 => [-x[2], 0.0, x[0]],
+                    _ => [x[1], -x[0], 0.0],
+                };
+                row[3..6].copy_from_slice(&rot);
+            }
+        }
+        if any {
+            let last = block_ptr[block_ptr.len() - 1];
+            let count = (0..3).filter(|&a| eq[3 * node + a].is_some()).count();
+            block_ptr.push(last + count);
+        }
+    }
+    NearNull { block_ptr, modes }
+}
+
+struct Level {
+    a: Csr,
+    inv_diag: Vec<f64>,
+    /// Prolongator to this level from the next coarser one, and its transpose.
+    p: Csr,
+    r: Csr,
+}
+
+/// A smoothed-aggregation hierarchy.
+pub struct Amg {
+    levels: Vec<Level>,
+    coarse: Option<SpdSolver>,
+    coarse_n: usize,
+    /// Unknowns per level, fine first (the coarsest included).
+    sizes: Vec<usize>,
+    /// Σ nnz over levels / nnz of the fine matrix.
+    operator_complexity: f64,
+}
+
+impl std::fmt::Debug for Amg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Amg")
+            .field("sizes", &self.sizes)
+            .field("operator_complexity", &self.operator_complexity)
+            .finish()
+    }
+}
+
+fn inverse_diagonal(a: &Csr) -> Result<Vec<f64>, SolveError> {
+    a.diagonal()
+        .into_iter()
+        .enumerate()
+        .map(|(i, d)| {
+            if d > 0.0 && d.is_finite() {
+                Ok(1.0 / d)
+            } else {
+                Err(SolveError::NotPositiveDefinite {
+                    pivot: i,
+                    n: a.rows,
+                })
+            }
+        })
+        .collect()
+}
+
+/// Block of each row.
+fn row_blocks(block_ptr: &[usize], n: usize) -> Vec<u32> {
+    let mut b = vec![0u32; n];
+    for k in 0..block_ptr.len() - 1 {
+        for r in block_ptr[k]..block_ptr[k + 1] {
+            b[r] = k as u32;
+        }
+    }
+    b
+}
+
+/// Neighbour lists of the block graph (self excluded), in ascending order.
+fn block_graph(a: &Csr, block_ptr: &[usize], blk: &[u32]) -> (Vec<usize>, Vec<u32>) {
+    let nb = block_ptr.len() - 1;
+    let mut mark = vec![u32::MAX; nb];
+    let mut ptr = Vec::with_capacity(nb + 1);
+    ptr.push(0);
+    let mut adj = Vec::new();
+    let mut row: Vec<u32> = Vec::new();
+    for b in 0..nb {
+        row.clear();
+        for r in block_ptr[b]..block_ptr[b + 1] {
+            for k in a.ptr[r]..a.ptr[r + 1] {
+                let c = blk[a.col[k] as usize];
+                if c as usize != b && mark[c as usize] != b as u32 {
+                    mark[c as usize] = b as u32;
+                    row.push(c);
+                }
+            }
+        }
+        row.sort_unstable();
+        adj.extend_from_slice(&row);
+        ptr.push(adj.len());
+    }
+    (ptr, adj)
+}
+
+/// Standard aggregation (three passes, module doc). Returns the aggregate of
+/// each block and the number of aggregates.
+fn aggregate(ptr: &[usize], adj: &[u32]) -> (Vec<u32>, usize) {
+    const FREE: u32 = u32::MAX;
+    let nb = ptr.len() - 1;
+    let mut agg = vec![FREE; nb];
+    let mut next = 0u32;
+    for i in 0..nb {
+        if agg[i] != FREE {
+            continue;
+        }
+        let nbrs = &adj[ptr[i]..ptr[i + 1]];
+        if nbrs.iter().all(|&j| agg[j as usize] == FREE) {
+            agg[i] = next;
+            for &j in nbrs {
+                agg[j as usize] = next;
+            }
+            next += 1;
+        }
+    }
+    let first = agg.clone();
+    for i in 0..nb {
+        if agg[i] == FREE {
+            if let Some(&j) = adj[ptr[i]..ptr[i + 1]]
+                .iter()
+                .find(|&&j| first[j as usize] != FREE)
+            {
+                agg[i] = first[j as usize];
+            }
+        }
+    }
+    for i in 0..nb {
+        if agg[i] == FREE {
+            agg[i] = next;
+            for &j in &adj[ptr[i]..ptr[i + 1]] {
+                if agg[j as usize] == FREE {
+                    agg[j as usize] = next;
+                }
+            }
+            next += 1;
+        }
+    }
+    (agg, next as usize)
+}
+
+/// Tentative prolongator and the coarse near-null space (module doc).
+fn tentative(nn: &NearNull, agg: &[u32], n_agg: usize, n: usize) -> (Csr, NearNull) {
+    // Rows of each aggregate, in block order.
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); n_agg];
+    for b in 0..nn.block_ptr.len() - 1 {
+        members[agg[b] as usize].extend(nn.block_ptr[b]..nn.block_ptr[b + 1]);
+    }
+    let mut row_agg = vec![0usize; n];
+    let mut row_pos = vec![0usize; n];
+    let mut q_of: Vec<Vec<f64>> = Vec::with_capacity(n_agg);
+    let mut width = Vec::with_capacity(n_agg);
+    let mut coarse_ptr = vec![0];
+    let mut coarse_modes = Vec::new();
+    for (g, rows) in members.iter().enumerate() {
+        let m = rows.len();
+        for (pos, &r) in rows.iter().enumerate() {
+            row_agg[r] = g;
+            row_pos[r] = pos;
+        }
+        // Columns of B on the aggregate's rows.
+        let mut cols: Vec<Vec<f64>> = (0..MODES)
+            .map(|c| rows.iter().map(|&r| nn.modes[r * MODES + c]).collect())
+            .collect();
+        let mut q: Vec<Vec<f64>> = Vec::new();
+        // Row k of R: the coefficients of every B column on q_k.
+        let mut r_full = [[0.0; MODES]; MODES];
+        for c in 0..MODES {
+            let orig = dot(&cols[c], &cols[c]).sqrt();
+            for _ in 0..2 {
+                for (k, qk) in q.iter().enumerate() {
+                    let h = dot(qk, &cols[c]);
+                    r_full[k][c] += h;
+                    for (v, qv) in cols[c].iter_mut().zip(qk) {
+                        *v -= h * qv;
+                    }
+                }
+            }
+            let nrm = dot(&cols[c], &cols[c]).sqrt();
+            if q.len() < m && nrm > 1e-10 * orig && nrm > 0.0 {
+                let k = q.len();
+                r_full[k][c] = nrm;
+                q.push(cols[c].iter().map(|v| v / nrm).collect());
+            }
+        }
+        let k = q.len();
+        for row in r_full.iter().take(k) {
+            coarse_modes.extend_from_slice(row);
+        }
+        coarse_ptr.push(coarse_ptr[coarse_ptr.len() - 1] + k);
+        // Q row-major m × k.
+        let mut qm = vec![0.0; m * k];
+        for (c, qc) in q.iter().enumerate() {
+            for (i, v) in qc.iter().enumerate() {
+                qm[i * k + c] = *v;
+            }
+        }
+        q_of.push(qm);
+        width.push(k);
+    }
+    let nc = coarse_ptr[coarse_ptr.len() - 1];
+    let mut ptr = Vec::with_capacity(n + 1);
+    ptr.push(0);
+    let mut col = Vec::new();
+    let mut val = Vec::new();
+    for r in 0..n {
+        let (g, pos) = (row_agg[r], row_pos[r]);
+        let k = width[g];
+        for c in 0..k {
+            col.push((coarse_ptr[g] + c) as u32);
+            val.push(q_of[g][pos * k + c]);
+        }
+        ptr.push(col.len());
+    }
+    (
+        Csr {
+            rows: n,
+            cols: nc,
+            ptr,
+            col,
+            val,
+        },
+        NearNull {
+            block_ptr: coarse_ptr,
+            modes: coarse_modes,
+        },
+    )
+}
+
+/// ρ(D⁻¹A) by power iteration on the symmetric D^(−1/2) A D^(−1/2).
+fn spectral_radius(a: &Csr, inv_diag: &[f64]) -> f64 {
+    let n = a.rows;
+    let s: Vec<f64> = inv_diag.iter().map(|d| d.sqrt()).collect();
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| 1.0 + ((i.wrapping_mul(2_654_435_761) % 1000) as f64) / 1000.0)
+        .collect();
+    let mut w = vec![0.0; n];
+    let mut lambda = 0.0;
+    for _ in 0..20 {
+        let nv = dot(&v, &v).sqrt();
+        v.iter_mut().for_each(|x| *x /= nv);
+        let t: Vec<f64> = v.iter().zip(&s).map(|(x, s)| x * s).collect();
+        a.mul_vec(&t, &mut w);
+        w.iter_mut().zip(&s).for_each(|(x, s)| *x *= s);
+        lambda = dot(&v, &w);
+        std::mem::swap(&mut v, &mut w);
+    }
+    lambda
+}
+
+/// P = T − ω D⁻¹ (A T) (the pattern of A T contains that of T).
+fn smooth(a: &Csr, t: &Csr, inv_diag: &[f64], omega: f64) -> Csr {
+    let at = a.matmul(t);
+    let mut p = at.clone();
+    for r in 0..p.rows {
+        let s = -omega * inv_diag[r];
+        let mut q = t.ptr[r];
+        for k in p.ptr[r]..p.ptr[r + 1] {
+            let mut v = s * at.val[k];
+            while q < t.ptr[r + 1] && t.col[q] < p.col[k] {
+                q += 1;
+            }
+            if q < t.ptr[r + 1] && t.col[q] == p.col[k] {
+                v += t.val[q];
+            }
+            p.val[k] = v;
+        }
+    }
+    p
+}
+
+impl Amg {
+    /// Build the hierarchy of the SPD matrix `a` with near-null space `nn`.
+    ///
+    /// # Errors
+    ///
+    /// `SolveError::NotPositiveDefinite` when a diagonal entry or the coarsest
+    /// factorisation is not positive (a mechanism or a floating part).
+    pub fn new(a: Csr, nn: &NearNull) -> Result<Self, SolveError> {
+        let fine_nnz = a.nnz().max(1) as f64;
+        let mut levels = Vec::new();
+        let mut sizes = vec![a.rows];
+        let mut total_nnz = a.nnz() as f64;
+        let mut a = a;
+        let mut nn = nn.clone();
+        while a.rows > MAX_COARSE && levels.len() + 1 < MAX_LEVELS {
+            let inv_diag = inverse_diagonal(&a)?;
+            let blk = row_blocks(&nn.block_ptr, a.rows);
+            let (gp, adj) = block_graph(&a, &nn.block_ptr, &blk);
+            let (agg, n_agg) = aggregate(&gp, &adj);
+            let (t, coarse_nn) = tentative(&nn, &agg, n_agg, a.rows);
+            if t.cols == 0 || t.cols as f64 > 0.8 * a.rows as f64 {
+                break;
+            }
+            let rho = spectral_radius(&a, &inv_diag);
+            let p = smooth(&a, &t, &inv_diag, 4.0 / (3.0 * rho));
+            let r = p.transpose();
+            let ac = r.matmul(&a.matmul(&p)).symmetrised();
+            total_nnz += ac.nnz() as f64;
+            sizes.push(ac.rows);
+            levels.push(Level { a, inv_diag, p, r });
+            a = ac;
+            nn = coarse_nn;
+        }
+        let coarse_n = a.rows;
+        let coarse = if coarse_n > 0 {
+            Some(SpdSolver::new(coarse_n, &a.lower_triplets())?)
+        } else {
+            None
+        };
+        Ok(Self {
+            levels,
+            coarse,
+            coarse_n,
+            sizes,
+            operator_complexity: total_nnz / fine_nnz,
+        })
+    }
+
+    /// Unknowns per level, fine first.
+    pub fn sizes(&self) -> &[usize] {
+        &self.sizes
+    }
+
+    /// Σ nnz(A_l) / nnz(A_0).
+    pub fn operator_complexity(&self) -> f64 {
+        self.operator_complexity
+    }
+
+    /// z = M⁻¹ r: one V-cycle from a zero initial guess.
+    pub fn apply(&self, r: &[f64]) -> Vec<f64> {
+        self.cycle(0, r)
+    }
+
+    fn cycle(&self, l: usize, b: &[f64]) -> Vec<f64> {
+        let Some(lev) = self.levels.get(l) else {
+            return match &self.coarse {
+                Some(c) if self.coarse_n > 0 => c.solve(b),
+                _ => vec![0.0; b.len()],
+            };
+        };
+        let n = lev.a.rows;
+        let mut x = vec![0.0; n];
+        gauss_seidel(&lev.a, &lev.inv_diag, b, &mut x, Sweep::Forward);
+        let mut ax = vec![0.0; n];
+        lev.a.mul_vec(&x, &mut ax);
+        let res: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
+        let mut bc = vec![0.0; lev.r.rows];
+        lev.r.mul_vec(&res, &mut bc);
+        let xc = self.cycle(l + 1, &bc);
+        lev.p.mul_vec(&xc, &mut ax);
+        x.iter_mut().zip(&ax).for_each(|(x, c)| *x += c);
+        gauss_seidel(&lev.a, &lev.inv_diag, b, &mut x, Sweep::Backward);
+        x
+    }
+}
+
+/// Direction of a Gauss–Seidel sweep.
+#[derive(Clone, Copy)]
+enum Sweep {
+    Forward,
+    Backward,
+}
+
+/// One Gauss–Seidel sweep on A x = b: forward before the coarse correction,
+/// backward after it (the adjoint), so the V-cycle is symmetric.
+fn gauss_seidel(a: &Csr, inv_diag: &[f64], b: &[f64], x: &mut [f64], sweep: Sweep) {
+    let row = |r: usize, x: &mut [f64]| {
+        let mut s = b[r];
+        for k in a.ptr[r]..a.ptr[r + 1] {
+            let c = a.col[k] as usize;
+            if c != r {
+                s -= a.val[k] * x[c];
+            }
+        }
+        x[r] = s * inv_diag[r];
+    };
+    match sweep {
+        Sweep::Forward => (0..a.rows).for_each(|r| row(r, x)),
+        Sweep::Backward => (0..a.rows).rev().for_each(|r| row(r, x)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn aggregation_covers_every_block_once() {
+        // A path of 7 blocks: 0-1-2-3-4-5-6.
+        let ptr = vec![0, 1, 3, 5, 7, 9, 11, 12];
+        let adj = vec![1, 0, 2, 1, 3, 2, 4, 3, 5, 4, 6, 5];
+        let (agg, n) = aggregate(&ptr, &adj);
+        assert_eq!(agg.len(), 7);
+        assert!(agg.iter().all(|&a| (a as usize) < n));
+        assert_eq!(agg[0], agg[1]);
+    }
+
+    #[test]
+    fn tentative_reproduces_the_near_null_space() {
+        // 4 nodes, 3 dofs each, one aggregate: T R = B exactly.
+        let coords = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        let eq: Vec<Option<usize>> = (0..12).map(Some).collect();
+        let nn = rigid_body_modes(&eq, 12, &coords);
+        let (t, c) = tentative(&nn, &[0, 0, 0, 0], 1, 12);
+        assert_eq!(t.cols, 6);
+        for r in 0..12 {
+            for m in 0..MODES {
+                let s: f64 = (t.ptr[r]..t.ptr[r + 1])
+                    .map(|k| t.val[k] * c.modes[t.col[k] as usize * MODES + m])
+                    .sum();
+                assert!((s - nn.modes[r * MODES + m]).abs() < 1e-13);
+            }
+        }
+    }
+}

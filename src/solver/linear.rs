@@ -1,0 +1,304 @@
+//! One interface for the SPD solves of every path: the sparse Cholesky
+//! ([`super::cholesky`]) or conjugate gradients preconditioned by smoothed
+//! aggregation ([`super::pcg`], [`super::amg`]), chosen by the scenario's
+//! `solver` section.
+//!
+//! `kind: auto` takes the iterative solve from [`AUTO_ITERATIVE_MIN_UNKNOWNS`]
+//! unknowns on — a fixed size, never a timing, so a scenario always takes the
+//! same path and gives the same numbers (docs/performance.md has the
+//! measurements behind the switch). Below it the direct solve is faster and
+//! the paper-size results are those of the direct solver.
+//!
+//! The iterative solver keeps its hierarchy when the matrix changes
+//! ([`LinearSolver::refactor`]: a new tangent, new stiffnesses, a new contact
+//! set) and rebuilds it only when a solve needs more than
+//! [`REBUILD_FACTOR`] times the iterations it needed when it was built —
+//! a decision on iteration counts, so still deterministic.
+
+use super::amg::{Amg, NearNull};
+use super::cholesky::SpdSolver;
+use super::sparse::Csr;
+use super::{SolveError, pcg};
+use serde::{Deserialize, Serialize};
+
+/// From this many unknowns on, `kind: auto` solves iteratively.
+pub const AUTO_ITERATIVE_MIN_UNKNOWNS: usize = 60_000;
+/// Default relative residual of the iterative solve (the one at which the
+/// Marshall force agrees with the direct solve to 1e-9; docs/performance.md).
+pub const DEFAULT_RTOL: f64 = 1e-10;
+/// Default iteration limit of one solve.
+pub const DEFAULT_MAX_ITERATIONS: usize = 500;
+/// A reused hierarchy is rebuilt when a solve takes more than this many
+/// times (plus 5) the iterations of the first solve after the build.
+pub const REBUILD_FACTOR: usize = 2;
+
+/// Which linear solver (scenario `solver.kind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverKind {
+    /// Direct below [`AUTO_ITERATIVE_MIN_UNKNOWNS`] unknowns, iterative from there.
+    #[default]
+    Auto,
+    /// Sparse Cholesky (faer).
+    Direct,
+    /// Conjugate gradients with smoothed-aggregation AMG.
+    Iterative,
+}
+
+/// Scenario section `solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverConfig {
+    /// Which solver.
+    pub kind: SolverKind,
+    /// Relative residual ‖b − Ax‖/‖b‖ of the iterative solve, in (0, 1e-3].
+    pub rtol: f64,
+    /// Most iterations of one iterative solve, in [1, 100000].
+    pub max_iterations: usize,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self {
+            kind: SolverKind::Auto,
+            rtol: DEFAULT_RTOL,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
+        }
+    }
+}
+
+impl SolverConfig {
+    /// Whether a system of `n` unknowns is solved iteratively.
+    pub fn iterative_for(&self, n: usize) -> bool {
+        match self.kind {
+            SolverKind::Auto => n >= AUTO_ITERATIVE_MIN_UNKNOWNS,
+            SolverKind::Direct => false,
+            SolverKind::Iterative => true,
+        }
+    }
+
+    /// Check the ranges.
+    ///
+    /// # Errors
+    ///
+    /// A `RangeError` naming `solver.rtol` or `solver.max_iterations`.
+    pub fn validate(&self) -> Result<(), crate::material::RangeError> {
+        if !(self.rtol > 0.0 && self.rtol <= 1e-3) {
+            return Err(crate::material::RangeError::new(
+                "solver.rtol",
+                self.rtol,
+                "(0, 1e-3]",
+            ));
+        }
+        if !(1..=100_000).contains(&self.max_iterations) {
+            return Err(crate::material::RangeError::new(
+                "solver.max_iterations",
+                self.max_iterations as f64,
+                "[1, 100000]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What the solves of a run did (`summary.json` → `solver`).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct SolveStats {
+    /// "direct" or "iterative" (the last system's; "none" before any).
+    pub kind: &'static str,
+    /// Unknowns of the largest system.
+    pub unknowns: usize,
+    /// Factorisations (direct) or hierarchy builds (iterative).
+    pub setups: usize,
+    /// Solves.
+    pub solves: usize,
+    /// Iterations over all solves (iterative; 0 for direct).
+    pub iterations: usize,
+    /// Most iterations of one solve.
+    pub max_iterations: usize,
+    /// Largest final true relative residual of a solve (iterative; `null` for direct).
+    pub residual: Option<f64>,
+}
+
+impl SolveStats {
+    /// Add another run's figures.
+    pub fn merge(&mut self, o: &SolveStats) {
+        if o.kind.is_empty() {
+            return;
+        }
+        self.kind = o.kind;
+        self.unknowns = self.unknowns.max(o.unknowns);
+        self.setups += o.setups;
+        self.solves += o.solves;
+        self.iterations += o.iterations;
+        self.max_iterations = self.max_iterations.max(o.max_iterations);
+        self.residual = match (self.residual, o.residual) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+    }
+}
+
+enum Inner {
+    Direct(SpdSolver),
+    Iterative {
+        a: Csr,
+        amg: Amg,
+        /// Iterations of the first solve with the current hierarchy.
+        baseline: Option<usize>,
+        /// The matrix differs from the one the hierarchy was built on.
+        stale: bool,
+    },
+}
+
+/// A factorised or preconditioned SPD system.
+pub struct LinearSolver {
+    inner: Inner,
+    near_null: Option<NearNull>,
+    cfg: SolverConfig,
+    stats: SolveStats,
+}
+
+impl LinearSolver {
+    /// Set up K (n × n, lower-triangle triplets) with the solver `cfg` picks;
+    /// `near_null` gives the rigid-body modes when it is iterative.
+    ///
+    /// # Errors
+    ///
+    /// `SolveError` when the matrix is not positive definite or faer fails.
+    pub fn new(
+        n: usize,
+        lower: &[(usize, usize, f64)],
+        cfg: &SolverConfig,
+        near_null: impl FnOnce() -> NearNull,
+    ) -> Result<Self, SolveError> {
+        let mut stats = SolveStats {
+            unknowns: n,
+            setups: 1,
+            ..SolveStats::default()
+        };
+        let (inner, near_null) = if cfg.iterative_for(n) {
+            stats.kind = "iterative";
+            let nn = near_null();
+            let a = Csr::from_lower(n, lower);
+            let amg = Amg::new(a.clone(), &nn)?;
+            (
+                Inner::Iterative {
+                    a,
+                    amg,
+                    baseline: None,
+                    stale: false,
+                },
+                Some(nn),
+            )
+        } else {
+            stats.kind = "direct";
+            (Inner::Direct(SpdSolver::new(n, lower)?), None)
+        };
+        Ok(Self {
+            inner,
+            near_null,
+            cfg: *cfg,
+            stats,
+        })
+    }
+
+    /// Replace the matrix by one of the same size (direct: refactorise with
+    /// the symbolic analysis reused; iterative: keep the hierarchy).
+    ///
+    /// # Errors
+    ///
+    /// `SolveError` when the matrix is not positive definite or faer fails.
+    pub fn refactor(&mut self, lower: &[(usize, usize, f64)]) -> Result<(), SolveError> {
+        match &mut self.inner {
+            Inner::Direct(s) => {
+                self.stats.setups += 1;
+                s.refactor(lower)
+            }
+            Inner::Iterative { a, stale, .. } => {
+                *a = Csr::from_lower(a.rows, lower);
+                *stale = true;
+                Ok(())
+            }
+        }
+    }
+
+    /// Solve K x = b (iterative: from `x0`, zero when `None`).
+    ///
+    /// # Errors
+    ///
+    /// `SolveError::NotConverged` naming the iterations and the residual.
+    pub fn solve(&mut self, b: &[f64], x0: Option<&[f64]>) -> Result<Vec<f64>, SolveError> {
+        self.stats.solves += 1;
+        let cfg = self.cfg;
+        match &mut self.inner {
+            Inner::Direct(s) => Ok(s.solve(b)),
+            Inner::Iterative {
+                a,
+                amg,
+                baseline,
+                stale,
+            } => {
+                let run = |amg: &Amg, a: &Csr, x0: Option<&[f64]>, limit: usize| {
+                    pcg::solve(a, &|r| amg.apply(r), b, x0, cfg.rtol, limit)
+                };
+                let sol = match *baseline {
+                    Some(base) if *stale => {
+                        let limit = (REBUILD_FACTOR * base + 5).min(cfg.max_iterations);
+                        match run(amg, a, x0, limit) {
+                            Ok(s) => Ok(s),
+                            Err(SolveError::NotConverged { .. }) => {
+                                // Rebuild on the current matrix and start over.
+                                let nn = self
+                                    .near_null
+                                    .as_ref()
+                                    .ok_or_else(|| SolveError::Faer("no near-null space".into()))?;
+                                *amg = Amg::new(a.clone(), nn)?;
+                                *stale = false;
+                                self.stats.setups += 1;
+                                self.stats.iterations += limit;
+                                let s = run(amg, a, x0, cfg.max_iterations)?;
+                                *baseline = Some(s.iterations);
+                                Ok(s)
+                            }
+                            Err(e) => Err(e),
+                        }
+                    }
+                    _ => {
+                        let s = run(amg, a, x0, cfg.max_iterations)?;
+                        if baseline.is_none() {
+                            *baseline = Some(s.iterations);
+                        }
+                        Ok(s)
+                    }
+                }?;
+                self.stats.iterations += sol.iterations;
+                self.stats.max_iterations = self.stats.max_iterations.max(sol.iterations);
+                self.stats.residual = Some(
+                    self.stats
+                        .residual
+                        .map_or(sol.residual, |r| r.max(sol.residual)),
+                );
+                Ok(sol.x)
+            }
+        }
+    }
+
+    /// Size.
+    pub fn n(&self) -> usize {
+        self.stats.unknowns
+    }
+
+    /// What the solves did so far.
+    pub fn stats(&self) -> &SolveStats {
+        &self.stats
+    }
+
+    /// The hierarchy's unknowns per level (iterative only).
+    pub fn levels(&self) -> Option<&[usize]> {
+        match &self.inner {
+            Inner::Iterative { amg, .. } => Some(amg.sizes()),
+            Inner::Direct(_) => None,
+        }
+    }
+}
