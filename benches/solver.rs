@@ -1,14 +1,19 @@
 //! Bench (not a test): the linear solvers on the Marshall `bands` system of
-//! the scaled specimen — direct (faer Cholesky) against conjugate gradients
-//! with smoothed aggregation — setup and solve seconds, iterations, residual,
-//! agreement, hierarchy. Run: `cargo bench --bench solver -- N [N …]`.
+//! the scaled specimen — direct (faer Cholesky, up to `DIRECT_MAX` unknowns)
+//! against conjugate gradients with smoothed aggregation — setup and solve
+//! seconds, iterations, residual, agreement, hierarchy; and the rigidity
+//! check (direct or spectral, as `solver.kind: auto` picks). The network is
+//! built without its rigidity check (timed separately here).
+//! Run: `cargo bench --bench solver -- N [N …]`.
 
 mod common;
 
 use asphalt_dem::marshall::loading;
-use asphalt_dem::solver::amg::{Amg, rigid_body_modes};
+use asphalt_dem::network::{self, delaunay, rigidity, select};
+use asphalt_dem::solver::amg::{Amg, Permutation, rigid_body_modes};
 use asphalt_dem::solver::sparse::{Csr, norm};
 use asphalt_dem::solver::{Dofs, SpdSolver, assemble, pcg};
+use asphalt_dem::specimen;
 use std::time::Instant;
 
 fn main() {
@@ -21,24 +26,53 @@ fn main() {
     let direct_max = std::env::var("DIRECT_MAX")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(200_000usize);
+        .unwrap_or(100_000usize);
+    let skip_rigidity = std::env::var("SKIP_RIGIDITY").is_ok_and(|v| v == "1");
     for n in sizes {
         let sc = common::scaled(n);
         let t0 = Instant::now();
-        let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).expect("network");
+        let sp = specimen::build(
+            &sc.specimen,
+            sc.particle_diameter_mm() * 1e-3,
+            &sc.gradation,
+        )
+        .expect("packing");
+        let t_pack = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let tri = delaunay::triangulate(&sp.centres).expect("delaunay");
+        let pairs =
+            select::select(&sc.network, &sp.centres, &sp.radii, &tri.edges()).expect("select");
+        let els: Vec<network::Element> = pairs
+            .iter()
+            .map(|&(i, j)| network::Element::new(i, j, &sp.centres, &sp.radii, 1.0))
+            .collect();
         let t_net = t0.elapsed().as_secs_f64();
-        let net = &built.network;
+        println!(
+            "n={n} packing {t_pack:.2}s delaunay+selection {t_net:.2}s elements={}",
+            els.len()
+        );
+        if !skip_rigidity {
+            let t0 = Instant::now();
+            let rig = rigidity::check(&sp.centres, &els).expect("rigid");
+            println!(
+                "  rigidity {:.2}s ratio {:.3e} iterations {:?} residual {:?}",
+                t0.elapsed().as_secs_f64(),
+                rig.lambda_min_ratio,
+                rig.iterations,
+                rig.eigen_residual_ratio
+            );
+        }
         let radius = 0.5e-3 * sc.specimen.diameter_mm;
         let band = sc.marshall.band_mm;
-        let hd = loading::heads(&net.nodes, radius, band * 1e-3, band).expect("heads");
-        let mut fixed = vec![false; 3 * net.nodes.len()];
+        let hd = loading::heads(&sp.centres, radius, band * 1e-3, band).expect("heads");
+        let mut fixed = vec![false; 3 * sp.centres.len()];
         for &i in hd.top.iter().chain(&hd.bottom) {
             for a in 0..3 {
                 fixed[3 * i as usize + a] = true;
             }
         }
         let dofs = Dofs::new(&fixed);
-        let (lower, coupling) = assemble(&net.elements, &dofs);
+        let (lower, coupling) = assemble(&els, &dofs);
         let top: std::collections::HashSet<usize> =
             hd.top.iter().map(|&i| 3 * i as usize + 2).collect();
         let mut b = vec![0.0; dofs.n_free];
@@ -49,14 +83,22 @@ fn main() {
         }
         let t0 = Instant::now();
         let a = Csr::from_lower(dofs.n_free, &lower);
-        let nn = rigid_body_modes(&dofs.eq, dofs.n_free, &net.nodes);
+        let t_csr = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let nn = rigid_body_modes(&dofs.eq, dofs.n_free, &sp.centres);
+        let perm = Permutation::reverse_cuthill_mckee(&a, &nn);
+        let a = perm.matrix(&a);
+        let nn = perm.near_null(&nn);
+        let b = perm.forward(&b);
+        let t_perm = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
         let amg = Amg::new(a.clone(), &nn).expect("amg");
         let t_setup = t0.elapsed().as_secs_f64();
         let t0 = Instant::now();
         let sol = pcg::solve(&a, &|r| amg.apply(r), &b, None, 1e-10, 500).expect("pcg");
         let t_solve = t0.elapsed().as_secs_f64();
         println!(
-            "n={n} net {t_net:.2}s unknowns={} nnz={} levels={:?} oc={:.2} setup {t_setup:.3}s solve {t_solve:.3}s it={} res={:.2e} rss={:.0}MiB",
+            "  unknowns={} nnz={} levels={:?} oc={:.2} csr {t_csr:.3}s rcm {t_perm:.3}s setup {t_setup:.3}s solve {t_solve:.3}s it={} res={:.2e} rss={:.0}MiB",
             dofs.n_free,
             a.nnz(),
             amg.sizes(),
@@ -77,9 +119,7 @@ fn main() {
         }
         let t_vc = t0.elapsed().as_secs_f64() / 5.0;
         println!(
-            "  spmv {:.4}s  v-cycle {:.4}s ({:.1} spmv)",
-            t_mv,
-            t_vc,
+            "  spmv {t_mv:.4}s  v-cycle {t_vc:.4}s ({:.1} spmv)",
             t_vc / t_mv
         );
         if dofs.n_free <= direct_max {
@@ -87,7 +127,8 @@ fn main() {
             let s = SpdSolver::new(dofs.n_free, &lower).expect("chol");
             let t_f = t0.elapsed().as_secs_f64();
             let t0 = Instant::now();
-            let x = s.solve(&b);
+            let x = s.solve(&perm.backward(&b));
+            let x = perm.forward(&x);
             let t_s = t0.elapsed().as_secs_f64();
             let d: Vec<f64> = x.iter().zip(&sol.x).map(|(a, b)| a - b).collect();
             println!(

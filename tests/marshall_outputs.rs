@@ -3,10 +3,12 @@
 //! sd and 95 % interval; bad input exits 2 with the key named and nothing
 //! written.
 //!
-//! The tool is single-threaded, so there is no thread count to vary: faer is
-//! built without its `rayon` feature (no rayon in Cargo.lock) and called with
-//! `Par::Seq` (src/solver/cholesky.rs), and src/ spawns no threads;
-//! `the_tool_is_single_threaded` keeps it so. Across CPUs the bytes differ in
+//! Threads: faer is built without its `rayon` feature (no rayon in
+//! Cargo.lock) and called with `Par::Seq` (src/solver/cholesky.rs); the only
+//! threads are those of the iterative solver's fixed-chunk products and
+//! sweeps (src/solver/par.rs), whose outputs do not depend on the thread
+//! count (`tests/solver_iterative_agrees.rs::outputs_do_not_depend_on_the_thread_count`);
+//! `threads_only_in_the_fixed_chunk_module` keeps it so. Across CPUs the bytes differ in
 //! the last bits of the forces (faer's run-time SIMD dispatch, docs/model.md
 //! "Determinism"); on one machine they are identical, as tested here.
 mod common;
@@ -118,9 +120,10 @@ fn bad_marshall_input() {
 }
 
 /// No parallelism can enter unnoticed: should rayon (faer's `rayon` feature)
-/// or a thread appear, the determinism tests above need a thread-count half.
+/// or a thread appear outside src/solver/par.rs (whose thread-count half is
+/// in tests/solver_iterative_agrees.rs), the determinism tests need one.
 #[test]
-fn the_tool_is_single_threaded() {
+fn threads_only_in_the_fixed_chunk_module() {
     let lock = std::fs::read_to_string(common::root().join("Cargo.lock")).unwrap();
     assert!(
         !lock.contains("name = \"rayon\""),
@@ -132,7 +135,7 @@ fn the_tool_is_single_threaded() {
             let p = e.unwrap().path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "rs") {
+            } else if p.extension().is_some_and(|x| x == "rs") && !p.ends_with("solver/par.rs") {
                 let text = std::fs::read_to_string(&p).unwrap();
                 for needle in ["thread::spawn", "thread::scope", "rayon::", "Par::rayon"] {
                     assert!(

@@ -129,6 +129,43 @@ fn the_iterative_path_is_bit_reproducible() {
     assert_eq!(a.curve.displacement, b.curve.displacement);
 }
 
+/// The iterative solver's products and sweeps run on fixed chunks
+/// (src/solver/par.rs): the outputs are byte-identical with 1 and 2 threads.
+/// 3·10^4 particles: about 2.9 × 10^6 stored entries, so the products use
+/// several chunks and the fine Gauss–Seidel two.
+#[test]
+fn outputs_do_not_depend_on_the_thread_count() {
+    let dir = std::env::temp_dir().join(format!("asphalt-dem-threads-{}", std::process::id()));
+    let mut files = Vec::new();
+    for t in ["1", "2"] {
+        let out = dir.join(t);
+        let mut args: Vec<String> =
+            vec!["marshall".into(), "--out".into(), out.display().to_string()];
+        for s in scaled(30_000).into_iter().chain([
+            "solver.kind=iterative".to_string(),
+            "marshall.steps=20".into(),
+        ]) {
+            args.push("--set".into());
+            args.push(s);
+        }
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_asphalt-dem"))
+            .args(&args)
+            .env("ASPHALT_DEM_THREADS", t)
+            .output()
+            .expect("run");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        files.push(
+            ["curve.csv", "summary.json", "displacement.vtk"]
+                .map(|f| std::fs::read(out.join(f)).expect("output")),
+        );
+    }
+    assert!(
+        files[0] == files[1],
+        "outputs differ between 1 and 2 threads"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_solve_that_does_not_converge_is_an_error_naming_iterations_and_residual() {
     let sets = vec![

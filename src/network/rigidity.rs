@@ -34,7 +34,7 @@
 )]
 
 use super::Element;
-use crate::solver::amg::{Amg, rigid_body_modes};
+use crate::solver::amg::{Amg, Permutation, rigid_body_modes};
 use crate::solver::sparse::Csr;
 use crate::solver::{Dofs, SolverConfig, SpdSolver, assemble};
 use serde::Serialize;
@@ -42,7 +42,7 @@ use serde::Serialize;
 /// Relative size of λ_min below which the network counts as a mechanism.
 pub const ZERO_MODE_TOL: f64 = 1e-10;
 /// Eigenpairs the spectral check of large networks computes.
-pub const SPECTRAL_PAIRS: usize = 4;
+pub const SPECTRAL_PAIRS: usize = 2;
 /// Largest eigen-residual ‖K_c x − θ x‖ / max(K_ii) of the spectral check.
 pub const EIGEN_RESIDUAL_TOL: f64 = 1e-12;
 /// Most LOBPCG iterations of the spectral check.
@@ -325,22 +325,33 @@ fn lobpcg_check(
     constrained: Vec<(u32, u8)>,
     cfg: &SolverConfig,
 ) -> Result<RigidityReport, RigidityError> {
-    let k = Csr::from_lower(dofs.n_free, lower);
+    let k0 = Csr::from_lower(dofs.n_free, lower);
+    let nn0 = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
+    // Reverse Cuthill–McKee order for locality (as `solver::linear`).
+    let perm = Permutation::reverse_cuthill_mckee(&k0, &nn0);
+    let k = perm.matrix(&k0);
+    drop(k0);
     let maxd = k.diagonal().into_iter().fold(0.0, f64::max);
-    let mut shifted = lower.to_vec();
-    for q in 0..dofs.n_free {
-        shifted.push((q, q, 1e-8 * maxd));
+    let mut shifted = k.clone();
+    for r in 0..shifted.rows {
+        for q in shifted.ptr[r]..shifted.ptr[r + 1] {
+            if shifted.col[q] as usize == r {
+                shifted.val[q] += 1e-8 * maxd;
+            }
+        }
     }
-    let nn = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
-    let amg = Amg::new(Csr::from_lower(dofs.n_free, &shifted), &nn)?;
+    let amg = Amg::new(shifted, &perm.near_null(&nn0))?;
     let _ = cfg;
-    let e = crate::solver::lobpcg::smallest(
+    let mut e = crate::solver::lobpcg::smallest(
         &k,
         &|r| amg.apply(r),
         SPECTRAL_PAIRS,
         EIGEN_RESIDUAL_TOL * maxd,
         SPECTRAL_MAX_ITERATIONS,
     )?;
+    for v in &mut e.vectors {
+        *v = perm.backward(v);
+    }
     let ratios: Vec<f64> = e.values.iter().map(|v| v / maxd).collect();
     let residual = e.residuals.iter().cloned().fold(0.0, f64::max) / maxd;
     if ratios[0] < ZERO_MODE_TOL {

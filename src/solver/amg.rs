@@ -145,6 +145,134 @@ fn inverse_diagonal(a: &Csr) -> Result<Vec<f64>, SolveError> {
         .collect()
 }
 
+/// A symmetric permutation of a blocked system: `new_of_old[old] = new`
+/// row, `old_of_new[new] = old` row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Permutation {
+    /// Old row of each new row.
+    pub old_of_new: Vec<usize>,
+    /// New row of each old row.
+    pub new_of_old: Vec<usize>,
+}
+
+impl Permutation {
+    /// Reverse Cuthill–McKee order of the block graph of `a` (each block kept
+    /// whole and in its internal order): neighbours stay close in memory,
+    /// which the sparse products and sweeps of a large system need (the
+    /// specimen's own node order has no such locality). Components in order
+    /// of their lowest-degree block (ties: lowest index); breadth first,
+    /// neighbours by (degree, index). Deterministic.
+    pub fn reverse_cuthill_mckee(a: &Csr, nn: &NearNull) -> Self {
+        let nb = nn.block_ptr.len() - 1;
+        let blk = row_blocks(&nn.block_ptr, a.rows);
+        let (gp, adj) = block_graph(a, &nn.block_ptr, &blk);
+        let degree = |b: usize| gp[b + 1] - gp[b];
+        let mut starts: Vec<usize> = (0..nb).collect();
+        starts.sort_by_key(|&b| (degree(b), b));
+        let mut seen = vec![false; nb];
+        let mut order = Vec::with_capacity(nb);
+        let mut nbrs: Vec<usize> = Vec::new();
+        for &s0 in &starts {
+            if seen[s0] {
+                continue;
+            }
+            seen[s0] = true;
+            let head = order.len();
+            order.push(s0);
+            let mut q = head;
+            while q < order.len() {
+                let b = order[q];
+                q += 1;
+                nbrs.clear();
+                nbrs.extend(
+                    adj[gp[b]..gp[b + 1]]
+                        .iter()
+                        .map(|&c| c as usize)
+                        .filter(|&c| !seen[c]),
+                );
+                nbrs.sort_by_key(|&c| (degree(c), c));
+                for &c in &nbrs {
+                    seen[c] = true;
+                    order.push(c);
+                }
+            }
+        }
+        order.reverse();
+        let mut old_of_new = Vec::with_capacity(a.rows);
+        for &b in &order {
+            old_of_new.extend(nn.block_ptr[b]..nn.block_ptr[b + 1]);
+        }
+        let mut new_of_old = vec![0; a.rows];
+        for (new, &old) in old_of_new.iter().enumerate() {
+            new_of_old[old] = new;
+        }
+        Self {
+            old_of_new,
+            new_of_old,
+        }
+    }
+
+    /// P A Pᵀ.
+    pub fn matrix(&self, a: &Csr) -> Csr {
+        let mut ptr = Vec::with_capacity(a.rows + 1);
+        ptr.push(0);
+        let mut col = Vec::with_capacity(a.nnz());
+        let mut val = Vec::with_capacity(a.nnz());
+        let mut row: Vec<(u32, f64)> = Vec::new();
+        for &old in &self.old_of_new {
+            row.clear();
+            row.extend(
+                (a.ptr[old]..a.ptr[old + 1])
+                    .map(|k| (self.new_of_old[a.col[k] as usize] as u32, a.val[k])),
+            );
+            row.sort_unstable_by_key(|e| e.0);
+            for &(c, v) in &row {
+                col.push(c);
+                val.push(v);
+            }
+            ptr.push(col.len());
+        }
+        Csr {
+            rows: a.rows,
+            cols: a.cols,
+            ptr,
+            col,
+            val,
+        }
+    }
+
+    /// The near-null space in the new order (blocks in their new order).
+    pub fn near_null(&self, nn: &NearNull) -> NearNull {
+        let mut modes = Vec::with_capacity(nn.modes.len());
+        for &old in &self.old_of_new {
+            modes.extend_from_slice(&nn.modes[old * MODES..(old + 1) * MODES]);
+        }
+        // Block sizes in the new order: walk the new rows, a block starts
+        // where the old row is the first of its old block.
+        let blk = row_blocks(&nn.block_ptr, self.old_of_new.len());
+        let mut block_ptr = vec![0];
+        for (new, &old) in self.old_of_new.iter().enumerate() {
+            if new > 0 && blk[old] != blk[self.old_of_new[new - 1]] {
+                block_ptr.push(new);
+            }
+        }
+        if !self.old_of_new.is_empty() {
+            block_ptr.push(self.old_of_new.len());
+        }
+        NearNull { block_ptr, modes }
+    }
+
+    /// v in the new order.
+    pub fn forward(&self, v: &[f64]) -> Vec<f64> {
+        self.old_of_new.iter().map(|&o| v[o]).collect()
+    }
+
+    /// v back in the old order.
+    pub fn backward(&self, v: &[f64]) -> Vec<f64> {
+        self.new_of_old.iter().map(|&n| v[n]).collect()
+    }
+}
+
 /// Block of each row.
 fn row_blocks(block_ptr: &[usize], n: usize) -> Vec<u32> {
     let mut b = vec![0u32; n];
@@ -187,9 +315,14 @@ fn block_graph(a: &Csr, block_ptr: &[usize], blk: &[u32]) -> (Vec<usize>, Vec<u3
 fn aggregate(ptr: &[usize], adj: &[u32]) -> (Vec<u32>, usize) {
     const FREE: u32 = u32::MAX;
     let nb = ptr.len() - 1;
+    // Roots are visited in a fixed scattered order (i · s mod nb with s
+    // coprime to nb near nb/φ), not in storage order: a storage order with
+    // locality (reverse Cuthill–McKee) would grow the aggregates along one
+    // front and leave many small ones behind.
+    let visit = scattered_order(nb);
     let mut agg = vec![FREE; nb];
     let mut next = 0u32;
-    for i in 0..nb {
+    for &i in &visit {
         if agg[i] != FREE {
             continue;
         }
@@ -224,7 +357,43 @@ fn aggregate(ptr: &[usize], adj: &[u32]) -> (Vec<u32>, usize) {
             next += 1;
         }
     }
+    // Renumber the aggregates by their lowest block, so the coarse unknowns
+    // keep the fine order's locality.
+    let mut first_block = vec![usize::MAX; next as usize];
+    for (b, &g) in agg.iter().enumerate() {
+        let f = &mut first_block[g as usize];
+        *f = (*f).min(b);
+    }
+    let mut by_first: Vec<u32> = (0..next).collect();
+    by_first.sort_by_key(|&g| first_block[g as usize]);
+    let mut rename = vec![0u32; next as usize];
+    for (new, &g) in by_first.iter().enumerate() {
+        rename[g as usize] = new as u32;
+    }
+    for g in &mut agg {
+        *g = rename[*g as usize];
+    }
     (agg, next as usize)
+}
+
+/// 0..n visited as i · s mod n, s the integer nearest n/φ that is coprime to n.
+fn scattered_order(n: usize) -> Vec<usize> {
+    if n < 3 {
+        return (0..n).collect();
+    }
+    let gcd = |mut a: usize, mut b: usize| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let mut s = ((n as f64) / 1.618_033_988_749_895).round().max(1.0) as usize;
+    while gcd(s, n) != 1 {
+        s += 1;
+    }
+    (0..n)
+        .map(|i| ((i as u128 * s as u128) % n as u128) as usize)
+        .collect()
 }
 
 /// Tentative prolongator and the coarse near-null space (module doc).
@@ -451,23 +620,50 @@ enum Sweep {
 }
 
 /// One Gauss–Seidel sweep on A x = b: forward before the coarse correction,
-/// backward after it (the adjoint), so the V-cycle is symmetric.
+/// backward after it (the adjoint), so the V-cycle is symmetric. Large
+/// systems sweep each fixed chunk of rows ([`super::par::chunks_of`], by stored
+/// entries, at least [`GS_CHUNK_WORK`] each) on its
+/// own, reading the other chunks' values from before the sweep (hybrid
+/// Gauss–Seidel–Jacobi), so the chunks run in parallel and the result does
+/// not depend on the thread count; a system of one chunk is plain Gauss–Seidel.
 fn gauss_seidel(a: &Csr, inv_diag: &[f64], b: &[f64], x: &mut [f64], sweep: Sweep) {
-    let row = |r: usize, x: &mut [f64]| {
-        let mut s = b[r];
-        for k in a.ptr[r]..a.ptr[r + 1] {
-            let c = a.col[k] as usize;
-            if c != r {
-                s -= a.val[k] * x[c];
-            }
-        }
-        x[r] = s * inv_diag[r];
+    let parts = super::par::chunks_of(&a.ptr, GS_CHUNK_WORK, GS_MAX_CHUNKS);
+    let old: Vec<f64> = if parts.len() > 1 {
+        x.to_vec()
+    } else {
+        Vec::new()
     };
-    match sweep {
-        Sweep::Forward => (0..a.rows).for_each(|r| row(r, x)),
-        Sweep::Backward => (0..a.rows).rev().for_each(|r| row(r, x)),
-    }
+    let sweep_chunk = |rows: std::ops::Range<usize>, xs: &mut [f64]| {
+        let lo = rows.start;
+        let hi = rows.end;
+        let row = |r: usize, xs: &mut [f64]| {
+            let mut s = b[r];
+            for k in a.ptr[r]..a.ptr[r + 1] {
+                let c = a.col[k] as usize;
+                if c != r {
+                    let xc = if (lo..hi).contains(&c) {
+                        xs[c - lo]
+                    } else {
+                        old[c]
+                    };
+                    s -= a.val[k] * xc;
+                }
+            }
+            xs[r - lo] = s * inv_diag[r];
+        };
+        match sweep {
+            Sweep::Forward => (lo..hi).for_each(|r| row(r, xs)),
+            Sweep::Backward => (lo..hi).rev().for_each(|r| row(r, xs)),
+        }
+    };
+    super::par::for_parts(&mut x[..a.rows], parts, sweep_chunk);
 }
+
+/// Stored entries per Gauss–Seidel chunk at least (fewer, larger chunks than
+/// the products: the rows at a chunk's border see Jacobi, not Gauss–Seidel).
+pub const GS_CHUNK_WORK: usize = 1_000_000;
+/// Most Gauss–Seidel chunks.
+pub const GS_MAX_CHUNKS: usize = 8;
 
 #[cfg(test)]
 mod tests {

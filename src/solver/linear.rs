@@ -15,7 +15,7 @@
 //! [`REBUILD_FACTOR`] times the iterations it needed when it was built —
 //! a decision on iteration counts, so still deterministic.
 
-use super::amg::{Amg, NearNull};
+use super::amg::{Amg, NearNull, Permutation};
 use super::cholesky::SpdSolver;
 use super::sparse::Csr;
 use super::{SolveError, pcg};
@@ -142,7 +142,10 @@ impl SolveStats {
 enum Inner {
     Direct(SpdSolver),
     Iterative {
+        /// The matrix in the order of `perm`.
         a: Csr,
+        /// Reverse Cuthill–McKee order of the unknowns (locality).
+        perm: Permutation,
         amg: Amg,
         /// Iterations of the first solve with the current hierarchy.
         baseline: Option<usize>,
@@ -179,12 +182,17 @@ impl LinearSolver {
         };
         let (inner, near_null) = if cfg.iterative_for(n) {
             stats.kind = "iterative";
-            let nn = near_null();
-            let a = Csr::from_lower(n, lower);
+            let nn0 = near_null();
+            let a0 = Csr::from_lower(n, lower);
+            let perm = Permutation::reverse_cuthill_mckee(&a0, &nn0);
+            let a = perm.matrix(&a0);
+            drop(a0);
+            let nn = perm.near_null(&nn0);
             let amg = Amg::new(a.clone(), &nn)?;
             (
                 Inner::Iterative {
                     a,
+                    perm,
                     amg,
                     baseline: None,
                     stale: false,
@@ -215,8 +223,8 @@ impl LinearSolver {
                 self.stats.setups += 1;
                 s.refactor(lower)
             }
-            Inner::Iterative { a, stale, .. } => {
-                *a = Csr::from_lower(a.rows, lower);
+            Inner::Iterative { a, perm, stale, .. } => {
+                *a = perm.matrix(&Csr::from_lower(a.rows, lower));
                 *stale = true;
                 Ok(())
             }
@@ -235,10 +243,14 @@ impl LinearSolver {
             Inner::Direct(s) => Ok(s.solve(b)),
             Inner::Iterative {
                 a,
+                perm,
                 amg,
                 baseline,
                 stale,
             } => {
+                let b = &perm.forward(b);
+                let x0 = x0.map(|x| perm.forward(x));
+                let x0 = x0.as_deref();
                 let run = |amg: &Amg, a: &Csr, x0: Option<&[f64]>, limit: usize| {
                     pcg::solve(a, &|r| amg.apply(r), b, x0, cfg.rtol, limit)
                 };
@@ -279,7 +291,7 @@ impl LinearSolver {
                         .residual
                         .map_or(sol.residual, |r| r.max(sol.residual)),
                 );
-                Ok(sol.x)
+                Ok(perm.backward(&sol.x))
             }
         }
     }

@@ -19,6 +19,7 @@ pub mod element;
 pub mod linear;
 pub mod lobpcg;
 pub mod ordering;
+pub mod par;
 pub mod pcg;
 pub mod sparse;
 pub mod viscoelastic;

@@ -92,15 +92,19 @@ impl Csr {
         self.col.len()
     }
 
-    /// y = A x.
+    /// y = A x (rows in parallel chunks, [`super::par`]; each row's sum in
+    /// entry order, so the result does not depend on the thread count).
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        for (r, yr) in y.iter_mut().enumerate().take(self.rows) {
-            let mut s = 0.0;
-            for k in self.ptr[r]..self.ptr[r + 1] {
-                s += self.val[k] * x[self.col[k] as usize];
+        let parts = super::par::chunks_by_work(&self.ptr);
+        super::par::for_parts(&mut y[..self.rows], parts, |rows, out| {
+            for (r, yr) in rows.zip(out.iter_mut()) {
+                let mut s = 0.0;
+                for k in self.ptr[r]..self.ptr[r + 1] {
+                    s += self.val[k] * x[self.col[k] as usize];
+                }
+                *yr = s;
             }
-            *yr = s;
-        }
+        });
     }
 
     /// The diagonal (zero where no entry is stored).

@@ -23,9 +23,13 @@ pub struct Cells {
 /// Largest grid stored densely (~100 MB of empty cells).
 pub const DENSE_CELLS: usize = 1 << 22;
 
+/// A cell's spheres: id and centre (the centre stored inline, so a query
+/// reads one contiguous list instead of looking each centre up).
+type Cell = Vec<(u32, [f64; 3])>;
+
 enum Store {
-    Dense(Vec<Vec<u32>>),
-    Sparse(std::collections::HashMap<[usize; 3], Vec<u32>>),
+    Dense(Vec<Cell>),
+    Sparse(std::collections::HashMap<[usize; 3], Cell>),
 }
 
 /// Position of cell `c` in a dense grid of `dims` cells.
@@ -55,14 +59,14 @@ impl Cells {
         Self { h, lo, dims, heads }
     }
 
-    fn cell(&self, c: [usize; 3]) -> &[u32] {
+    fn cell(&self, c: [usize; 3]) -> &[(u32, [f64; 3])] {
         match &self.heads {
             Store::Dense(v) => &v[dense_index(self.dims, c)],
             Store::Sparse(m) => m.get(&c).map(Vec::as_slice).unwrap_or(&[]),
         }
     }
 
-    fn cell_mut(&mut self, c: [usize; 3]) -> &mut Vec<u32> {
+    fn cell_mut(&mut self, c: [usize; 3]) -> &mut Cell {
         match &mut self.heads {
             Store::Dense(v) => &mut v[dense_index(self.dims, c)],
             Store::Sparse(m) => m.entry(c).or_default(),
@@ -81,20 +85,35 @@ impl Cells {
     /// Add sphere `id` at `p`.
     pub fn insert(&mut self, id: u32, p: [f64; 3]) {
         let c = self.coord(p);
-        self.cell_mut(c).push(id);
+        self.cell_mut(c).push((id, p));
     }
 
     /// Remove sphere `id` that was inserted at `p`.
     pub fn remove(&mut self, id: u32, p: [f64; 3]) {
         let c = self.coord(p);
         let cell = self.cell_mut(c);
-        if let Some(k) = cell.iter().position(|&x| x == id) {
+        if let Some(k) = cell.iter().position(|x| x.0 == id) {
             cell.swap_remove(k);
         }
     }
 
-    /// Call `f(id)` for every sphere in the 27 cells around `p`; stop early when `f` returns false.
-    pub fn any_near(&self, p: [f64; 3], mut f: impl FnMut(u32) -> bool) -> bool {
+    /// Move sphere `id` from `old` to `new` (in place when the cell stays
+    /// the same; the cell's order then stays too, which no query depends on).
+    pub fn relocate(&mut self, id: u32, old: [f64; 3], new: [f64; 3]) {
+        let (a, b) = (self.coord(old), self.coord(new));
+        if a == b {
+            if let Some(e) = self.cell_mut(a).iter_mut().find(|x| x.0 == id) {
+                e.1 = new;
+                return;
+            }
+        }
+        self.remove(id, old);
+        self.insert(id, new);
+    }
+
+    /// Call `f(id, centre)` for every sphere in the 27 cells around `p`; stop
+    /// early (and return true) when `f` returns true.
+    pub fn any_near(&self, p: [f64; 3], mut f: impl FnMut(u32, [f64; 3]) -> bool) -> bool {
         let c = self.coord(p);
         for dz in -1i64..=1 {
             for dy in -1i64..=1 {
@@ -103,8 +122,8 @@ impl Cells {
                     if (0..3).any(|a| q[a] < 0 || q[a] >= self.dims[a] as i64) {
                         continue;
                     }
-                    for &id in self.cell([q[0] as usize, q[1] as usize, q[2] as usize]) {
-                        if f(id) {
+                    for &(id, c) in self.cell([q[0] as usize, q[1] as usize, q[2] as usize]) {
+                        if f(id, c) {
                             return true;
                         }
                     }
@@ -134,7 +153,7 @@ mod tests {
             }
             let near = |c: &Cells, p| {
                 let mut ids = Vec::new();
-                c.any_near(p, |id| {
+                c.any_near(p, |id, _| {
                     ids.push(id);
                     false
                 });

@@ -184,14 +184,11 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, Spe
             if !cyl.admits(new, r, cfg.containment) {
                 continue;
             }
-            let clash = cells.any_near(new, |j| {
-                j as usize != i && dist2(new, sites[j as usize]) < d2
-            });
+            let clash = cells.any_near(new, |j, c| j as usize != i && dist2(new, c) < d2);
             if clash {
                 continue;
             }
-            cells.remove(i as u32, old);
-            cells.insert(i as u32, new);
+            cells.relocate(i as u32, old, new);
             sites[i] = new;
             accepted += 1;
         }

@@ -150,8 +150,7 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, g: &Gradation) -> Result<Specim
             if !cyl.admits(p, r, cfg.containment) {
                 continue;
             }
-            let clash = cells.any_near(p, |j| {
-                let q = centres[j as usize];
+            let clash = cells.any_near(p, |j, q| {
                 let s = r + radii[j as usize];
                 (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2) < s * s
             });

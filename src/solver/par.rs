@@ -1,0 +1,120 @@
+//! Deterministic data parallelism for the iterative solver's matrix
+//! operations: a vector of n rows is cut into a **fixed** number of chunks
+//! that depends on n only ([`chunks`]), never on the number of threads. Every
+//! chunk is computed by the same sequential loop whichever thread runs it
+//! (a row's product is the same in any chunk; the chunked Gauss–Seidel of
+//! `amg` reads other chunks' values from before the sweep), so the results
+//! are bit-identical for any thread count (`ASPHALT_DEM_THREADS`, default:
+//! the machine's cores; `tests/solver_iterative_agrees.rs` compares 1 and 2
+//! threads). Reductions (dot products) stay sequential.
+
+use std::ops::Range;
+use std::sync::OnceLock;
+
+/// Rows per chunk at least (below 2 × this a vector is one chunk).
+pub const CHUNK_ROWS: usize = 20_000;
+/// Most chunks.
+pub const MAX_CHUNKS: usize = 16;
+
+/// Worker threads: `ASPHALT_DEM_THREADS` if set (≥ 1), else the available
+/// parallelism; read once.
+pub fn threads() -> usize {
+    static T: OnceLock<usize> = OnceLock::new();
+    *T.get_or_init(|| {
+        std::env::var("ASPHALT_DEM_THREADS")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+            .filter(|&t| t >= 1)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .min(MAX_CHUNKS)
+    })
+}
+
+/// The fixed partition of `n` rows: `min(MAX_CHUNKS, max(1, n / CHUNK_ROWS))`
+/// nearly equal ranges.
+pub fn chunks(n: usize) -> Vec<Range<usize>> {
+    let c = (n / CHUNK_ROWS).clamp(1, MAX_CHUNKS);
+    (0..c).map(|k| k * n / c..(k + 1) * n / c).collect()
+}
+
+/// Fill `out` chunk by chunk ([`chunks`]): `f(rows, out[rows])`, chunks in parallel.
+pub fn for_rows<F>(out: &mut [f64], f: F)
+where
+    F: Fn(Range<usize>, &mut [f64]) + Sync,
+{
+    let parts = chunks(out.len());
+    for_parts(out, parts, f);
+}
+
+/// Chunks of about equal work for rows whose work ends at `ptr[r + 1]`
+/// (a CSR row pointer): `min(MAX_CHUNKS, max(1, work / CHUNK_WORK))` ranges.
+pub fn chunks_by_work(ptr: &[usize]) -> Vec<Range<usize>> {
+    chunks_of(ptr, CHUNK_WORK, MAX_CHUNKS)
+}
+
+/// Chunks of at least `per` work each, at most `most` of them.
+pub fn chunks_of(ptr: &[usize], per: usize, most: usize) -> Vec<Range<usize>> {
+    let rows = ptr.len() - 1;
+    let work = ptr[rows];
+    let c = (work / per).clamp(1, most).min(rows.max(1));
+    let mut out = Vec::with_capacity(c);
+    let mut start = 0;
+    for k in 1..=c {
+        let target = k * work / c;
+        let end = if k == c {
+            rows
+        } else {
+            ptr.partition_point(|&p| p < target)
+                .saturating_sub(1)
+                .clamp(start, rows)
+        };
+        out.push(start..end);
+        start = end;
+    }
+    out
+}
+
+/// Work (stored entries) per chunk at least, for [`chunks_by_work`].
+pub const CHUNK_WORK: usize = 300_000;
+
+/// [`for_rows`] over a given partition of `out`'s rows (consecutive ranges
+/// covering them).
+pub fn for_parts<F>(out: &mut [f64], parts: Vec<Range<usize>>, f: F)
+where
+    F: Fn(Range<usize>, &mut [f64]) + Sync,
+{
+    let t = threads().min(parts.len());
+    if t <= 1 {
+        for r in parts {
+            let s = &mut out[r.clone()];
+            f(r, s);
+        }
+        return;
+    }
+    let mut groups: Vec<Vec<(Range<usize>, &mut [f64])>> = (0..t).map(|_| Vec::new()).collect();
+    let mut rest = out;
+    let mut start = 0;
+    for (k, r) in parts.into_iter().enumerate() {
+        let (head, tail) = rest.split_at_mut(r.end - start);
+        start = r.end;
+        rest = tail;
+        groups[k % t].push((r, head));
+    }
+    std::thread::scope(|s| {
+        let f = &f;
+        let mut iter = groups.into_iter();
+        let mine = iter.next();
+        for g in iter {
+            s.spawn(move || {
+                for (r, slice) in g {
+                    f(r, slice);
+                }
+            });
+        }
+        if let Some(g) = mine {
+            for (r, slice) in g {
+                f(r, slice);
+            }
+        }
+    });
+}
