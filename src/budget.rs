@@ -123,6 +123,14 @@ pub fn network_factor_bytes(nodes: f64) -> f64 {
     5.4e9 * (nodes / 157_114.0).powf(4.0 / 3.0)
 }
 
+/// Lower bound of the iterative solver's matrices for a network of `nodes`
+/// nodes, bytes: the stiffness in CSR (3 unknowns a node, 31 stored entries
+/// a row as measured on the scaled specimens, 12 bytes each) times the
+/// hierarchy's operator complexity (at least 1.8 measured), ≈ 2 kB a node.
+pub fn network_multigrid_bytes(nodes: f64) -> f64 {
+    nodes * 3.0 * 31.0 * 12.0 * 1.8
+}
+
 /// Lower bound of one network build beyond its factor: Delaunay
 /// tetrahedra (~6.5 per node, 4 ids + flags), edges and elements, bytes.
 pub fn network_build_bytes(nodes: f64) -> f64 {

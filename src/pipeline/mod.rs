@@ -72,6 +72,16 @@ pub enum Stage {
     Marshall,
 }
 
+/// About 3 unknowns a node (the expected particle count `n`).
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "an estimate from a non-negative particle count validated below 2^31"
+)]
+fn unknowns(n: f64) -> usize {
+    (3.0 * n.max(0.0)) as usize
+}
+
 /// The memory the scenario's run of `stage` needs, by key (lower bounds: [`crate::budget`]).
 pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
     let n = specimen::expected_particles(&sc.specimen, &sc.gradation);
@@ -112,12 +122,24 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             what: "the packing's particles and cell list",
             advice: "a smaller cylinder",
         },
-        Need {
-            key: count_key.into(),
-            value: count_value,
-            bytes: crate::budget::network_factor_bytes(n) + crate::budget::network_build_bytes(n),
-            what: "the network and the sparse Cholesky factor of its stiffness",
-            advice,
+        if sc.solver.iterative_for(unknowns(n)) {
+            Need {
+                key: count_key.into(),
+                value: count_value,
+                bytes: crate::budget::network_multigrid_bytes(n)
+                    + crate::budget::network_build_bytes(n),
+                what: "the network and the multigrid hierarchy of its stiffness",
+                advice,
+            }
+        } else {
+            Need {
+                key: count_key.into(),
+                value: count_value,
+                bytes: crate::budget::network_factor_bytes(n)
+                    + crate::budget::network_build_bytes(n),
+                what: "the network and the sparse Cholesky factor of its stiffness",
+                advice,
+            }
         },
     ];
     if stage == Stage::Marshall {

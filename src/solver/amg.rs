@@ -387,7 +387,8 @@ fn scattered_order(n: usize) -> Vec<usize> {
         }
         a
     };
-    let mut s = ((n as f64) / 1.618_033_988_749_895).round().max(1.0) as usize;
+    // n / φ by integers: 1e9 / 1_618_033_989.
+    let mut s = ((n as u128 * 1_000_000_000) / 1_618_033_989).max(1) as usize;
     while gcd(s, n) != 1 {
         s += 1;
     }

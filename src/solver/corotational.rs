@@ -37,7 +37,10 @@ pub fn geometry(nodes: &[[f64; 3]], u: &[f64], e: &Element) -> ([f64; 3], f64) {
 
 /// Solve for equilibrium with the dofs marked in `prescribed` (3 per node) held at
 /// the values of `u0`; free dofs start from `u0` too. Stops when the largest
-/// free-dof residual is below `tol` (N) or after `max_iter` iterations.
+/// free-dof residual is below `tol` (N), when it no longer falls (not below
+/// its previous value, from the third iteration on: the rounding floor
+/// of the forces, which a `tol` below it would otherwise chase for all
+/// `max_iter` iterations) or after `max_iter` iterations.
 /// `solver` carries the linear solver from one call to the next (the same
 /// prescribed set each time; `None` on the first call).
 ///
@@ -63,6 +66,7 @@ pub fn solve(
     let rest: Vec<f64> = elements.iter().map(|e| e.length).collect();
     let mut u = u0.to_vec();
     let mut iterations = 0;
+    let mut previous = f64::INFINITY;
     loop {
         // Forces and residual.
         let mut r = vec![0.0; dofs.n_free];
@@ -106,7 +110,9 @@ pub fn solve(
             }
         }
         let res = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        if res <= tol || iterations >= max_iter || dofs.n_free == 0 {
+        let stalled = iterations >= 3 && res >= previous;
+        previous = res;
+        if res <= tol || stalled || iterations >= max_iter || dofs.n_free == 0 {
             return Ok(Equilibrium {
                 u,
                 force,

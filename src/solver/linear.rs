@@ -139,6 +139,10 @@ impl SolveStats {
     }
 }
 
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one solver per system: its size does not matter, a box would only add an indirection"
+)]
 enum Inner {
     Direct(SpdSolver),
     Iterative {
