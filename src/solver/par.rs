@@ -118,3 +118,40 @@ where
         }
     });
 }
+
+/// `f(part)` for each part, in parallel; the results in part order.
+pub fn map_parts<T, F>(parts: &[Range<usize>], f: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(Range<usize>) -> T + Sync,
+{
+    let t = threads().min(parts.len());
+    if t <= 1 {
+        return parts.iter().map(|r| f(r.clone())).collect();
+    }
+    let mut slots: Vec<Option<T>> = (0..parts.len()).map(|_| None).collect();
+    {
+        let mut groups: Vec<Vec<(usize, &mut Option<T>)>> = (0..t).map(|_| Vec::new()).collect();
+        for (k, slot) in slots.iter_mut().enumerate() {
+            groups[k % t].push((k, slot));
+        }
+        let f = &f;
+        std::thread::scope(|s| {
+            let mut iter = groups.into_iter();
+            let mine = iter.next();
+            for g in iter {
+                s.spawn(move || {
+                    for (k, slot) in g {
+                        *slot = Some(f(parts[k].clone()));
+                    }
+                });
+            }
+            if let Some(g) = mine {
+                for (k, slot) in g {
+                    *slot = Some(f(parts[k].clone()));
+                }
+            }
+        });
+    }
+    slots.into_iter().flatten().collect()
+}

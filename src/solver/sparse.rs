@@ -148,35 +148,52 @@ impl Csr {
         }
     }
 
-    /// A B (Gustavson's row-by-row product with a dense accumulator).
+    /// A B (Gustavson's row-by-row product with a dense accumulator; rows in
+    /// parallel chunks, each row the same sum whichever chunk holds it).
     pub fn matmul(&self, b: &Csr) -> Self {
-        let mut acc = vec![0.0; b.cols];
-        let mut mark = vec![usize::MAX; b.cols];
+        let parts = super::par::chunks_by_work(&self.ptr);
+        let pieces = super::par::map_parts(&parts, |rows| {
+            let mut acc = vec![0.0; b.cols];
+            let mut mark = vec![usize::MAX; b.cols];
+            let mut len = Vec::with_capacity(rows.len());
+            let mut col: Vec<u32> = Vec::new();
+            let mut val = Vec::new();
+            let mut row_cols: Vec<u32> = Vec::new();
+            for r in rows {
+                row_cols.clear();
+                for k in self.ptr[r]..self.ptr[r + 1] {
+                    let (a, v) = (self.col[k] as usize, self.val[k]);
+                    for q in b.ptr[a]..b.ptr[a + 1] {
+                        let c = b.col[q] as usize;
+                        if mark[c] != r {
+                            mark[c] = r;
+                            acc[c] = 0.0;
+                            row_cols.push(c as u32);
+                        }
+                        acc[c] += v * b.val[q];
+                    }
+                }
+                row_cols.sort_unstable();
+                for &c in &row_cols {
+                    col.push(c);
+                    val.push(acc[c as usize]);
+                }
+                len.push(row_cols.len());
+            }
+            (len, col, val)
+        });
+        let total: usize = pieces.iter().map(|p| p.1.len()).sum();
         let mut ptr = Vec::with_capacity(self.rows + 1);
         ptr.push(0);
-        let mut col: Vec<u32> = Vec::new();
-        let mut val = Vec::new();
-        let mut row_cols: Vec<u32> = Vec::new();
-        for r in 0..self.rows {
-            row_cols.clear();
-            for k in self.ptr[r]..self.ptr[r + 1] {
-                let (a, v) = (self.col[k] as usize, self.val[k]);
-                for q in b.ptr[a]..b.ptr[a + 1] {
-                    let c = b.col[q] as usize;
-                    if mark[c] != r {
-                        mark[c] = r;
-                        acc[c] = 0.0;
-                        row_cols.push(c as u32);
-                    }
-                    acc[c] += v * b.val[q];
-                }
+        let mut col = Vec::with_capacity(total);
+        let mut val = Vec::with_capacity(total);
+        for (len, c, v) in pieces {
+            for l in len {
+                let last = ptr[ptr.len() - 1];
+                ptr.push(last + l);
             }
-            row_cols.sort_unstable();
-            for &c in &row_cols {
-                col.push(c);
-                val.push(acc[c as usize]);
-            }
-            ptr.push(col.len());
+            col.extend_from_slice(&c);
+            val.extend_from_slice(&v);
         }
         Self {
             rows: self.rows,
