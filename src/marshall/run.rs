@@ -239,6 +239,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
                 Some(sv) => sv.refactor(&lower)?,
             }
         }
+        drop(lower);
         curve.timing[1] += t0.elapsed().as_secs_f64();
         let mut rhs = vec![0.0; s.dofs.n_free];
         for &(q, d, v) in &coupling {

@@ -275,7 +275,7 @@ pub fn spectral(
     let unit = unit_elements(elements);
     let (mut lower, _) = assemble(&unit, &dofs);
     if cfg.iterative_for(dofs.n_free) {
-        return lobpcg_check(nodes, &dofs, &lower, constrained, cfg);
+        return lobpcg_check(nodes, &dofs, lower, constrained, cfg);
     }
     match SpdSolver::new(dofs.n_free, &lower) {
         Ok(s) => {
@@ -321,29 +321,37 @@ pub fn spectral(
 fn lobpcg_check(
     nodes: &[[f64; 3]],
     dofs: &Dofs,
-    lower: &[(usize, usize, f64)],
+    lower: Vec<(usize, usize, f64)>,
     constrained: Vec<(u32, u8)>,
     cfg: &SolverConfig,
 ) -> Result<RigidityReport, RigidityError> {
-    let k0 = Csr::from_lower(dofs.n_free, lower);
+    let k0 = Csr::from_lower(dofs.n_free, &lower);
+    drop(lower);
     let nn0 = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
     // Reverse Cuthill–McKee order for locality (as `solver::linear`).
     let perm = Permutation::reverse_cuthill_mckee(&k0, &nn0);
-    let k = perm.matrix(&k0);
+    let mut shifted = perm.matrix(&k0);
     drop(k0);
-    let maxd = k.diagonal().into_iter().fold(0.0, f64::max);
-    let mut shifted = k.clone();
+    let maxd = shifted.diagonal().into_iter().fold(0.0, f64::max);
+    let shift = 1e-8 * maxd;
     for r in 0..shifted.rows {
         for q in shifted.ptr[r]..shifted.ptr[r + 1] {
             if shifted.col[q] as usize == r {
-                shifted.val[q] += 1e-8 * maxd;
+                shifted.val[q] += shift;
             }
         }
     }
     let amg = Amg::new(shifted, &perm.near_null(&nn0))?;
     let _ = cfg;
+    // K_c x = (K_c + shift I) x − shift x with the hierarchy's own fine
+    // matrix (one copy of the matrix in memory, not two).
+    let k_apply = |x: &[f64], y: &mut [f64]| {
+        amg.fine().mul_vec(x, y);
+        y.iter_mut().zip(x).for_each(|(y, x)| *y -= shift * x);
+    };
     let mut e = crate::solver::lobpcg::smallest(
-        &k,
+        dofs.n_free,
+        &k_apply,
         &|r| amg.apply(r),
         SPECTRAL_PAIRS,
         EIGEN_RESIDUAL_TOL * maxd,

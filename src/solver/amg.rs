@@ -113,6 +113,8 @@ pub struct Amg {
     levels: Vec<Level>,
     coarse: Option<SpdSolver>,
     coarse_n: usize,
+    /// The coarsest matrix (the fine one when there is one level).
+    coarse_matrix: Csr,
     /// Unknowns per level, fine first (the coarsest included).
     sizes: Vec<usize>,
     /// Σ nnz over levels / nnz of the fine matrix.
@@ -570,9 +572,15 @@ impl Amg {
             levels,
             coarse,
             coarse_n,
+            coarse_matrix: a,
             sizes,
             operator_complexity: total_nnz / fine_nnz,
         })
+    }
+
+    /// The fine-level matrix (the one the hierarchy was built on).
+    pub fn fine(&self) -> &Csr {
+        self.levels.first().map_or(&self.coarse_matrix, |l| &l.a)
     }
 
     /// Unknowns per level, fine first.

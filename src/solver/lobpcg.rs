@@ -13,7 +13,7 @@
 //! converged when ‖A x − θ x‖ ≤ `tol` (x of unit norm).
 
 use super::SolveError;
-use super::sparse::{Csr, dot, norm};
+use super::sparse::{dot, norm};
 
 /// Eigenpairs found.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,24 +106,24 @@ fn push_orthonormal(basis: &mut Vec<Vec<f64>>, mut w: Vec<f64>) -> bool {
     true
 }
 
-/// The `k` smallest eigenpairs of `a` with the preconditioner `m`, from a
-/// fixed pseudo-random start, to ‖A x − θ x‖ ≤ `tol`.
+/// The `k` smallest eigenpairs of the n × n operator `a` (y = A x) with the
+/// preconditioner `m`, from a fixed pseudo-random start, to ‖A x − θ x‖ ≤ `tol`.
 ///
 /// # Errors
 ///
 /// `SolveError::NotConverged` (residual relative to `tol`) after `max_iterations`.
 pub fn smallest(
-    a: &Csr,
+    n: usize,
+    a: &dyn Fn(&[f64], &mut [f64]),
     m: &dyn Fn(&[f64]) -> Vec<f64>,
     k: usize,
     tol: f64,
     max_iterations: usize,
 ) -> Result<Eigenpairs, SolveError> {
-    let n = a.rows;
     let k = k.min(n);
     let apply = |x: &[f64]| {
         let mut y = vec![0.0; n];
-        a.mul_vec(x, &mut y);
+        a(x, &mut y);
         y
     };
     // Start: fixed pseudo-random vectors (an LCG, so the start never changes).
@@ -227,6 +227,7 @@ pub fn smallest(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solver::sparse::Csr;
 
     #[test]
     fn jacobi_diagonalises() {
@@ -259,7 +260,8 @@ mod tests {
         let a = Csr::from_lower(n, &t);
         let d = a.diagonal();
         let e = smallest(
-            &a,
+            n,
+            &|x, y| a.mul_vec(x, y),
             &|r| r.iter().zip(&d).map(|(x, d)| x / d).collect(),
             3,
             1e-9,
