@@ -234,9 +234,7 @@ pub fn check_with(
     elements: &[Element],
     cfg: &SolverConfig,
 ) -> Result<RigidityReport, RigidityError> {
-    if nodes.len() < 4 {
-        return Err(RigidityError::TooSmall(nodes.len()));
-    }
+    at_least_four(nodes)?;
     let mut degree = vec![0usize; nodes.len()];
     for e in elements {
         degree[e.i as usize] += 1;
@@ -252,6 +250,14 @@ pub fn check_with(
     spectral(nodes, elements, cfg)
 }
 
+/// A rigidity check needs four nodes.
+fn at_least_four(nodes: &[[f64; 3]]) -> Result<(), RigidityError> {
+    if nodes.len() < 4 {
+        return Err(RigidityError::TooSmall(nodes.len()));
+    }
+    Ok(())
+}
+
 /// The spectral part of [`check_with`] alone (no count of elements per
 /// node): the tests show it finds an under-connected node by itself.
 ///
@@ -263,9 +269,7 @@ pub fn spectral(
     elements: &[Element],
     cfg: &SolverConfig,
 ) -> Result<RigidityReport, RigidityError> {
-    if nodes.len() < 4 {
-        return Err(RigidityError::TooSmall(nodes.len()));
-    }
+    at_least_four(nodes)?;
     let constrained = three_two_one(nodes);
     let mut fixed = vec![false; 3 * nodes.len()];
     for &(n, a) in &constrained {
@@ -275,7 +279,7 @@ pub fn spectral(
     let unit = unit_elements(elements);
     let (mut lower, _) = assemble(&unit, &dofs);
     if cfg.iterative_for(dofs.n_free) {
-        return lobpcg_check(nodes, &dofs, lower, constrained, cfg);
+        return lobpcg_check(nodes, &dofs, lower, constrained);
     }
     match SpdSolver::new(dofs.n_free, &lower) {
         Ok(s) => {
@@ -317,14 +321,19 @@ pub fn spectral(
     }
 }
 
-/// The spectral check of large networks (module doc).
+/// The spectral check of large networks (module doc); its tolerances are
+/// fixed ([`EIGEN_RESIDUAL_TOL`], [`SPECTRAL_MAX_ITERATIONS`]), not
+/// `solver.rtol`.
 fn lobpcg_check(
     nodes: &[[f64; 3]],
     dofs: &Dofs,
     lower: Vec<(usize, usize, f64)>,
     constrained: Vec<(u32, u8)>,
-    cfg: &SolverConfig,
 ) -> Result<RigidityReport, RigidityError> {
+    let mut lower = lower;
+    // Every row a stored diagonal (a node without elements has none), so the
+    // shift below reaches it.
+    lower.extend((0..dofs.n_free).map(|q| (q, q, 0.0)));
     let k0 = Csr::from_lower(dofs.n_free, &lower);
     drop(lower);
     let nn0 = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
@@ -333,6 +342,13 @@ fn lobpcg_check(
     let mut shifted = perm.matrix(&k0);
     drop(k0);
     let maxd = shifted.diagonal().into_iter().fold(0.0, f64::max);
+    if !(maxd > 0.0 && maxd.is_finite()) {
+        // No element at all: every free dof is a zero mode.
+        return Err(RigidityError::Mechanism {
+            nodes: (0..nodes.len().min(20)).map(|i| i as u32).collect(),
+            ratio: 0.0,
+        });
+    }
     let shift = 1e-8 * maxd;
     for r in 0..shifted.rows {
         for q in shifted.ptr[r]..shifted.ptr[r + 1] {
@@ -342,7 +358,6 @@ fn lobpcg_check(
         }
     }
     let amg = Amg::new(shifted, &perm.near_null(&nn0))?;
-    let _ = cfg;
     // K_c x = (K_c + shift I) x − shift x with the hierarchy's own fine
     // matrix (one copy of the matrix in memory, not two).
     let k_apply = |x: &[f64], y: &mut [f64]| {
@@ -356,12 +371,29 @@ fn lobpcg_check(
         SPECTRAL_PAIRS,
         EIGEN_RESIDUAL_TOL * maxd,
         SPECTRAL_MAX_ITERATIONS,
-    )?;
+    )
+    .map_err(|err| match err {
+        crate::solver::SolveError::NotConverged {
+            iterations,
+            residual,
+            ..
+        } => crate::solver::SolveError::EigenNotConverged {
+            iterations,
+            residual_ratio: residual / maxd,
+            tol_ratio: EIGEN_RESIDUAL_TOL,
+        },
+        other => other,
+    })?;
     for v in &mut e.vectors {
         *v = perm.backward(v);
     }
     let ratios: Vec<f64> = e.values.iter().map(|v| v / maxd).collect();
-    let residual = e.residuals.iter().cloned().fold(0.0, f64::max) / maxd;
+    let residual = e
+        .residuals
+        .iter()
+        .copied()
+        .fold(0.0, |m: f64, r| if r.is_nan() || r > m { r } else { m })
+        / maxd;
     if ratios[0] < ZERO_MODE_TOL {
         return Err(RigidityError::Mechanism {
             nodes: moving_nodes(dofs, &e.vectors[0], nodes.len()),

@@ -72,14 +72,15 @@ pub enum Stage {
     Marshall,
 }
 
-/// About 3 unknowns a node (the expected particle count `n`).
+/// The unknowns of the rigidity check, the largest system of a run:
+/// 3 a node less the six 3-2-1 constraints (`n` the expected particle count).
 #[allow(
     clippy::cast_possible_truncation,
     clippy::cast_sign_loss,
     reason = "an estimate from a non-negative particle count validated below 2^31"
 )]
 fn unknowns(n: f64) -> usize {
-    (3.0 * n.max(0.0)) as usize
+    (3.0 * n.max(0.0) - 6.0).max(0.0) as usize
 }
 
 /// The memory the scenario's run of `stage` needs, by key (lower bounds: [`crate::budget`]).
@@ -109,6 +110,17 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             ),
         },
     };
+    let (solver_bytes, solver_what) = if sc.solver.iterative_for(unknowns(n)) {
+        (
+            crate::budget::network_multigrid_bytes(n),
+            "the network and the multigrid hierarchy of its stiffness",
+        )
+    } else {
+        (
+            crate::budget::network_factor_bytes(n),
+            "the network and the sparse Cholesky factor of its stiffness",
+        )
+    };
     let mut needs = vec![
         Need {
             key: "specimen.diameter_mm".into(),
@@ -122,24 +134,12 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             what: "the packing's particles and cell list",
             advice: "a smaller cylinder",
         },
-        if sc.solver.iterative_for(unknowns(n)) {
-            Need {
-                key: count_key.into(),
-                value: count_value,
-                bytes: crate::budget::network_multigrid_bytes(n)
-                    + crate::budget::network_build_bytes(n),
-                what: "the network and the multigrid hierarchy of its stiffness",
-                advice,
-            }
-        } else {
-            Need {
-                key: count_key.into(),
-                value: count_value,
-                bytes: crate::budget::network_factor_bytes(n)
-                    + crate::budget::network_build_bytes(n),
-                what: "the network and the sparse Cholesky factor of its stiffness",
-                advice,
-            }
+        Need {
+            key: count_key.into(),
+            value: count_value,
+            bytes: solver_bytes + crate::budget::network_build_bytes(n),
+            what: solver_what,
+            advice,
         },
     ];
     if stage == Stage::Marshall {

@@ -9,7 +9,8 @@
 //! * **aggregation** of the node graph (every block coupling counts, θ = 0)
 //!   in three passes (Vaněk et al. §3: roots with all neighbours free take
 //!   them; leftovers join a neighbouring aggregate; the rest form their own),
-//!   in node order;
+//!   roots visited in a fixed scattered order, aggregates numbered by their
+//!   lowest block;
 //! * **tentative prolongator** T: per aggregate the thin QR B_agg = Q R
 //!   (modified Gram–Schmidt twice; a column that is dependent to 1e-10 is
 //!   dropped, so coarse blocks hold ≤ 6 dofs), T = blockdiag(Q), coarse B = R;
@@ -18,11 +19,13 @@
 //! * **Galerkin** coarse operator A_c = Pᵀ A P (symmetrised against rounding),
 //!   down to at most [`MAX_COARSE`] unknowns, then a sparse Cholesky (faer);
 //! * **V-cycle** with one forward Gauss–Seidel sweep before the coarse
-//!   correction and one backward sweep (its adjoint) after it: a symmetric
-//!   positive definite preconditioner, as conjugate gradients needs.
+//!   correction and one backward sweep (its adjoint) after it (ℓ1 hybrid
+//!   across fixed row chunks, [`GsChunks`]): a symmetric positive definite
+//!   preconditioner, as conjugate gradients needs.
 //!
-//! Every loop runs sequentially in a fixed order, so the preconditioner and
-//! every solve are bit-identical for any thread count.
+//! The products and sweeps run on fixed row chunks in parallel
+//! ([`super::par`]); every other loop is sequential in a fixed order, so the
+//! preconditioner and every solve are bit-identical for any thread count.
 
 #![allow(
     clippy::cast_possible_truncation,
@@ -102,7 +105,9 @@ pub fn rigid_body_modes(eq: &[Option<usize>], n_free: usize, coords: &[[f64; 3]]
 
 struct Level {
     a: Csr,
-    inv_diag: Vec<f64>,
+    /// The Gauss–Seidel chunks and their ℓ1 inverse diagonal
+    /// 1/(a_ii + Σ |a_ij| over j in other chunks) ([`gauss_seidel`]).
+    gs: GsChunks,
     /// Prolongator to this level from the next coarser one, and its transpose.
     p: Csr,
     r: Csr,
@@ -558,7 +563,8 @@ impl Amg {
             let ac = r.matmul(&a.matmul(&p)).symmetrised();
             total_nnz += ac.nnz() as f64;
             sizes.push(ac.rows);
-            levels.push(Level { a, inv_diag, p, r });
+            let gs = GsChunks::new(&a, &inv_diag);
+            levels.push(Level { a, gs, p, r });
             a = ac;
             nn = coarse_nn;
         }
@@ -607,7 +613,7 @@ impl Amg {
         };
         let n = lev.a.rows;
         let mut x = vec![0.0; n];
-        gauss_seidel(&lev.a, &lev.inv_diag, b, &mut x, Sweep::Forward);
+        gauss_seidel(&lev.a, &lev.gs, b, &mut x, Sweep::Forward);
         let mut ax = vec![0.0; n];
         lev.a.mul_vec(&x, &mut ax);
         let res: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
@@ -616,7 +622,7 @@ impl Amg {
         let xc = self.cycle(l + 1, &bc);
         lev.p.mul_vec(&xc, &mut ax);
         x.iter_mut().zip(&ax).for_each(|(x, c)| *x += c);
-        gauss_seidel(&lev.a, &lev.inv_diag, b, &mut x, Sweep::Backward);
+        gauss_seidel(&lev.a, &lev.gs, b, &mut x, Sweep::Backward);
         x
     }
 }
@@ -628,15 +634,62 @@ enum Sweep {
     Backward,
 }
 
+/// The fixed row chunks of a level's Gauss–Seidel sweeps and the ℓ1
+/// inverse diagonal: a row at a chunk's border gets the sum of its |a_ij|
+/// over the other chunks added to its diagonal (the ℓ1 hybrid smoother of
+/// Baker, Falgout, Kolev & Yang 2011, SIAM J. Sci. Comput. 33(5)), which keeps
+/// the smoother convergent and the V-cycle positive definite whatever the
+/// chunks; with one chunk it is plain Gauss–Seidel.
+struct GsChunks {
+    parts: Vec<std::ops::Range<usize>>,
+    /// 1/a_ii (one chunk) or 1/(a_ii + ℓ1 border sum).
+    inv_diag: Vec<f64>,
+    /// a_ii when there are several chunks (the ℓ1 update needs it), else empty.
+    diag: Vec<f64>,
+}
+
+impl GsChunks {
+    fn new(a: &Csr, inv_diag: &[f64]) -> Self {
+        let parts = super::par::chunks_of(&a.ptr, GS_CHUNK_WORK, GS_MAX_CHUNKS);
+        if parts.len() <= 1 {
+            return Self {
+                parts,
+                inv_diag: inv_diag.to_vec(),
+                diag: Vec::new(),
+            };
+        }
+        let diag: Vec<f64> = inv_diag.iter().map(|d| 1.0 / d).collect();
+        let mut l1 = vec![0.0; a.rows];
+        for part in &parts {
+            for r in part.clone() {
+                let mut d = diag[r];
+                for k in a.ptr[r]..a.ptr[r + 1] {
+                    if !part.contains(&(a.col[k] as usize)) {
+                        d += a.val[k].abs();
+                    }
+                }
+                l1[r] = 1.0 / d;
+            }
+        }
+        Self {
+            parts,
+            inv_diag: l1,
+            diag,
+        }
+    }
+}
+
 /// One Gauss–Seidel sweep on A x = b: forward before the coarse correction,
 /// backward after it (the adjoint), so the V-cycle is symmetric. Large
 /// systems sweep each fixed chunk of rows ([`super::par::chunks_of`], by stored
-/// entries, at least [`GS_CHUNK_WORK`] each) on its
-/// own, reading the other chunks' values from before the sweep (hybrid
-/// Gauss–Seidel–Jacobi), so the chunks run in parallel and the result does
-/// not depend on the thread count; a system of one chunk is plain Gauss–Seidel.
-fn gauss_seidel(a: &Csr, inv_diag: &[f64], b: &[f64], x: &mut [f64], sweep: Sweep) {
-    let parts = super::par::chunks_of(&a.ptr, GS_CHUNK_WORK, GS_MAX_CHUNKS);
+/// entries, at least [`GS_CHUNK_WORK`] each) on its own, reading the other
+/// chunks' values from before the sweep, with the ℓ1 diagonal ([`GsChunks`]),
+/// so the chunks run in parallel and the result does not depend on the thread
+/// count; a system of one chunk is plain Gauss–Seidel.
+fn gauss_seidel(a: &Csr, gs: &GsChunks, b: &[f64], x: &mut [f64], sweep: Sweep) {
+    let parts = gs.parts.clone();
+    let inv_diag = &gs.inv_diag;
+    let l1 = !gs.diag.is_empty();
     let old: Vec<f64> = if parts.len() > 1 {
         x.to_vec()
     } else {
@@ -658,7 +711,12 @@ fn gauss_seidel(a: &Csr, inv_diag: &[f64], b: &[f64], x: &mut [f64], sweep: Swee
                     s -= a.val[k] * xc;
                 }
             }
-            xs[r - lo] = s * inv_diag[r];
+            // ℓ1: x_r += (b_r − (A x)_r) / (a_rr + border sum); plain: x_r = s / a_rr.
+            xs[r - lo] = if l1 {
+                xs[r - lo] + (s - gs.diag[r] * xs[r - lo]) * inv_diag[r]
+            } else {
+                s * inv_diag[r]
+            };
         };
         match sweep {
             Sweep::Forward => (lo..hi).for_each(|r| row(r, xs)),
@@ -672,7 +730,7 @@ fn gauss_seidel(a: &Csr, inv_diag: &[f64], b: &[f64], x: &mut [f64], sweep: Swee
 /// the products: the rows at a chunk's border see Jacobi, not Gauss–Seidel).
 pub const GS_CHUNK_WORK: usize = 1_000_000;
 /// Most Gauss–Seidel chunks.
-pub const GS_MAX_CHUNKS: usize = 8;
+pub const GS_MAX_CHUNKS: usize = 4;
 
 #[cfg(test)]
 mod tests {

@@ -43,6 +43,20 @@ pub enum SolveError {
     /// faer could not build the matrix or its factorisation.
     #[error("sparse factorisation failed: {0}")]
     Faer(String),
+    /// The eigen-solve of the rigidity check did not converge.
+    #[error(
+        "the rigidity check's eigen-solve (LOBPCG) did not converge: eigen-residual {} of max K_ii after {iterations} iterations (needs {}); the network is probably nearly a mechanism: allowed: a denser specimen or more elements per node (network.min_per_node, network.target_elements), or solver.kind = direct",
+        crate::numfmt::fmt_num(*residual_ratio),
+        crate::numfmt::fmt_num(*tol_ratio)
+    )]
+    EigenNotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Largest ‖K x − θ x‖ / max K_ii.
+        residual_ratio: f64,
+        /// The bound asked for, / max K_ii.
+        tol_ratio: f64,
+    },
     /// The iterative solve did not reach its tolerance.
     #[error(
         "the iterative solve did not converge: relative residual {} after {iterations} iterations (solver.rtol = {}); allowed: more iterations (solver.max_iterations, at most 100000), a looser solver.rtol (at most 1e-3), or solver.kind = direct",

@@ -11,6 +11,10 @@
 use super::element::Element;
 use super::{Dofs, LinearSolver, SolveError, SolverConfig};
 
+/// A residual that stops falling within this factor of the tolerance is the
+/// forces' rounding floor: the solve stops there.
+pub const STALL_FLOOR: f64 = 1e4;
+
 /// Result of a nonlinear solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equilibrium {
@@ -37,8 +41,9 @@ pub fn geometry(nodes: &[[f64; 3]], u: &[f64], e: &Element) -> ([f64; 3], f64) {
 
 /// Solve for equilibrium with the dofs marked in `prescribed` (3 per node) held at
 /// the values of `u0`; free dofs start from `u0` too. Stops when the largest
-/// free-dof residual is below `tol` (N), when it no longer falls (not below
-/// its previous value, from the third iteration on: the rounding floor
+/// free-dof residual is below `tol` (N), when it no longer falls while within
+/// [`STALL_FLOOR`] × `tol` (not below its previous value, from the third
+/// iteration on: the rounding floor
 /// of the forces, which a `tol` below it would otherwise chase for all
 /// `max_iter` iterations) or after `max_iter` iterations.
 /// `solver` carries the linear solver from one call to the next (the same
@@ -110,7 +115,7 @@ pub fn solve(
             }
         }
         let res = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let stalled = iterations >= 3 && res >= previous;
+        let stalled = iterations >= 3 && res >= previous && res <= STALL_FLOOR * tol;
         previous = res;
         if res <= tol || stalled || iterations >= max_iter || dofs.n_free == 0 {
             return Ok(Equilibrium {

@@ -29,8 +29,11 @@ pub const DEFAULT_RTOL: f64 = 1e-10;
 /// Default iteration limit of one solve.
 pub const DEFAULT_MAX_ITERATIONS: usize = 500;
 /// A reused hierarchy is rebuilt when a solve takes more than this many
-/// times (plus 5) the iterations of the first solve after the build.
+/// times (plus 5, and at least [`MIN_REUSE_LIMIT`]) the iterations of the
+/// first non-trivial solve after the build.
 pub const REBUILD_FACTOR: usize = 2;
+/// Iterations a reused hierarchy may always take before it is rebuilt.
+pub const MIN_REUSE_LIMIT: usize = 20;
 
 /// Which linear solver (scenario `solver.kind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -104,7 +107,7 @@ impl SolverConfig {
 /// What the solves of a run did (`summary.json` → `solver`).
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct SolveStats {
-    /// "direct" or "iterative" (the last system's; "none" before any).
+    /// "direct" or "iterative" (the last system's; empty before any).
     pub kind: &'static str,
     /// Unknowns of the largest system.
     pub unknowns: usize,
@@ -260,7 +263,9 @@ impl LinearSolver {
                 };
                 let sol = match *baseline {
                     Some(base) if *stale => {
-                        let limit = (REBUILD_FACTOR * base + 5).min(cfg.max_iterations);
+                        let limit = (REBUILD_FACTOR * base + 5)
+                            .max(MIN_REUSE_LIMIT)
+                            .min(cfg.max_iterations);
                         match run(amg, a, x0, limit) {
                             Ok(s) => Ok(s),
                             Err(SolveError::NotConverged { .. }) => {
@@ -282,7 +287,8 @@ impl LinearSolver {
                     }
                     _ => {
                         let s = run(amg, a, x0, cfg.max_iterations)?;
-                        if baseline.is_none() {
+                        // A trivial solve (b = 0) sets no baseline.
+                        if baseline.is_none() && s.iterations > 0 {
                             *baseline = Some(s.iterations);
                         }
                         Ok(s)

@@ -145,12 +145,29 @@ pub fn smallest(
     let mut uses = 0;
     let mut iterations = 0;
     loop {
+        if x.len() < k {
+            // The operator or the preconditioner gave non-finite or
+            // dependent vectors: no k-dimensional basis is left.
+            return Err(SolveError::NotConverged {
+                iterations,
+                residual: f64::NAN,
+                rtol: tol,
+            });
+        }
         // Rayleigh–Ritz on the current basis S = [X, W, P] (X alone at first).
         let ax: Vec<Vec<f64>> = x.iter().map(|v| apply(v)).collect();
-        let small: Vec<Vec<f64>> = x
+        let mut small: Vec<Vec<f64>> = x
             .iter()
             .map(|xi| ax.iter().map(|aj| dot(xi, aj)).collect())
             .collect();
+        // Symmetric up to rounding: use (S + Sᵀ)/2.
+        for i in 0..small.len() {
+            for j in i + 1..small.len() {
+                let m = 0.5 * (small[i][j] + small[j][i]);
+                small[i][j] = m;
+                small[j][i] = m;
+            }
+        }
         let (theta, c) = jacobi_eigen(&small);
         let combine = |vs: &[Vec<f64>], col: usize| -> Vec<f64> {
             let mut out = vec![0.0; n];
@@ -188,6 +205,13 @@ pub fn smallest(
             })
             .collect();
         let rn: Vec<f64> = res.iter().map(|r| norm(r)).collect();
+        if rn.iter().any(|r| !r.is_finite()) {
+            return Err(SolveError::NotConverged {
+                iterations,
+                residual: f64::NAN,
+                rtol: tol,
+            });
+        }
         if rn.iter().all(|&r| r <= tol) {
             return Ok(Eigenpairs {
                 values: theta[..k].to_vec(),

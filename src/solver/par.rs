@@ -1,6 +1,7 @@
 //! Deterministic data parallelism for the iterative solver's matrix
-//! operations: a vector of n rows is cut into a **fixed** number of chunks
-//! that depends on n only ([`chunks`]), never on the number of threads. Every
+//! operations: the rows are cut into a **fixed** number of chunks that
+//! depends on the matrix only (its row pointer, [`chunks_of`]), never on the
+//! number of threads. Every
 //! chunk is computed by the same sequential loop whichever thread runs it
 //! (a row's product is the same in any chunk; the chunked Gauss–Seidel of
 //! `amg` reads other chunks' values from before the sweep), so the results
@@ -11,8 +12,6 @@
 use std::ops::Range;
 use std::sync::OnceLock;
 
-/// Rows per chunk at least (below 2 × this a vector is one chunk).
-pub const CHUNK_ROWS: usize = 20_000;
 /// Most chunks.
 pub const MAX_CHUNKS: usize = 16;
 
@@ -28,22 +27,6 @@ pub fn threads() -> usize {
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
             .min(MAX_CHUNKS)
     })
-}
-
-/// The fixed partition of `n` rows: `min(MAX_CHUNKS, max(1, n / CHUNK_ROWS))`
-/// nearly equal ranges.
-pub fn chunks(n: usize) -> Vec<Range<usize>> {
-    let c = (n / CHUNK_ROWS).clamp(1, MAX_CHUNKS);
-    (0..c).map(|k| k * n / c..(k + 1) * n / c).collect()
-}
-
-/// Fill `out` chunk by chunk ([`chunks`]): `f(rows, out[rows])`, chunks in parallel.
-pub fn for_rows<F>(out: &mut [f64], f: F)
-where
-    F: Fn(Range<usize>, &mut [f64]) + Sync,
-{
-    let parts = chunks(out.len());
-    for_parts(out, parts, f);
 }
 
 /// Chunks of about equal work for rows whose work ends at `ptr[r + 1]`
@@ -77,8 +60,8 @@ pub fn chunks_of(ptr: &[usize], per: usize, most: usize) -> Vec<Range<usize>> {
 /// Work (stored entries) per chunk at least, for [`chunks_by_work`].
 pub const CHUNK_WORK: usize = 300_000;
 
-/// [`for_rows`] over a given partition of `out`'s rows (consecutive ranges
-/// covering them).
+/// Fill `out` part by part, `f(rows, out[rows])`, the parts in parallel
+/// (`parts`: consecutive ranges covering `out`'s rows).
 pub fn for_parts<F>(out: &mut [f64], parts: Vec<Range<usize>>, f: F)
 where
     F: Fn(Range<usize>, &mut [f64]) + Sync,

@@ -27,8 +27,9 @@ pub struct Solution {
 /// # Errors
 ///
 /// `SolveError::NotConverged` with the iterations and the last true residual
-/// when `rtol` is not reached in `max_iterations`; `SolveError::NotPositiveDefinite`
-/// when a search direction has pᵀ A p ≤ 0.
+/// when `rtol` is not reached in `max_iterations` (or b is not finite);
+/// `SolveError::NotPositiveDefinite` when a search direction has pᵀ A p ≤ 0
+/// or the preconditioned residual rᵀ M⁻¹ r ≤ 0.
 pub fn solve(
     a: &Csr,
     m: &dyn Fn(&[f64]) -> Vec<f64>,
@@ -39,6 +40,13 @@ pub fn solve(
 ) -> Result<Solution, SolveError> {
     let n = a.rows;
     let nb = norm(b);
+    if !nb.is_finite() {
+        return Err(SolveError::NotConverged {
+            iterations: 0,
+            residual: nb,
+            rtol,
+        });
+    }
     if nb == 0.0 {
         return Ok(Solution {
             x: vec![0.0; n],
@@ -55,10 +63,17 @@ pub fn solve(
     let mut r = true_residual(&x, &mut ap);
     let mut rel = norm(&r) / nb;
     let mut iterations = 0;
-    while rel > rtol {
+    // A NaN residual keeps iterating into the error below.
+    while rel > rtol || rel.is_nan() {
         let mut z = m(&r);
         let mut p = z.clone();
         let mut rz = dot(&r, &z);
+        if !(rz > 0.0 && rz.is_finite()) {
+            return Err(SolveError::NotPositiveDefinite {
+                pivot: iterations,
+                n,
+            });
+        }
         loop {
             if iterations >= max_iterations {
                 let r = true_residual(&x, &mut ap);
@@ -87,6 +102,12 @@ pub fn solve(
             }
             z = m(&r);
             let rz_new = dot(&r, &z);
+            if !(rz_new > 0.0 && rz_new.is_finite()) {
+                return Err(SolveError::NotPositiveDefinite {
+                    pivot: iterations,
+                    n,
+                });
+            }
             let beta = rz_new / rz;
             rz = rz_new;
             for i in 0..n {

@@ -1,7 +1,9 @@
 //! Compressed sparse row matrices for the iterative solver ([`super::amg`],
 //! [`super::pcg`]): built from the lower-triangle triplets of
 //! [`super::assemble`], products and transposes for the Galerkin coarse
-//! operators, sequential loops in a fixed order (bit-reproducible).
+//! operators; products on fixed row chunks in parallel ([`super::par`]),
+//! everything else sequential in a fixed order (bit-reproducible for any
+//! thread count).
 
 #![allow(
     clippy::cast_possible_truncation,
