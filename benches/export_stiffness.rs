@@ -21,8 +21,6 @@
 
 mod common;
 
-use asphalt_dem::marshall::loading;
-use asphalt_dem::solver::{Dofs, assemble};
 use std::io::Write;
 
 fn main() -> std::io::Result<()> {
@@ -44,18 +42,8 @@ fn main() -> std::io::Result<()> {
         net.elements.len(),
         t0.elapsed().as_secs_f64()
     );
-    // Head nodes exactly as `marshall::simulate` picks them for `bands`.
-    let radius = 0.5e-3 * sc.specimen.diameter_mm;
-    let band = sc.marshall.band_mm;
-    let hd = loading::heads(&net.nodes, radius, band * 1e-3, band).expect("heads");
-    let mut fixed = vec![false; 3 * net.nodes.len()];
-    for &i in hd.top.iter().chain(&hd.bottom) {
-        for a in 0..3 {
-            fixed[3 * i as usize + a] = true;
-        }
-    }
-    let dofs = Dofs::new(&fixed);
-    let (mut lower, coupling) = assemble(&net.elements, &dofs);
+    // Head nodes and system exactly as `marshall::run` solves `bands`.
+    let (dofs, mut lower, rhs, hd) = common::bands_system(&sc, &net.nodes, &net.elements);
     // Sum duplicates: sort by (row, col) and merge.
     lower.sort_unstable_by_key(|&(r, c, _)| (r, c));
     let mut merged: Vec<(usize, usize, f64)> = Vec::with_capacity(lower.len() / 2);
@@ -76,15 +64,6 @@ fn main() -> std::io::Result<()> {
         writeln!(w, "{} {} {v:e}", r + 1, c + 1)?;
     }
     w.flush()?;
-    // Right-hand side: K_fp u_p with the upper head's z dofs at −1 m, moved
-    // to the right: b = −K_fp u_p = +Σ K_fp over the top z dofs (as `run`).
-    let top_dof: Vec<usize> = hd.top.iter().map(|&i| 3 * i as usize + 2).collect();
-    let mut rhs = vec![0.0; dofs.n_free];
-    for &(q, d, v) in &coupling {
-        if top_dof.contains(&d) {
-            rhs[q] += v;
-        }
-    }
     let mut w = std::io::BufWriter::new(std::fs::File::create(format!("{out}.rhs"))?);
     writeln!(w, "%%MatrixMarket matrix array real general")?;
     writeln!(w, "{} 1", dofs.n_free)?;

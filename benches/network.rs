@@ -6,37 +6,18 @@
 
 mod common;
 
-use asphalt_dem::network::{self, delaunay, rigidity, select};
-use asphalt_dem::specimen;
+use asphalt_dem::network::rigidity;
 use std::time::Instant;
 
 fn one(n: usize) {
     let sc = common::scaled(n);
-    let t0 = Instant::now();
-    let sp = specimen::build(
-        &sc.specimen,
-        sc.particle_diameter_mm() * 1e-3,
-        &sc.gradation,
-    )
-    .expect("packing");
-    let t_pack = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    let tri = delaunay::triangulate(&sp.centres).expect("delaunay");
-    let t_del = t1.elapsed().as_secs_f64();
-    let edges = tri.edges();
-    let t2 = Instant::now();
-    let pairs = select::select(&sc.network, &sp.centres, &sp.radii, &edges).expect("select");
-    let els: Vec<network::Element> = pairs
-        .iter()
-        .map(|&(i, j)| network::Element::new(i, j, &sp.centres, &sp.radii, 1.0))
-        .collect();
-    let t_sel = t2.elapsed().as_secs_f64();
+    let (sp, els, [t_pack, t_del, t_sel], tets) = common::specimen_and_elements(&sc);
     let t3 = Instant::now();
     let rig = rigidity::check(&sp.centres, &els).expect("rigid");
     let t_rig = t3.elapsed().as_secs_f64();
     println!(
         "| {n} | {} | {} | {pack:.3} | {del:.3} | {sel:.3} | {rig:.3} | {:.1} | {} | {:?} | {:?} |",
-        tri.tets.len(),
+        tets,
         els.len(),
         common::peak_rss_mib(),
         rig.zero_modes,

@@ -2,18 +2,16 @@
 //! the scaled specimen — direct (faer Cholesky, up to `DIRECT_MAX` unknowns)
 //! against conjugate gradients with smoothed aggregation — setup and solve
 //! seconds, iterations, residual, agreement, hierarchy; and the rigidity
-//! check (direct or spectral, as `solver.kind: auto` picks). The network is
-//! built without its rigidity check (timed separately here).
-//! Run: `cargo bench --bench solver -- N [N …]`.
+//! check (direct or spectral, as `solver.kind: auto` picks; skipped with
+//! `SKIP_RIGIDITY=1`). The network is built without its rigidity check
+//! (timed separately here). Run: `cargo bench --bench solver -- N [N …]`.
 
 mod common;
 
-use asphalt_dem::marshall::loading;
-use asphalt_dem::network::{self, delaunay, rigidity, select};
-use asphalt_dem::solver::amg::{Amg, Permutation, rigid_body_modes};
+use asphalt_dem::network::rigidity;
+use asphalt_dem::solver::amg::{self, rigid_body_modes};
 use asphalt_dem::solver::sparse::{Csr, norm};
-use asphalt_dem::solver::{Dofs, SpdSolver, assemble, pcg};
-use asphalt_dem::specimen;
+use asphalt_dem::solver::{SpdSolver, pcg};
 use std::time::Instant;
 
 fn main() {
@@ -30,25 +28,10 @@ fn main() {
     let skip_rigidity = std::env::var("SKIP_RIGIDITY").is_ok_and(|v| v == "1");
     for n in sizes {
         let sc = common::scaled(n);
-        let t0 = Instant::now();
-        let sp = specimen::build(
-            &sc.specimen,
-            sc.particle_diameter_mm() * 1e-3,
-            &sc.gradation,
-        )
-        .expect("packing");
-        let t_pack = t0.elapsed().as_secs_f64();
-        let t0 = Instant::now();
-        let tri = delaunay::triangulate(&sp.centres).expect("delaunay");
-        let pairs =
-            select::select(&sc.network, &sp.centres, &sp.radii, &tri.edges()).expect("select");
-        let els: Vec<network::Element> = pairs
-            .iter()
-            .map(|&(i, j)| network::Element::new(i, j, &sp.centres, &sp.radii, 1.0))
-            .collect();
-        let t_net = t0.elapsed().as_secs_f64();
+        let (sp, els, [t_pack, t_del, t_sel], _) = common::specimen_and_elements(&sc);
         println!(
-            "n={n} packing {t_pack:.2}s delaunay+selection {t_net:.2}s elements={}",
+            "n={n} packing {t_pack:.2}s delaunay+selection {:.2}s elements={}",
+            t_del + t_sel,
             els.len()
         );
         if !skip_rigidity {
@@ -62,47 +45,25 @@ fn main() {
                 rig.eigen_residual_ratio
             );
         }
-        let radius = 0.5e-3 * sc.specimen.diameter_mm;
-        let band = sc.marshall.band_mm;
-        let hd = loading::heads(&sp.centres, radius, band * 1e-3, band).expect("heads");
-        let mut fixed = vec![false; 3 * sp.centres.len()];
-        for &i in hd.top.iter().chain(&hd.bottom) {
-            for a in 0..3 {
-                fixed[3 * i as usize + a] = true;
-            }
-        }
-        let dofs = Dofs::new(&fixed);
-        let (lower, coupling) = assemble(&els, &dofs);
-        let top: std::collections::HashSet<usize> =
-            hd.top.iter().map(|&i| 3 * i as usize + 2).collect();
-        let mut b = vec![0.0; dofs.n_free];
-        for &(q, d, v) in &coupling {
-            if top.contains(&d) {
-                b[q] += v;
-            }
-        }
+        let (dofs, lower, b, _) = common::bands_system(&sc, &sp.centres, &els);
         let t0 = Instant::now();
-        let a = Csr::from_lower(dofs.n_free, &lower);
+        let a0 = Csr::from_lower(dofs.n_free, &lower);
         let t_csr = t0.elapsed().as_secs_f64();
         let t0 = Instant::now();
         let nn = rigid_body_modes(&dofs.eq, dofs.n_free, &sp.centres);
-        let perm = Permutation::reverse_cuthill_mckee(&a, &nn);
-        let a = perm.matrix(&a);
-        let nn = perm.near_null(&nn);
-        let b = perm.forward(&b);
-        let t_perm = t0.elapsed().as_secs_f64();
-        let t0 = Instant::now();
-        let amg = Amg::new(a.clone(), &nn).expect("amg");
+        let (perm, _, hierarchy) = amg::ordered(a0, &nn).expect("amg");
         let t_setup = t0.elapsed().as_secs_f64();
+        let a = hierarchy.fine();
+        let pb = perm.forward(&b);
         let t0 = Instant::now();
-        let sol = pcg::solve(&a, &|r| amg.apply(r), &b, None, 1e-10, 500).expect("pcg");
+        let sol = pcg::solve(a, &|r| hierarchy.apply(r), &pb, None, 1e-10, 500).expect("pcg");
         let t_solve = t0.elapsed().as_secs_f64();
         println!(
-            "  unknowns={} nnz={} levels={:?} oc={:.2} csr {t_csr:.3}s rcm {t_perm:.3}s setup {t_setup:.3}s solve {t_solve:.3}s it={} res={:.2e} rss={:.0}MiB",
+            "  unknowns={} nnz={} levels={:?} oc={:.2} csr {t_csr:.3}s setup (order + hierarchy) {t_setup:.3}s solve {t_solve:.3}s it={} res={:.2e} rss={:.0}MiB",
             dofs.n_free,
             a.nnz(),
-            amg.sizes(),
-            amg.operator_complexity(),
+            hierarchy.sizes(),
+            hierarchy.operator_complexity(),
             sol.iterations,
             sol.residual,
             common::peak_rss_mib()
@@ -110,12 +71,12 @@ fn main() {
         let t0 = Instant::now();
         let mut y = vec![0.0; dofs.n_free];
         for _ in 0..10 {
-            a.mul_vec(&b, &mut y);
+            a.mul_vec(&pb, &mut y);
         }
         let t_mv = t0.elapsed().as_secs_f64() / 10.0;
         let t0 = Instant::now();
         for _ in 0..5 {
-            y = amg.apply(&b);
+            y = hierarchy.apply(&pb);
         }
         let t_vc = t0.elapsed().as_secs_f64() / 5.0;
         println!(
@@ -127,10 +88,10 @@ fn main() {
             let s = SpdSolver::new(dofs.n_free, &lower).expect("chol");
             let t_f = t0.elapsed().as_secs_f64();
             let t0 = Instant::now();
-            let x = s.solve(&perm.backward(&b));
-            let x = perm.forward(&x);
+            let x = s.solve(&b);
             let t_s = t0.elapsed().as_secs_f64();
-            let d: Vec<f64> = x.iter().zip(&sol.x).map(|(a, b)| a - b).collect();
+            let xi = perm.backward(&sol.x);
+            let d: Vec<f64> = x.iter().zip(&xi).map(|(a, b)| a - b).collect();
             println!(
                 "  direct factor {t_f:.3}s solve {t_s:.3}s |x_it - x_dir|/|x_dir| = {:.2e}",
                 norm(&d) / norm(&x)

@@ -56,3 +56,80 @@ pub fn run_each_size(sizes: &[usize]) {
         }
     }
 }
+
+/// Specimen, elements, [packing, Delaunay, selection] seconds, tetrahedra.
+pub type SpecimenElements = (
+    asphalt_dem::specimen::Specimen,
+    Vec<asphalt_dem::network::Element>,
+    [f64; 3],
+    usize,
+);
+
+/// The scenario's specimen and its selected elements (unit k_n), without the
+/// rigidity check, with the seconds of the packing and of Delaunay plus
+/// selection (the network and solver benches time the rest themselves).
+pub fn specimen_and_elements(sc: &Scenario) -> SpecimenElements {
+    use asphalt_dem::network::{Element, delaunay, select};
+    let t0 = std::time::Instant::now();
+    let sp = asphalt_dem::specimen::build(
+        &sc.specimen,
+        sc.particle_diameter_mm() * 1e-3,
+        &sc.gradation,
+    )
+    .expect("packing");
+    let t_pack = t0.elapsed().as_secs_f64();
+    let t1 = std::time::Instant::now();
+    let tri = delaunay::triangulate(&sp.centres).expect("delaunay");
+    let t_del = t1.elapsed().as_secs_f64();
+    let edges = tri.edges();
+    let t2 = std::time::Instant::now();
+    let pairs = select::select(&sc.network, &sp.centres, &sp.radii, &edges).expect("select");
+    let els = pairs
+        .iter()
+        .map(|&(i, j)| Element::new(i, j, &sp.centres, &sp.radii, 1.0))
+        .collect();
+    let t_sel = t2.elapsed().as_secs_f64();
+    (sp, els, [t_pack, t_del, t_sel], tri.tets.len())
+}
+
+/// Free-dof numbering, lower-triangle triplets, right-hand side and head nodes.
+pub type BandsSystem = (
+    asphalt_dem::solver::Dofs,
+    asphalt_dem::solver::Triplets,
+    Vec<f64>,
+    asphalt_dem::marshall::loading::Heads,
+);
+
+/// The Marshall `bands` system of `elements` as `marshall::run` solves it:
+/// every dof but those of the head nodes free; the lower-triangle triplets of
+/// K; the right-hand side of the upper head at −1 m (b = Σ K_fp over the top
+/// z dofs, the unit field of `run`); the head nodes.
+pub fn bands_system(
+    sc: &Scenario,
+    nodes: &[[f64; 3]],
+    elements: &[asphalt_dem::network::Element],
+) -> BandsSystem {
+    let radius = 0.5e-3 * sc.specimen.diameter_mm;
+    let band = sc.marshall.band_mm;
+    let hd =
+        asphalt_dem::marshall::loading::heads(nodes, radius, band * 1e-3, band).expect("heads");
+    let mut fixed = vec![false; 3 * nodes.len()];
+    for &i in hd.top.iter().chain(&hd.bottom) {
+        for a in 0..3 {
+            fixed[3 * i as usize + a] = true;
+        }
+    }
+    let dofs = asphalt_dem::solver::Dofs::new(&fixed);
+    let (lower, coupling) = asphalt_dem::solver::assemble(elements, &dofs);
+    let mut top = vec![false; 3 * nodes.len()];
+    for &i in &hd.top {
+        top[3 * i as usize + 2] = true;
+    }
+    let mut rhs = vec![0.0; dofs.n_free];
+    for &(q, d, v) in &coupling {
+        if top[d] {
+            rhs[q] += v;
+        }
+    }
+    (dofs, lower, rhs, hd)
+}

@@ -330,7 +330,8 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
 /// factorisation when the set changes, the symbolic analysis reused while it
 /// does not). Iterative: one numbering for the whole run — every dof but the
 /// `extra_fixed` ones — with a tied dof's row and column reduced to its
-/// diagonal entry (d x = d x_prescribed), so a change of the contact set or
+/// diagonal entry and a zero right-hand side (d x = 0; the tied values are
+/// the prescribed ones, set after the solve), so a change of the contact set or
 /// of the stiffnesses only replaces the matrix and the multigrid hierarchy is
 /// kept (rebuilt only when it stops converging fast, [`crate::solver::linear`]);
 /// each solve starts from the previous solution.
@@ -534,11 +535,12 @@ fn solve_iterative(
     let Some(sv) = s.solver.as_mut() else {
         return Ok(());
     };
-    let diag = diagonal_of(&s.dofs, els, k);
     let mut rhs = vec![0.0; s.dofs.n_free];
     for (d, eq) in s.dofs.eq.iter().enumerate() {
         if let Some(q) = eq {
-            rhs[*q] = if s.tied[*q] { diag[*q] * x[d] } else { -b[d] };
+            if !s.tied[*q] {
+                rhs[*q] = -b[d];
+            }
         }
     }
     for &(q, d, v) in &s.coupling {
@@ -558,21 +560,6 @@ fn solve_iterative(
     }
     s.last = Some(xf);
     Ok(())
-}
-
-/// Diagonal of K on the equations of `dofs`.
-fn diagonal_of(dofs: &Dofs, els: &[Element], k: &[f64]) -> Vec<f64> {
-    let mut d = vec![0.0; dofs.n_free];
-    for (e, &ke) in els.iter().zip(k) {
-        for node in [e.i as usize, e.j as usize] {
-            for a in 0..3 {
-                if let Some(q) = dofs.eq[3 * node + a] {
-                    d[q] += ke * e.normal[a] * e.normal[a];
-                }
-            }
-        }
-    }
-    d
 }
 
 /// Internal (resisting) force vector of element tensions `f`: node i gets

@@ -34,7 +34,7 @@
 )]
 
 use super::Element;
-use crate::solver::amg::{Amg, Permutation, rigid_body_modes};
+use crate::solver::amg::rigid_body_modes;
 use crate::solver::sparse::Csr;
 use crate::solver::{Dofs, SolverConfig, SpdSolver, assemble};
 use serde::Serialize;
@@ -331,17 +331,13 @@ fn lobpcg_check(
     constrained: Vec<(u32, u8)>,
 ) -> Result<RigidityReport, RigidityError> {
     let mut lower = lower;
-    // Every row a stored diagonal (a node without elements has none), so the
-    // shift below reaches it.
-    lower.extend((0..dofs.n_free).map(|q| (q, q, 0.0)));
-    let k0 = Csr::from_lower(dofs.n_free, &lower);
-    drop(lower);
-    let nn0 = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
-    // Reverse Cuthill–McKee order for locality (as `solver::linear`).
-    let perm = Permutation::reverse_cuthill_mckee(&k0, &nn0);
-    let mut shifted = perm.matrix(&k0);
-    drop(k0);
-    let maxd = shifted.diagonal().into_iter().fold(0.0, f64::max);
+    let mut diag = vec![0.0; dofs.n_free];
+    for &(r, c, v) in &lower {
+        if r == c {
+            diag[r] += v;
+        }
+    }
+    let maxd = diag.into_iter().fold(0.0, f64::max);
     if !(maxd > 0.0 && maxd.is_finite()) {
         // No element at all: every free dof is a zero mode.
         return Err(RigidityError::Mechanism {
@@ -349,15 +345,14 @@ fn lobpcg_check(
             ratio: 0.0,
         });
     }
+    // The shift as triplets of its own: every row gets it, also one whose
+    // node has no element (and so no stored diagonal).
     let shift = 1e-8 * maxd;
-    for r in 0..shifted.rows {
-        for q in shifted.ptr[r]..shifted.ptr[r + 1] {
-            if shifted.col[q] as usize == r {
-                shifted.val[q] += shift;
-            }
-        }
-    }
-    let amg = Amg::new(shifted, &perm.near_null(&nn0))?;
+    lower.extend((0..dofs.n_free).map(|q| (q, q, shift)));
+    let shifted = Csr::from_lower(dofs.n_free, &lower);
+    drop(lower);
+    let nn = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
+    let (perm, _, amg) = crate::solver::amg::ordered(shifted, &nn)?;
     // K_c x = (K_c + shift I) x − shift x with the hierarchy's own fine
     // matrix (one copy of the matrix in memory, not two).
     let k_apply = |x: &[f64], y: &mut [f64]| {

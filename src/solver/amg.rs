@@ -116,8 +116,8 @@ struct Level {
 /// A smoothed-aggregation hierarchy.
 pub struct Amg {
     levels: Vec<Level>,
+    /// The factorised coarsest matrix (`None` for an empty system).
     coarse: Option<SpdSolver>,
-    coarse_n: usize,
     /// The coarsest matrix (the fine one when there is one level).
     coarse_matrix: Csr,
     /// Unknowns per level, fine first (the coarsest included).
@@ -534,6 +534,22 @@ fn smooth(a: &Csr, t: &Csr, inv_diag: &[f64], omega: f64) -> Csr {
     p
 }
 
+/// The system `a` with near-null space `nn` in reverse Cuthill–McKee order,
+/// and its hierarchy: (the order, the near-null space in that order, the
+/// hierarchy, whose fine matrix is `a` in that order).
+///
+/// # Errors
+///
+/// As [`Amg::new`].
+pub fn ordered(a: Csr, nn: &NearNull) -> Result<(Permutation, NearNull, Amg), SolveError> {
+    let perm = Permutation::reverse_cuthill_mckee(&a, nn);
+    let pa = perm.matrix(&a);
+    drop(a);
+    let pnn = perm.near_null(nn);
+    let amg = Amg::new(pa, &pnn)?;
+    Ok((perm, pnn, amg))
+}
+
 impl Amg {
     /// Build the hierarchy of the SPD matrix `a` with near-null space `nn`.
     ///
@@ -568,16 +584,14 @@ impl Amg {
             a = ac;
             nn = coarse_nn;
         }
-        let coarse_n = a.rows;
-        let coarse = if coarse_n > 0 {
-            Some(SpdSolver::new(coarse_n, &a.lower_triplets())?)
+        let coarse = if a.rows > 0 {
+            Some(SpdSolver::new(a.rows, &a.lower_triplets())?)
         } else {
             None
         };
         Ok(Self {
             levels,
             coarse,
-            coarse_n,
             coarse_matrix: a,
             sizes,
             operator_complexity: total_nnz / fine_nnz,
@@ -607,7 +621,7 @@ impl Amg {
     fn cycle(&self, l: usize, b: &[f64]) -> Vec<f64> {
         let Some(lev) = self.levels.get(l) else {
             return match &self.coarse {
-                Some(c) if self.coarse_n > 0 => c.solve(b),
+                Some(c) => c.solve(b),
                 _ => vec![0.0; b.len()],
             };
         };

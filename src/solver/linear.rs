@@ -15,7 +15,7 @@
 //! [`REBUILD_FACTOR`] times the iterations it needed when it was built —
 //! a decision on iteration counts, so still deterministic.
 
-use super::amg::{Amg, NearNull, Permutation};
+use super::amg::{self, Amg, NearNull, Permutation};
 use super::cholesky::SpdSolver;
 use super::sparse::Csr;
 use super::{SolveError, pcg};
@@ -149,22 +149,23 @@ impl SolveStats {
 enum Inner {
     Direct(SpdSolver),
     Iterative {
-        /// The matrix in the order of `perm`.
-        a: Csr,
         /// Reverse Cuthill–McKee order of the unknowns (locality).
         perm: Permutation,
+        /// The rigid-body modes in the order of `perm` (for a rebuild).
+        near_null: NearNull,
+        /// The hierarchy; its fine matrix is the system's while `pending` is `None`.
         amg: Amg,
-        /// Iterations of the first solve with the current hierarchy.
+        /// A newer matrix (order of `perm`) than the hierarchy's, solved with
+        /// the kept hierarchy until that stops converging fast.
+        pending: Option<Csr>,
+        /// Iterations of the first non-trivial solve with the current hierarchy.
         baseline: Option<usize>,
-        /// The matrix differs from the one the hierarchy was built on.
-        stale: bool,
     },
 }
 
 /// A factorised or preconditioned SPD system.
 pub struct LinearSolver {
     inner: Inner,
-    near_null: Option<NearNull>,
     cfg: SolverConfig,
     stats: SolveStats,
 }
@@ -187,32 +188,22 @@ impl LinearSolver {
             setups: 1,
             ..SolveStats::default()
         };
-        let (inner, near_null) = if cfg.iterative_for(n) {
+        let inner = if cfg.iterative_for(n) {
             stats.kind = "iterative";
-            let nn0 = near_null();
-            let a0 = Csr::from_lower(n, lower);
-            let perm = Permutation::reverse_cuthill_mckee(&a0, &nn0);
-            let a = perm.matrix(&a0);
-            drop(a0);
-            let nn = perm.near_null(&nn0);
-            let amg = Amg::new(a.clone(), &nn)?;
-            (
-                Inner::Iterative {
-                    a,
-                    perm,
-                    amg,
-                    baseline: None,
-                    stale: false,
-                },
-                Some(nn),
-            )
+            let (perm, near_null, amg) = amg::ordered(Csr::from_lower(n, lower), &near_null())?;
+            Inner::Iterative {
+                perm,
+                near_null,
+                amg,
+                pending: None,
+                baseline: None,
+            }
         } else {
             stats.kind = "direct";
-            (Inner::Direct(SpdSolver::new(n, lower)?), None)
+            Inner::Direct(SpdSolver::new(n, lower)?)
         };
         Ok(Self {
             inner,
-            near_null,
             cfg: *cfg,
             stats,
         })
@@ -230,9 +221,8 @@ impl LinearSolver {
                 self.stats.setups += 1;
                 s.refactor(lower)
             }
-            Inner::Iterative { a, perm, stale, .. } => {
-                *a = perm.matrix(&Csr::from_lower(a.rows, lower));
-                *stale = true;
+            Inner::Iterative { perm, pending, .. } => {
+                *pending = Some(perm.matrix(&Csr::from_lower(self.stats.unknowns, lower)));
                 Ok(())
             }
         }
@@ -246,64 +236,58 @@ impl LinearSolver {
     pub fn solve(&mut self, b: &[f64], x0: Option<&[f64]>) -> Result<Vec<f64>, SolveError> {
         self.stats.solves += 1;
         let cfg = self.cfg;
-        match &mut self.inner {
-            Inner::Direct(s) => Ok(s.solve(b)),
+        let (perm, near_null, amg, pending, baseline) = match &mut self.inner {
+            Inner::Direct(s) => return Ok(s.solve(b)),
             Inner::Iterative {
-                a,
                 perm,
+                near_null,
                 amg,
+                pending,
                 baseline,
-                stale,
-            } => {
-                let b = &perm.forward(b);
-                let x0 = x0.map(|x| perm.forward(x));
-                let x0 = x0.as_deref();
-                let run = |amg: &Amg, a: &Csr, x0: Option<&[f64]>, limit: usize| {
-                    pcg::solve(a, &|r| amg.apply(r), b, x0, cfg.rtol, limit)
-                };
-                let sol = match *baseline {
-                    Some(base) if *stale => {
-                        let limit = (REBUILD_FACTOR * base + 5)
-                            .max(MIN_REUSE_LIMIT)
-                            .min(cfg.max_iterations);
-                        match run(amg, a, x0, limit) {
-                            Ok(s) => Ok(s),
-                            Err(SolveError::NotConverged { .. }) => {
-                                // Rebuild on the current matrix and start over.
-                                let nn = self
-                                    .near_null
-                                    .as_ref()
-                                    .ok_or_else(|| SolveError::Faer("no near-null space".into()))?;
-                                *amg = Amg::new(a.clone(), nn)?;
-                                *stale = false;
-                                self.stats.setups += 1;
-                                self.stats.iterations += limit;
-                                let s = run(amg, a, x0, cfg.max_iterations)?;
-                                *baseline = Some(s.iterations);
-                                Ok(s)
-                            }
-                            Err(e) => Err(e),
-                        }
+            } => (perm, near_null, amg, pending, baseline),
+        };
+        let b = &perm.forward(b);
+        let x0 = x0.map(|x| perm.forward(x));
+        let x0 = x0.as_deref();
+        let run = |amg: &Amg, a: &Csr, limit: usize| {
+            pcg::solve(a, &|r| amg.apply(r), b, x0, cfg.rtol, limit)
+        };
+        let sol = match pending.take() {
+            None => run(amg, amg.fine(), cfg.max_iterations)?,
+            Some(a) => {
+                let limit = baseline
+                    .map_or(MIN_REUSE_LIMIT, |base| REBUILD_FACTOR * base + 5)
+                    .max(MIN_REUSE_LIMIT)
+                    .min(cfg.max_iterations);
+                match run(amg, &a, limit) {
+                    Ok(s) => {
+                        *pending = Some(a);
+                        s
                     }
-                    _ => {
-                        let s = run(amg, a, x0, cfg.max_iterations)?;
-                        // A trivial solve (b = 0) sets no baseline.
-                        if baseline.is_none() && s.iterations > 0 {
-                            *baseline = Some(s.iterations);
-                        }
-                        Ok(s)
+                    Err(SolveError::NotConverged { .. }) => {
+                        // Rebuild on the current matrix and start over.
+                        *amg = Amg::new(a, near_null)?;
+                        *baseline = None;
+                        self.stats.setups += 1;
+                        self.stats.iterations += limit;
+                        run(amg, amg.fine(), cfg.max_iterations)?
                     }
-                }?;
-                self.stats.iterations += sol.iterations;
-                self.stats.max_iterations = self.stats.max_iterations.max(sol.iterations);
-                self.stats.residual = Some(
-                    self.stats
-                        .residual
-                        .map_or(sol.residual, |r| r.max(sol.residual)),
-                );
-                Ok(perm.backward(&sol.x))
+                    Err(e) => return Err(e),
+                }
             }
+        };
+        // A trivial solve (b = 0) sets no baseline.
+        if baseline.is_none() && sol.iterations > 0 {
+            *baseline = Some(sol.iterations);
         }
+        self.stats.iterations += sol.iterations;
+        self.stats.max_iterations = self.stats.max_iterations.max(sol.iterations);
+        self.stats.residual = Some(
+            self.stats
+                .residual
+                .map_or(sol.residual, |r| r.max(sol.residual)),
+        );
+        Ok(perm.backward(&sol.x))
     }
 
     /// Size.
@@ -314,13 +298,5 @@ impl LinearSolver {
     /// What the solves did so far.
     pub fn stats(&self) -> &SolveStats {
         &self.stats
-    }
-
-    /// The hierarchy's unknowns per level (iterative only).
-    pub fn levels(&self) -> Option<&[usize]> {
-        match &self.inner {
-            Inner::Iterative { amg, .. } => Some(amg.sizes()),
-            Inner::Direct(_) => None,
-        }
     }
 }

@@ -60,46 +60,51 @@ pub fn chunks_of(ptr: &[usize], per: usize, most: usize) -> Vec<Range<usize>> {
 /// Work (stored entries) per chunk at least, for [`chunks_by_work`].
 pub const CHUNK_WORK: usize = 300_000;
 
+/// Run `f` on every item, the items dealt round-robin to the threads (the
+/// calling thread takes the first share); sequential with one thread.
+fn each<T, F>(items: Vec<T>, f: F)
+where
+    T: Send,
+    F: Fn(T) + Sync,
+{
+    let t = threads().min(items.len());
+    if t <= 1 {
+        items.into_iter().for_each(f);
+        return;
+    }
+    let mut groups: Vec<Vec<T>> = (0..t).map(|_| Vec::new()).collect();
+    for (k, item) in items.into_iter().enumerate() {
+        groups[k % t].push(item);
+    }
+    let f = &f;
+    std::thread::scope(|s| {
+        let mut iter = groups.into_iter();
+        let mine = iter.next();
+        for g in iter {
+            s.spawn(move || g.into_iter().for_each(f));
+        }
+        if let Some(g) = mine {
+            g.into_iter().for_each(f);
+        }
+    });
+}
+
 /// Fill `out` part by part, `f(rows, out[rows])`, the parts in parallel
 /// (`parts`: consecutive ranges covering `out`'s rows).
 pub fn for_parts<F>(out: &mut [f64], parts: Vec<Range<usize>>, f: F)
 where
     F: Fn(Range<usize>, &mut [f64]) + Sync,
 {
-    let t = threads().min(parts.len());
-    if t <= 1 {
-        for r in parts {
-            let s = &mut out[r.clone()];
-            f(r, s);
-        }
-        return;
-    }
-    let mut groups: Vec<Vec<(Range<usize>, &mut [f64])>> = (0..t).map(|_| Vec::new()).collect();
+    let mut items = Vec::with_capacity(parts.len());
     let mut rest = out;
     let mut start = 0;
-    for (k, r) in parts.into_iter().enumerate() {
+    for r in parts {
         let (head, tail) = rest.split_at_mut(r.end - start);
         start = r.end;
         rest = tail;
-        groups[k % t].push((r, head));
+        items.push((r, head));
     }
-    std::thread::scope(|s| {
-        let f = &f;
-        let mut iter = groups.into_iter();
-        let mine = iter.next();
-        for g in iter {
-            s.spawn(move || {
-                for (r, slice) in g {
-                    f(r, slice);
-                }
-            });
-        }
-        if let Some(g) = mine {
-            for (r, slice) in g {
-                f(r, slice);
-            }
-        }
-    });
+    each(items, |(r, slice)| f(r, slice));
 }
 
 /// `f(part)` for each part, in parallel; the results in part order.
@@ -108,33 +113,9 @@ where
     T: Send,
     F: Fn(Range<usize>) -> T + Sync,
 {
-    let t = threads().min(parts.len());
-    if t <= 1 {
-        return parts.iter().map(|r| f(r.clone())).collect();
-    }
     let mut slots: Vec<Option<T>> = (0..parts.len()).map(|_| None).collect();
-    {
-        let mut groups: Vec<Vec<(usize, &mut Option<T>)>> = (0..t).map(|_| Vec::new()).collect();
-        for (k, slot) in slots.iter_mut().enumerate() {
-            groups[k % t].push((k, slot));
-        }
-        let f = &f;
-        std::thread::scope(|s| {
-            let mut iter = groups.into_iter();
-            let mine = iter.next();
-            for g in iter {
-                s.spawn(move || {
-                    for (k, slot) in g {
-                        *slot = Some(f(parts[k].clone()));
-                    }
-                });
-            }
-            if let Some(g) = mine {
-                for (k, slot) in g {
-                    *slot = Some(f(parts[k].clone()));
-                }
-            }
-        });
-    }
+    let items: Vec<(Range<usize>, &mut Option<T>)> =
+        parts.iter().cloned().zip(slots.iter_mut()).collect();
+    each(items, |(r, slot)| *slot = Some(f(r)));
     slots.into_iter().flatten().collect()
 }

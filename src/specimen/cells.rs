@@ -97,20 +97,6 @@ impl Cells {
         }
     }
 
-    /// Move sphere `id` from `old` to `new` (in place when the cell stays
-    /// the same; the cell's order then stays too, which no query depends on).
-    pub fn relocate(&mut self, id: u32, old: [f64; 3], new: [f64; 3]) {
-        let (a, b) = (self.coord(old), self.coord(new));
-        if a == b {
-            if let Some(e) = self.cell_mut(a).iter_mut().find(|x| x.0 == id) {
-                e.1 = new;
-                return;
-            }
-        }
-        self.remove(id, old);
-        self.insert(id, new);
-    }
-
     /// Call `f(id, centre)` for every sphere in the 27 cells around `p`; stop
     /// early (and return true) when `f` returns true.
     pub fn any_near(&self, p: [f64; 3], mut f: impl FnMut(u32, [f64; 3]) -> bool) -> bool {

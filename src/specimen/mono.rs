@@ -188,7 +188,8 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, Spe
             if clash {
                 continue;
             }
-            cells.relocate(i as u32, old, new);
+            cells.remove(i as u32, old);
+            cells.insert(i as u32, new);
             sites[i] = new;
             accepted += 1;
         }
