@@ -93,6 +93,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Also measure the network's Young's modulus (affine estimate and a
+        /// numerical uniaxial compression): modulus.json.
+        #[arg(long)]
+        modulus: bool,
     },
     /// Virtual Marshall test: curve.csv, summary.json, curve.svg, displacement.vtk.
     Marshall {
@@ -302,25 +306,81 @@ fn calibrate_table2(sc: &ScenarioArgs, all_readings: bool, as_json: bool) -> Res
     Ok(())
 }
 
-fn specimen(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Failure> {
     let s = load(sc)?;
-    prepare_out(
-        out,
-        &["specimen.json", "specimen.vtk", "specimen.provenance.json"],
-    )?;
-    let (_, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
+    let graded = s.specimen.packing != asphalt_dem::specimen::Packing::MeanSize;
+    let mut names = vec!["specimen.json", "specimen.vtk", "specimen.provenance.json"];
+    if graded {
+        names.extend(["sieve.csv", "sieve.svg"]);
+    }
+    if with_modulus {
+        names.push("modulus.json");
+    }
+    prepare_out(out, &names)?;
+    let (sp, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
     out!("{}", io::specimen_json::stats_text(&built.stats));
-    let files = vec![
+    let report = pipeline::graded::packing_report(&s, &sp, &built);
+    let block = report
+        .as_ref()
+        .map(serde_json::to_value)
+        .transpose()
+        .map_err(|e| Failure::Other(format!("packing report: {e}")))?;
+    let mut files = vec![
         (
             "specimen.json".to_owned(),
-            io::specimen_json::specimen_json(&s.name, &built).into_bytes(),
+            io::specimen_json::specimen_json_with(&s.name, &built, block.as_ref()).into_bytes(),
         ),
         (
             "specimen.vtk".to_owned(),
             io::vtk::network_vtk(&s.name, &built.network, None).into_bytes(),
         ),
-        provenance("specimen", Some(&s))?,
     ];
+    if let Some(r) = &report {
+        let a = &r.sieve;
+        outln!(
+            "sieve analysis: worst difference {:.2} percentage points over {} sieves above {} mm",
+            a.worst_difference_points,
+            a.rows.len(),
+            asphalt_dem::numfmt::fmt_num(a.smallest_mm)
+        );
+        outln!(
+            "mould filled: {:.4} (whole spheres {:.4}; {} particles cross the mould, by up to {:.3} mm)",
+            a.volume_fraction_inside,
+            a.volume_fraction_whole_spheres,
+            a.particles_crossing_mould,
+            a.largest_protrusion_mm
+        );
+        if let Some(v) = &r.volumetrics {
+            outln!(
+                "mix: aggregate volume fraction {:.4}, VMA {:.2} %, VFB {:.2} %, modelled particles {:.4}",
+                v.aggregate_volume_fraction,
+                v.vma_percent,
+                v.vfb_percent,
+                v.particle_volume_fraction
+            );
+        }
+        files.push((
+            "sieve.csv".to_owned(),
+            pipeline::graded::sieve_csv(a).into_bytes(),
+        ));
+        files.push((
+            "sieve.svg".to_owned(),
+            pipeline::graded::sieve_svg(a)?.into_bytes(),
+        ));
+    }
+    if with_modulus {
+        let m = pipeline::graded::modulus(&s, &sp, &built)
+            .map_err(|e| Failure::Other(format!("the uniaxial compression of the network: {e}")))?;
+        outln!(
+            "modulus: affine (Voigt) {:.4e} Pa, uniaxial compression {:.4e} Pa (ratio {:.3}), Poisson ratio {:.3}",
+            m.affine_pa,
+            m.uniaxial_pa,
+            m.uniaxial_pa / m.affine_pa,
+            m.poisson_ratio
+        );
+        files.push(("modulus.json".to_owned(), json(&m)?.into_bytes()));
+    }
+    files.push(provenance("specimen", Some(&s))?);
     write_outputs(out, "specimen", &files)
 }
 
@@ -503,7 +563,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             json,
             ..
         } => calibrate_table2(&sc, all_readings, json),
-        Command::Specimen { sc, out } => specimen(&sc, &out),
+        Command::Specimen { sc, out, modulus } => specimen(&sc, &out, modulus),
         Command::Marshall { sc, out, seeds } => marshall_run(&sc, &out, seeds),
         Command::Deck { engine, sc, out } => deck(engine, &sc, &out),
         Command::Crosscheck {

@@ -39,6 +39,10 @@ pub struct Scenario {
     /// [`crate::solver::linear`]).
     #[serde(default)]
     pub solver: crate::solver::SolverConfig,
+    /// Mix volumetrics (extension, issue 13): with `specimen.volume_fraction:
+    /// mix` they give the polydisperse packing's volume fraction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mix: Option<crate::material::Mix>,
 }
 
 /// Particle solid and size.
@@ -66,6 +70,10 @@ pub struct Film {
     pub poisson_ratio: f64,
     /// Eqn (3) constants.
     pub law: FilmLaw,
+    /// Extension (issue 13): each particle's own film by eqn (3) from its
+    /// diameter (needs `thickness_um: null` and `network.stiffness: two_particle`).
+    #[serde(default)]
+    pub per_particle: bool,
 }
 
 /// Bitumen matrix.
@@ -183,7 +191,7 @@ impl Scenario {
         for s in sets {
             apply_set(&mut value, s)?;
         }
-        let sc: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+        let mut sc: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
             let key = e.path().to_string();
             let key = (key != ".").then_some(key);
             ScenarioError::Yaml {
@@ -192,8 +200,53 @@ impl Scenario {
                 message: e.into_inner().to_string(),
             }
         })?;
+        sc.resolve()?;
         sc.validate()?;
         Ok(sc)
+    }
+
+    /// Derived keys: with `specimen.volume_fraction: mix`, the target volume
+    /// fraction from the mix volumetrics (written into
+    /// `specimen.target_volume_fraction`, so the resolved scenario shows it
+    /// and re-reads to the same value).
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key when the mix is missing or out of range.
+    fn resolve(&mut self) -> Result<(), ScenarioError> {
+        use crate::specimen::{Packing, VolumeFractionSource};
+        if self.specimen.volume_fraction != VolumeFractionSource::Mix {
+            return Ok(());
+        }
+        if self.specimen.packing != Packing::Polydisperse {
+            return Err(RangeError::choice(
+                "specimen.volume_fraction",
+                "mix",
+                "target unless specimen.packing = polydisperse (only that packing has a target fraction)",
+            )
+            .into());
+        }
+        let mix = self.mix.ok_or_else(|| {
+            RangeError::choice(
+                "specimen.volume_fraction",
+                "mix",
+                "target, or give the mix section (binder_content_percent, air_voids_percent, aggregate_density_kg_m3, binder_density_kg_m3)",
+            )
+        })?;
+        mix.validate()?;
+        self.specimen.target_volume_fraction = self
+            .volumetrics()
+            .map_or(self.specimen.target_volume_fraction, |v| {
+                v.particle_volume_fraction
+            });
+        Ok(())
+    }
+
+    /// The mix volumetrics for the particles drawn (`None` without a `mix` section).
+    pub fn volumetrics(&self) -> Option<crate::material::Volumetrics> {
+        let dmin = crate::specimen::poly::smallest_mm(&self.specimen, &self.gradation);
+        self.mix
+            .map(|m| m.volumetrics(self.gradation.passing_at(dmin)))
     }
 
     /// Load from a file, or the canonical scenario when `path` is `None`.
@@ -269,6 +322,24 @@ impl Scenario {
                         crate::numfmt::fmt_num(t),
                         crate::numfmt::fmt_num(self.film.law.m)
                     ),
+                )
+                .into());
+            }
+        }
+        if self.film.per_particle {
+            if let Some(t) = self.film.thickness_um {
+                return Err(RangeError::new(
+                    "film.thickness_um",
+                    t,
+                    "null when film.per_particle = true (each particle's film is eqn (3) of its diameter)",
+                )
+                .into());
+            }
+            if self.network.stiffness != crate::network::StiffnessRule::TwoParticle {
+                return Err(RangeError::choice(
+                    "film.per_particle",
+                    "true",
+                    "false unless network.stiffness = two_particle (the only rule with a film per particle)",
                 )
                 .into());
             }
@@ -359,6 +430,15 @@ impl Scenario {
         self.particle
             .diameter_mm
             .unwrap_or_else(|| self.gradation.mean_diameter_mm())
+    }
+
+    /// Each particle's film under `network.stiffness: two_particle`.
+    pub fn films(&self) -> crate::network::Films {
+        if self.film.per_particle {
+            crate::network::Films::PerParticle(self.film.law)
+        } else {
+            crate::network::Films::Uniform
+        }
     }
 
     /// Film thickness δ, µm: the given value, or eqn (3) for D.

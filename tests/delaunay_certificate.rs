@@ -15,7 +15,9 @@
 )]
 use asphalt_dem::network::delaunay::{Delaunay, triangulate};
 use asphalt_dem::specimen::rng::{Random, Stream};
-use robust::{Coord3D, insphere, orient3d};
+use robust::{Coord3D, insphere};
+
+mod common;
 
 fn c(p: [f64; 3]) -> Coord3D<f64> {
     Coord3D {
@@ -25,68 +27,20 @@ fn c(p: [f64; 3]) -> Coord3D<f64> {
     }
 }
 
-fn det(a: [f64; 3], b: [f64; 3], cc: [f64; 3]) -> f64 {
-    a[0] * (b[1] * cc[2] - b[2] * cc[1]) - a[1] * (b[0] * cc[2] - b[2] * cc[0])
-        + a[2] * (b[0] * cc[1] - b[1] * cc[0])
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
 pub fn certify(p: &[[f64; 3]], d: &Delaunay, check_empty: bool) {
-    let pt = |i: u32| p[i as usize];
-    let mut vol = 0.0;
-    for t in &d.tets {
-        let o = orient3d(c(pt(t[0])), c(pt(t[1])), c(pt(t[2])), c(pt(t[3])));
-        assert!(o > 0.0, "tet {t:?} not positively oriented");
-        vol += det(
-            sub(pt(t[0]), pt(t[3])),
-            sub(pt(t[1]), pt(t[3])),
-            sub(pt(t[2]), pt(t[3])),
-        ) / 6.0;
-        if check_empty {
+    common::certify_structure(p, d);
+    if check_empty {
+        let pt = |i: u32| c(p[i as usize]);
+        for t in &d.tets {
             for (qi, q) in p.iter().enumerate() {
                 if t.contains(&(qi as u32)) {
                     continue;
                 }
-                let s = insphere(c(pt(t[0])), c(pt(t[1])), c(pt(t[2])), c(pt(t[3])), c(*q));
+                let s = insphere(pt(t[0]), pt(t[1]), pt(t[2]), pt(t[3]), c(*q));
                 assert!(s <= 0.0, "point {qi} inside circumsphere of {t:?}");
             }
         }
     }
-    let mut hull_vol = 0.0;
-    for f in &d.hull {
-        for q in p {
-            assert!(
-                orient3d(c(pt(f[0])), c(pt(f[1])), c(pt(f[2])), c(*q)) >= 0.0,
-                "point outside hull face {f:?}"
-            );
-        }
-        hull_vol += det(pt(f[0]), pt(f[1]), pt(f[2])) / 6.0;
-    }
-    assert!(
-        ((vol - hull_vol) / hull_vol).abs() < 1e-10,
-        "volume {vol} vs hull {hull_vol}"
-    );
-    let edges = d.edges();
-    let mut faces: Vec<[u32; 3]> = Vec::new();
-    let mut used = vec![false; p.len()];
-    for t in &d.tets {
-        for &v in t {
-            used[v as usize] = true;
-        }
-        for skip in 0..4 {
-            let mut f: Vec<u32> = (0..4).filter(|&k| k != skip).map(|k| t[k]).collect();
-            f.sort_unstable();
-            faces.push([f[0], f[1], f[2]]);
-        }
-    }
-    faces.sort_unstable();
-    faces.dedup();
-    assert!(used.iter().all(|&u| u), "a point is not a vertex");
-    let euler = p.len() as i64 - edges.len() as i64 + faces.len() as i64 - d.tets.len() as i64;
-    assert_eq!(euler, 1, "V - E + F - T");
 }
 
 fn random_points(seed: u64, n: usize) -> Vec<[f64; 3]> {

@@ -16,10 +16,12 @@
 //! | [`phases`] | eqn (16) general bar integral; k12 (17/18), k23 (19), k13 (20 / series) |
 //! | [`interface`] | L_int (21), k34 (22) by closed form and by quadrature |
 //! | [`total`] | eqn (6) series sum, eqn (23) three-spring form, the whole element |
+//! | [`pair`] | extension: eqns (16)–(23) for two particles of unequal radius and film |
 
 use crate::numfmt::fmt_num;
 
 pub mod interface;
+pub mod pair;
 pub mod phases;
 pub mod readings;
 pub mod total;

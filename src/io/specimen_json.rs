@@ -36,12 +36,23 @@ struct Doc<'a> {
     units: Units,
     stats: &'a Stats,
     rigidity: &'a RigidityReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    packing: Option<&'a serde_json::Value>,
     nodes: Vec<Node>,
     elements: Vec<Elem>,
 }
 
 /// The JSON text.
 pub fn specimen_json(scenario: &str, b: &Built) -> String {
+    specimen_json_with(scenario, b, None)
+}
+
+/// The JSON text with a graded specimen's `packing` block (extension, issue 13).
+pub fn specimen_json_with(
+    scenario: &str,
+    b: &Built,
+    packing: Option<&serde_json::Value>,
+) -> String {
     let net = &b.network;
     let doc = Doc {
         format: "asphalt-dem specimen v1",
@@ -52,6 +63,7 @@ pub fn specimen_json(scenario: &str, b: &Built) -> String {
         },
         stats: &b.stats,
         rigidity: &b.rigidity,
+        packing,
         nodes: net
             .nodes
             .iter()

@@ -404,6 +404,16 @@ pub fn simulate(
                 cache.set((eb, k));
                 Ok(k)
             }
+            crate::network::StiffnessRule::TwoParticle => {
+                let parts = built.pairs.get(e).ok_or_else(|| {
+                    crate::material::RangeError::choice(
+                        "network.stiffness",
+                        "two_particle",
+                        "a network built under the same rule (this one was built under another)",
+                    )
+                })?;
+                Ok(parts.k_total(c.bond))
+            }
             crate::network::StiffnessRule::GapDependent => {
                 let el = &net.elements[e];
                 let (ri, rj) = (net.radii[el.i as usize], net.radii[el.j as usize]);

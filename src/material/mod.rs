@@ -15,12 +15,14 @@ pub mod elastic;
 pub mod film;
 pub mod gradation;
 pub mod matrix;
+pub mod mix;
 pub mod prony;
 pub mod wlf;
 
 pub use elastic::Elastic;
 pub use film::FilmLaw;
 pub use gradation::Gradation;
+pub use mix::{Mix, Volumetrics};
 pub use prony::{Prony, PronyForm, PronyTerm};
 pub use wlf::Wlf;
 

@@ -26,6 +26,7 @@
     reason = "point and tetrahedron ids are u32 (specimens are validated below 2^31 particles; the memory check refuses networks near 2^32 tetrahedra); Hilbert coordinates are clamped to [0, 2^BITS) before their cast; duplicate points are exactly equal coordinates"
 )]
 
+use super::power;
 use robust::{Coord3D, insphere, orient3d};
 
 /// The symbolic vertex at infinity.
@@ -58,6 +59,16 @@ pub enum DelaunayError {
     /// A coordinate is not finite.
     #[error("point {0} has a non-finite coordinate")]
     NotFinite(usize),
+    /// Weighted triangulation: a sphere's power cell is empty (it lies
+    /// inside others, so the spheres overlap): it would be no vertex.
+    #[error(
+        "particle {0} has no power cell (it lies inside other particles: the packing overlaps), so the weighted triangulation has no vertex for it"
+    )]
+    Hidden(usize),
+    /// Weighted triangulation: a radius is negative or not finite, or the
+    /// radii do not match the points.
+    #[error("radius of particle {0} is negative, not finite, or missing")]
+    BadRadius(usize),
 }
 
 /// A Delaunay tetrahedralisation of a point set.
@@ -157,6 +168,8 @@ fn hilbert_order(pts: &[[f64; 3]]) -> Vec<usize> {
 
 struct Builder<'a> {
     p: &'a [[f64; 3]],
+    /// Radii for the weighted (power) triangulation; `None`: plain Delaunay.
+    radii: Option<&'a [f64]>,
     t: Vec<Tet>,
     free: Vec<u32>,
     last: u32,
@@ -195,10 +208,20 @@ impl<'a> Builder<'a> {
         orient(pts[0], pts[1], pts[2], pts[3])
     }
 
-    /// Does point `q` conflict with tet `t`?
-    fn conflict(&self, t: u32, q: [f64; 3]) -> bool {
+    /// Does point `q` (of radius `qr` when weighted) conflict with tet `t`?
+    fn conflict(&self, t: u32, q: [f64; 3], qr: f64) -> bool {
         let v = self.t[t as usize].v;
         if v[3] != INF {
+            if let Some(r) = self.radii {
+                let tp = [self.pt(v[0]), self.pt(v[1]), self.pt(v[2]), self.pt(v[3])];
+                let rt = [
+                    r[v[0] as usize],
+                    r[v[1] as usize],
+                    r[v[2] as usize],
+                    r[v[3] as usize],
+                ];
+                return power::power_test(tp, rt, q, qr) == std::cmp::Ordering::Greater;
+            }
             insphere(
                 c3(self.pt(v[0])),
                 c3(self.pt(v[1])),
@@ -216,13 +239,13 @@ impl<'a> Builder<'a> {
                 // Coplanar with the hull face: inside its circumcircle iff
                 // inside the finite neighbour's circumsphere.
                 let nb = self.t[t as usize].n[3];
-                self.conflict(nb, q)
+                self.conflict(nb, q, qr)
             }
         }
     }
 
     /// Visibility walk from `self.last` to a tet in conflict with `q`.
-    fn locate(&self, q: [f64; 3], qi: usize) -> Result<u32, DelaunayError> {
+    fn locate(&self, q: [f64; 3], qr: f64, qi: usize) -> Result<u32, DelaunayError> {
         let mut cur = self.last;
         let mut steps = 0usize;
         'walk: loop {
@@ -246,12 +269,21 @@ impl<'a> Builder<'a> {
             }
             break;
         }
-        if self.conflict(cur, q) {
+        if self.conflict(cur, q, qr) {
             return Ok(cur);
+        }
+        if self.radii.is_some()
+            && !self.is_ghost(cur)
+            && (0..4).all(|i| self.orient_replaced(cur, i, q) >= 0.0)
+        {
+            // Weighted: the tetrahedron containing q does not conflict, so
+            // q's lifted point lies above the lower hull: its power cell is
+            // empty (it lies inside other spheres).
+            return Err(DelaunayError::Hidden(qi));
         }
         // Fallback (degenerate input only): scan for any conflicting tet.
         for (i, t) in self.t.iter().enumerate() {
-            if t.alive && self.conflict(i as u32, q) {
+            if t.alive && self.conflict(i as u32, q, qr) {
                 return Ok(i as u32);
             }
         }
@@ -260,7 +292,8 @@ impl<'a> Builder<'a> {
 
     fn insert(&mut self, qi: usize) -> Result<(), DelaunayError> {
         let q = self.p[qi];
-        let start = self.locate(q, qi)?;
+        let qr = self.radii.map_or(0.0, |r| r[qi]);
+        let start = self.locate(q, qr, qi)?;
         self.stamp += 1;
         let stamp = self.stamp;
         let mut cavity = vec![start];
@@ -273,7 +306,7 @@ impl<'a> Builder<'a> {
                 k += 1;
                 for i in 0..4 {
                     let nb = self.t[t as usize].n[i];
-                    if self.mark[nb as usize] != stamp && self.conflict(nb, q) {
+                    if self.mark[nb as usize] != stamp && self.conflict(nb, q, qr) {
                         self.mark[nb as usize] = stamp;
                         cavity.push(nb);
                     }
@@ -365,12 +398,35 @@ impl<'a> Builder<'a> {
     }
 }
 
-/// Triangulate `pts`.
+/// Triangulate `pts` (plain Delaunay of the centres).
 ///
 /// # Errors
 ///
 /// `DelaunayError` when the points are degenerate, coincide, or are not finite.
 pub fn triangulate(pts: &[[f64; 3]]) -> Result<Delaunay, DelaunayError> {
+    build(pts, None)
+}
+
+/// The weighted (regular, power) Delaunay triangulation of spheres: the
+/// dual of their power diagram ([`power`](super::power) test instead of
+/// insphere). For equal radii every predicate has the sign of the plain one,
+/// so the result is [`triangulate`]'s, tetrahedron for tetrahedron.
+///
+/// # Errors
+///
+/// `DelaunayError` as [`triangulate`], and [`DelaunayError::Hidden`] when a
+/// sphere has an empty power cell (overlapping spheres).
+pub fn triangulate_weighted(pts: &[[f64; 3]], radii: &[f64]) -> Result<Delaunay, DelaunayError> {
+    if radii.len() != pts.len() {
+        return Err(DelaunayError::BadRadius(radii.len().min(pts.len())));
+    }
+    if let Some(i) = radii.iter().position(|r| !(r.is_finite() && *r >= 0.0)) {
+        return Err(DelaunayError::BadRadius(i));
+    }
+    build(pts, Some(radii))
+}
+
+fn build(pts: &[[f64; 3]], radii: Option<&[f64]>) -> Result<Delaunay, DelaunayError> {
     for (i, p) in pts.iter().enumerate() {
         if p.iter().any(|x| !x.is_finite()) {
             return Err(DelaunayError::NotFinite(i));
@@ -460,6 +516,7 @@ pub fn triangulate(pts: &[[f64; 3]]) -> Result<Delaunay, DelaunayError> {
     }
     let mut bld = Builder {
         p: pts,
+        radii,
         mark: vec![0; t.len()],
         t,
         free: Vec::new(),
@@ -484,6 +541,18 @@ pub fn triangulate(pts: &[[f64; 3]]) -> Result<Delaunay, DelaunayError> {
             hull.push([tt.v[0], tt.v[2], tt.v[1]]);
         } else {
             tets.push(tt.v);
+        }
+    }
+    if radii.is_some() {
+        // A later sphere can hide an earlier one (its star swallowed by a cavity).
+        let mut seen = vec![false; pts.len()];
+        for t in &tets {
+            for &v in t {
+                seen[v as usize] = true;
+            }
+        }
+        if let Some(i) = seen.iter().position(|s| !s) {
+            return Err(DelaunayError::Hidden(i));
         }
     }
     Ok(Delaunay { tets, hull })

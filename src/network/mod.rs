@@ -4,13 +4,17 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | [`delaunay`] | Bowyer–Watson on exact predicates |
+//! | [`delaunay`] | Bowyer–Watson on exact predicates, plain or weighted |
+//! | [`power`] | the exact power test of the weighted (regular) triangulation |
+//! | [`modulus`] | extension: the network's affine and uniaxial Young's modulus |
 //! | [`select`] | which Delaunay edges become connection elements |
 //! | [`element`] (in `solver`) | per-element geometry (n, L, gap) and stiffness k_n |
 //! | [`rigidity`] | the six-zero-mode check, floppy nodes by id |
 //! | [`stats`] | counts and distributions |
 
 pub mod delaunay;
+pub mod modulus;
+pub mod power;
 pub mod rigidity;
 pub mod select;
 pub mod stats;
@@ -41,9 +45,35 @@ pub enum Selection {
 pub enum StiffnessRule {
     /// Every element gets the canonical two-particle k_total (the paper's approach).
     Uniform,
-    /// Each element's own radii and gap in the two-particle model (eqns 16–23),
-    /// the gap floored at `min_gap_mm`.
+    /// Each element's own gap and the mean of its two radii in the
+    /// equal-radius two-particle model (eqns 16–23), the gap floored at `min_gap_mm`.
     GapDependent,
+    /// Extension (issue 13): each element from its own two particles —
+    /// unequal radii, each particle's film (eqn 3 per particle with
+    /// `film.per_particle`), its gap floored at `min_gap_mm`
+    /// ([`crate::contact::pair`]).
+    TwoParticle,
+}
+
+/// Which triangulation gives the candidate edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Triangulation {
+    /// Delaunay of the particle centres (the paper, §2.1).
+    #[default]
+    Delaunay,
+    /// Extension (issue 13): the weighted (regular, power) Delaunay of the
+    /// spheres, dual of their power diagram: neighbours face each other.
+    Weighted,
+}
+
+/// Film thickness of each particle under [`StiffnessRule::TwoParticle`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Films {
+    /// Every particle has the scenario's film (`film.thickness_um`, or eqn 3 at the mean diameter).
+    Uniform,
+    /// Each particle's own film by eqn (3), δ = B D^m with its diameter D.
+    PerParticle(crate::material::FilmLaw),
 }
 
 /// Scenario section `network`.
@@ -60,8 +90,11 @@ pub struct NetworkConfig {
     pub max_gap_mm: f64,
     /// Stiffness rule.
     pub stiffness: StiffnessRule,
-    /// Smallest gap used by `gap_dependent`, mm.
+    /// Smallest gap used by `gap_dependent` and `two_particle`, mm.
     pub min_gap_mm: f64,
+    /// Triangulation of the candidate edges (default: `delaunay`, the paper's).
+    #[serde(default)]
+    pub triangulation: Triangulation,
 }
 
 /// A network ready for assembly.
@@ -128,6 +161,33 @@ pub struct Built {
     pub stats: stats::Stats,
     /// Rigidity certificate.
     pub rigidity: rigidity::RigidityReport,
+    /// Under [`StiffnessRule::TwoParticle`]: each element's parts that do not
+    /// depend on the matrix modulus (empty under the other rules).
+    #[serde(skip)]
+    pub pairs: Vec<crate::contact::pair::PairParts>,
+}
+
+/// The unequal pair of element (i, j): radii, films, gap floored at
+/// `min_gap_mm` (plus the films the reading takes out of the gap).
+pub fn pair_input(
+    cfg: &NetworkConfig,
+    base: &crate::contact::ContactInput,
+    films: Films,
+    r: [f64; 2],
+    gap: f64,
+) -> crate::contact::pair::PairInput {
+    let delta_m = match films {
+        Films::Uniform => [base.delta_m; 2],
+        Films::PerParticle(law) => r.map(|ri| 1e-6 * law.thickness_um(2e3 * ri)),
+    };
+    let s = base.readings.film_gap.shrink_factor();
+    let floor = cfg.min_gap_mm * 1e-3 + s * 0.5 * (delta_m[0] + delta_m[1]);
+    crate::contact::pair::PairInput {
+        rp_m: r,
+        delta_m,
+        gap0_m: gap.max(floor),
+        ..crate::contact::pair::PairInput::from_equal(base)
+    }
 }
 
 /// Element stiffness under the chosen rule.
@@ -145,6 +205,10 @@ pub fn element_k(
 ) -> Result<f64, NetworkError> {
     match cfg.stiffness {
         StiffnessRule::Uniform => Ok(uniform_k),
+        StiffnessRule::TwoParticle => {
+            let pi = pair_input(cfg, base, Films::Uniform, [ri, rj], gap);
+            Ok(crate::contact::pair::pair_parts(&pi)?.k_total(base.bond))
+        }
         StiffnessRule::GapDependent => {
             let mut c = *base;
             c.rp_m = 0.5 * (ri + rj);
@@ -195,24 +259,29 @@ pub fn build(
     sp: &crate::specimen::Specimen,
     cfg: &NetworkConfig,
     base: &crate::contact::ContactInput,
+    films: Films,
     solver: &crate::solver::SolverConfig,
 ) -> Result<Built, NetworkError> {
     validate(cfg)?;
-    let tri = delaunay::triangulate(&sp.centres)?;
+    let tri = match cfg.triangulation {
+        Triangulation::Delaunay => delaunay::triangulate(&sp.centres)?,
+        Triangulation::Weighted => delaunay::triangulate_weighted(&sp.centres, &sp.radii)?,
+    };
     let edges = tri.edges();
-    let pairs = select::select(cfg, &sp.centres, &sp.radii, &edges)?;
+    let selected = select::select(cfg, &sp.centres, &sp.radii, &edges)?;
     let uniform_k = crate::contact::element_stiffness(base)?.k_total;
-    let mut elements = Vec::with_capacity(pairs.len());
-    for (i, j) in pairs {
+    let mut elements = Vec::with_capacity(selected.len());
+    let mut pairs = Vec::new();
+    for (i, j) in selected {
         let mut e = Element::new(i, j, &sp.centres, &sp.radii, 0.0);
-        e.k_n = element_k(
-            cfg,
-            base,
-            uniform_k,
-            sp.radii[i as usize],
-            sp.radii[j as usize],
-            e.gap,
-        )?;
+        let r = [sp.radii[i as usize], sp.radii[j as usize]];
+        e.k_n = if cfg.stiffness == StiffnessRule::TwoParticle {
+            let parts = crate::contact::pair::pair_parts(&pair_input(cfg, base, films, r, e.gap))?;
+            pairs.push(parts);
+            parts.k_total(base.bond)
+        } else {
+            element_k(cfg, base, uniform_k, r[0], r[1], e.gap)?
+        };
         elements.push(e);
     }
     let rig = rigidity::check_with(&sp.centres, &elements, solver)?;
@@ -232,5 +301,6 @@ pub fn build(
         network,
         stats: st,
         rigidity: rig,
+        pairs,
     })
 }

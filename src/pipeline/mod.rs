@@ -10,8 +10,10 @@
 //! | [`ensemble`] | statistics over seeds |
 //! | [`output`] | the Marshall output files |
 //! | [`stiffness`] | what `asphalt-dem stiffness` reports |
+//! | [`graded`] | what `specimen` adds for a graded specimen: sieve analysis, volumetrics, modulus |
 
 pub mod ensemble;
+pub mod graded;
 pub mod output;
 pub mod stiffness;
 
@@ -92,6 +94,14 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             "specimen.particles",
             sc.specimen.particles.to_string(),
             "fewer particles",
+        ),
+        specimen::Packing::File => (
+            "specimen.file",
+            format!(
+                "{} ({count} particles)",
+                sc.specimen.file.as_deref().unwrap_or("")
+            ),
+            "a smaller packing",
         ),
         // The count grows like φ V / d_min³: the smallest size drives it.
         specimen::Packing::Polydisperse => match sc.specimen.min_diameter_mm {
@@ -180,7 +190,13 @@ fn build_network(sc: &Scenario) -> Result<(Specimen, Built), PipelineError> {
         sc.particle_diameter_mm() * 1e-3,
         &sc.gradation,
     )?;
-    let built = network::build(&sp, &sc.network, &sc.contact_input(), &sc.solver)?;
+    let built = network::build(
+        &sp,
+        &sc.network,
+        &sc.contact_input(),
+        sc.films(),
+        &sc.solver,
+    )?;
     Ok((sp, built))
 }
 

@@ -11,9 +11,11 @@
 //!   target volume fraction.
 
 pub mod cells;
+pub mod file;
 pub mod mono;
 pub mod poly;
 pub mod rng;
+pub mod sieve;
 
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +37,21 @@ pub enum Packing {
     MeanSize,
     /// Sizes from the sieve curve to a target volume fraction.
     Polydisperse,
+    /// Extension (issue 13): the user's own particles, read from the CSV
+    /// `specimen.file` ([`file`]).
+    File,
+}
+
+/// Where the polydisperse packing's volume fraction comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VolumeFractionSource {
+    /// `specimen.target_volume_fraction` as given.
+    #[default]
+    Target,
+    /// Derived from the `mix` section's volumetrics (extension, issue 13);
+    /// the resolved scenario carries the derived value in `target_volume_fraction`.
+    Mix,
 }
 
 /// Scenario section `specimen`.
@@ -61,6 +78,13 @@ pub struct SpecimenConfig {
     pub min_diameter_mm: Option<f64>,
     /// Trial positions per particle before the polydisperse packing gives up.
     pub max_attempts: usize,
+    /// Where the target volume fraction comes from (default: `target`).
+    #[serde(default)]
+    pub volume_fraction: VolumeFractionSource,
+    /// The particle file of `packing: file` (CSV `x_mm,y_mm,z_mm,diameter_mm`,
+    /// the specimen's frame; a relative path is relative to the working directory).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
 }
 
 /// A cylinder lying along y.
@@ -154,6 +178,16 @@ pub enum SpecimenError {
         /// Explanation with the fraction reached.
         why: String,
     },
+    /// The packing file of `packing: file` is missing or malformed.
+    #[error("specimen.file = {path}: line {line}: {why}")]
+    File {
+        /// The file.
+        path: String,
+        /// Its line (1-based; 0: the file as a whole).
+        line: usize,
+        /// What is wrong.
+        why: String,
+    },
 }
 
 /// Most trial positions per particle of the polydisperse packing.
@@ -182,6 +216,7 @@ pub fn build(
     match cfg.packing {
         Packing::MeanSize => mono::pack(cfg, cyl, diameter_m),
         Packing::Polydisperse => poly::pack(cfg, cyl, gradation),
+        Packing::File => file::read(cfg, cyl),
     }
 }
 
@@ -192,6 +227,7 @@ pub fn build(
 pub fn expected_particles(cfg: &SpecimenConfig, gradation: &crate::material::Gradation) -> f64 {
     match cfg.packing {
         Packing::MeanSize => cfg.particles as f64,
+        Packing::File => file::count(cfg) as f64,
         Packing::Polydisperse => {
             let cyl = Cylinder {
                 radius: 0.5e-3 * cfg.diameter_mm,
@@ -230,7 +266,7 @@ pub fn memory_bytes(
     let cell_side = match cfg.packing {
         Packing::MeanSize => d_m,
         // The cells are as large as the largest particle, at most the largest sieve.
-        Packing::Polydisperse => {
+        Packing::Polydisperse | Packing::File => {
             1e-3 * gradation.sieves_mm.last().copied().unwrap_or(0.0).max(1e-6)
         }
     };

@@ -3,9 +3,12 @@
 #![allow(
     missing_docs,
     clippy::float_cmp,
-    reason = "test helpers; exact equality is the first branch of the relative comparison"
+    clippy::cast_possible_wrap,
+    clippy::cast_possible_truncation,
+    reason = "test helpers; exact equality is the first branch of the relative comparison; point counts far below i64::MAX"
 )]
 
+use asphalt_dem::network::delaunay::Delaunay;
 use asphalt_dem::scenario::Scenario;
 use asphalt_dem::verification::{self, Outcome, Verdict};
 use std::path::PathBuf;
@@ -236,4 +239,72 @@ pub fn engine_available(program: &str, package: &str) -> bool {
         format!("SKIPPED: `{program}` not installed; this engine cross-check did not run (REQUIRE_ENGINES=1 makes it a failure)\n").as_bytes(),
     );
     false
+}
+
+fn c3(p: [f64; 3]) -> robust::Coord3D<f64> {
+    robust::Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
+fn det(a: [f64; 3], b: [f64; 3], cc: [f64; 3]) -> f64 {
+    a[0] * (b[1] * cc[2] - b[2] * cc[1]) - a[1] * (b[0] * cc[2] - b[2] * cc[0])
+        + a[2] * (b[0] * cc[1] - b[1] * cc[0])
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// The structure of a tetrahedralisation of `p` (plain or weighted), by
+/// exact orientation: (1) every tetrahedron positively oriented, (3) every
+/// point inside or on every hull face, (4) the volumes add up to the hull's,
+/// (5) V − E + F − T = 1 with every point a vertex. The emptiness test (2)
+/// is the caller's (insphere or power).
+pub fn certify_structure(p: &[[f64; 3]], d: &Delaunay) {
+    let pt = |i: u32| p[i as usize];
+    let mut vol = 0.0;
+    for t in &d.tets {
+        let o = robust::orient3d(c3(pt(t[0])), c3(pt(t[1])), c3(pt(t[2])), c3(pt(t[3])));
+        assert!(o > 0.0, "tet {t:?} not positively oriented");
+        vol += det(
+            sub(pt(t[0]), pt(t[3])),
+            sub(pt(t[1]), pt(t[3])),
+            sub(pt(t[2]), pt(t[3])),
+        ) / 6.0;
+    }
+    let mut hull_vol = 0.0;
+    for f in &d.hull {
+        for q in p {
+            assert!(
+                robust::orient3d(c3(pt(f[0])), c3(pt(f[1])), c3(pt(f[2])), c3(*q)) >= 0.0,
+                "point outside hull face {f:?}"
+            );
+        }
+        hull_vol += det(pt(f[0]), pt(f[1]), pt(f[2])) / 6.0;
+    }
+    assert!(
+        ((vol - hull_vol) / hull_vol).abs() < 1e-10,
+        "volume {vol} vs hull {hull_vol}"
+    );
+    let edges = d.edges();
+    let mut faces: Vec<[u32; 3]> = Vec::new();
+    let mut used = vec![false; p.len()];
+    for t in &d.tets {
+        for &v in t {
+            used[v as usize] = true;
+        }
+        for skip in 0..4 {
+            let mut f: Vec<u32> = (0..4).filter(|&k| k != skip).map(|k| t[k]).collect();
+            f.sort_unstable();
+            faces.push([f[0], f[1], f[2]]);
+        }
+    }
+    faces.sort_unstable();
+    faces.dedup();
+    assert!(used.iter().all(|&u| u), "a point is not a vertex");
+    let euler = p.len() as i64 - edges.len() as i64 + faces.len() as i64 - d.tets.len() as i64;
+    assert_eq!(euler, 1, "V - E + F - T");
 }

@@ -1,0 +1,137 @@
+//! What the `specimen` command adds for a graded specimen (polydisperse or
+//! a file's packing; extension, issue 13): the sieve analysis of the
+//! generated particles against the target curve, the filled fraction of the
+//! mould, the mix volumetrics, the coordination histogram — as
+//! `specimen.json`'s `packing` block, `sieve.csv` and `sieve.svg` — and,
+//! on request, the network's Young's modulus (`modulus.json`).
+
+use crate::io::svg::{Chart, Series};
+use crate::material::Volumetrics;
+use crate::network::{Built, Triangulation, modulus::Modulus};
+use crate::scenario::Scenario;
+use crate::specimen::{Packing, Specimen, sieve::Analysis};
+use serde::Serialize;
+
+/// The `packing` block of `specimen.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PackingReport {
+    /// Sieve analysis and filled fraction.
+    pub sieve: Analysis,
+    /// Mix volumetrics (`mix` section), if given.
+    pub volumetrics: Option<Volumetrics>,
+    /// Which triangulation gave the candidate edges.
+    pub triangulation: Triangulation,
+    /// (coordination number, nodes with it), ascending.
+    pub coordination_histogram: Vec<(usize, usize)>,
+}
+
+/// The report of a graded specimen (`None` for the paper's mean-size packing,
+/// whose outputs stay as they are).
+pub fn packing_report(sc: &Scenario, sp: &Specimen, built: &Built) -> Option<PackingReport> {
+    if sc.specimen.packing == Packing::MeanSize {
+        return None;
+    }
+    let dmin = match sc.specimen.packing {
+        Packing::File => sp.radii.iter().copied().fold(f64::INFINITY, f64::min) * 2e3,
+        _ => crate::specimen::poly::smallest_mm(&sc.specimen, &sc.gradation),
+    };
+    let mut degree = vec![0usize; sp.radii.len()];
+    for e in &built.network.elements {
+        degree[e.i as usize] += 1;
+        degree[e.j as usize] += 1;
+    }
+    let mut hist = std::collections::BTreeMap::new();
+    for d in degree {
+        *hist.entry(d).or_insert(0) += 1;
+    }
+    Some(PackingReport {
+        sieve: crate::specimen::sieve::analysis(sp, &sc.gradation, dmin),
+        volumetrics: sc.volumetrics(),
+        triangulation: sc.network.triangulation,
+        coordination_histogram: hist.into_iter().collect(),
+    })
+}
+
+/// `sieve.csv`: one row per sieve above the smallest size.
+pub fn sieve_csv(a: &Analysis) -> String {
+    let rows: Vec<Vec<f64>> = a
+        .rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.sieve_mm,
+                r.target_percent,
+                r.generated_percent,
+                r.generated_percent - r.target_percent,
+                r.particles as f64,
+            ]
+        })
+        .collect();
+    crate::io::csv::table(
+        &[
+            "sieve_mm",
+            "target_passing_percent",
+            "generated_passing_percent",
+            "difference_points",
+            "particles_in_fraction",
+        ],
+        &rows,
+    )
+}
+
+/// `sieve.svg`: target and generated grading curves (log sieve axis).
+///
+/// # Errors
+///
+/// `IoError` when the chart cannot be drawn.
+pub fn sieve_svg(a: &Analysis) -> Result<String, crate::io::IoError> {
+    let curve = |f: fn(&crate::specimen::sieve::SieveRow) -> f64| -> Vec<(f64, f64)> {
+        a.rows.iter().map(|r| (r.sieve_mm, f(r))).collect()
+    };
+    crate::io::svg::line_chart(
+        "sieve.svg",
+        &Chart {
+            title: format!(
+                "Sieve analysis of the specimen ({} particles >= {} mm; worst difference {:.2} points)",
+                a.particles,
+                crate::numfmt::fmt_num(a.smallest_mm),
+                a.worst_difference_points
+            ),
+            x_label: "sieve (mm)".into(),
+            y_label: "mass passing (%)".into(),
+            log_x: true,
+            series: vec![
+                Series {
+                    name: "target (gradation)".into(),
+                    points: curve(|r| r.target_percent),
+                },
+                Series {
+                    name: "generated (specimen)".into(),
+                    points: curve(|r| r.generated_percent),
+                },
+            ],
+            markers: Vec::new(),
+            marker_label: String::new(),
+        },
+    )
+}
+
+/// The network's modulus with the platens one largest particle deep.
+///
+/// # Errors
+///
+/// `SolveError` when the compressed network is singular or does not converge.
+pub fn modulus(
+    sc: &Scenario,
+    sp: &Specimen,
+    built: &Built,
+) -> Result<Modulus, crate::solver::SolveError> {
+    let band = 2.0 * sp.radii.iter().copied().fold(0.0, f64::max);
+    crate::network::modulus::modulus(
+        &built.network,
+        sp.cylinder.radius,
+        sp.cylinder.height,
+        band,
+        &sc.solver,
+    )
+}

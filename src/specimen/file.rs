@@ -1,0 +1,218 @@
+//! A user's own packing (extension, issue 13): particles from a CSV file,
+//! e.g. a CT scan or another DEM code.
+//!
+//! Format: a header line `x_mm,y_mm,z_mm,diameter_mm`, then one particle per
+//! line, in the specimen's frame (cylinder axis along y, centred at the
+//! origin, mm). Blank lines and lines starting with `#` are skipped. Every
+//! particle must be admissible under `specimen.containment` and no two may
+//! overlap (beyond 1e-6 of their radii' sum: rounding in the file); every
+//! violation is an error naming the line.
+
+use super::{Containment, Cylinder, Specimen, SpecimenConfig, SpecimenError, cells::Cells};
+
+/// The header the file must start with.
+pub const HEADER: &str = "x_mm,y_mm,z_mm,diameter_mm";
+
+/// Relative overlap tolerated (rounding of the file's numbers).
+const OVERLAP_TOL: f64 = 1e-6;
+
+/// Most particles a file may give (ids are 32-bit).
+const MAX_PARTICLES: usize = 1 << 31;
+
+fn bad(path: &str, line: usize, why: impl Into<String>) -> SpecimenError {
+    SpecimenError::File {
+        path: path.to_owned(),
+        line,
+        why: why.into(),
+    }
+}
+
+/// Parse the text of a packing file (`path` names it in errors).
+///
+/// # Errors
+///
+/// `SpecimenError::File` naming the line of the first bad row.
+pub fn parse(path: &str, text: &str) -> Result<(Vec<[f64; 3]>, Vec<f64>), SpecimenError> {
+    let mut centres = Vec::new();
+    let mut radii = Vec::new();
+    let mut header_seen = false;
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let l = raw.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        if !header_seen {
+            if l.replace(' ', "") != HEADER {
+                return Err(bad(
+                    path,
+                    line,
+                    format!("expected the header `{HEADER}`, found `{l}`"),
+                ));
+            }
+            header_seen = true;
+            continue;
+        }
+        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+        if fields.len() != 4 {
+            return Err(bad(
+                path,
+                line,
+                format!("expected 4 comma-separated numbers, found {}", fields.len()),
+            ));
+        }
+        let mut v = [0.0; 4];
+        for (i, f) in fields.iter().enumerate() {
+            v[i] = f
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| bad(path, line, format!("`{f}` is not a finite number")))?;
+        }
+        if !(v[3] > 0.0 && v[3] <= 1e3) {
+            return Err(bad(
+                path,
+                line,
+                format!("diameter_mm = {}: allowed range is (0, 1000] mm", v[3]),
+            ));
+        }
+        if centres.len() >= MAX_PARTICLES {
+            return Err(bad(path, line, "more than 2^31 particles"));
+        }
+        centres.push([v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3]);
+        radii.push(0.5e-3 * v[3]);
+    }
+    if !header_seen {
+        return Err(bad(
+            path,
+            1,
+            format!("empty file: expected the header `{HEADER}`"),
+        ));
+    }
+    if centres.len() < 4 {
+        return Err(bad(
+            path,
+            text.lines().count(),
+            format!("{} particles: at least 4 are needed", centres.len()),
+        ));
+    }
+    Ok((centres, radii))
+}
+
+/// Check containment and overlaps of parsed particles (`lines[i]` is the
+/// file line of particle i, for the errors).
+///
+/// # Errors
+///
+/// `SpecimenError::File` naming the line of the first particle outside the
+/// mould or of the second of two overlapping particles.
+pub fn check(
+    path: &str,
+    cfg: &SpecimenConfig,
+    cyl: Cylinder,
+    centres: &[[f64; 3]],
+    radii: &[f64],
+    lines: &[usize],
+) -> Result<(), SpecimenError> {
+    let rmax = radii.iter().copied().fold(0.0, f64::max);
+    for (i, (&p, &r)) in centres.iter().zip(radii).enumerate() {
+        if !cyl.admits(p, r, cfg.containment) {
+            let what = match cfg.containment {
+                Containment::Centres => "its centre lies outside the cylinder",
+                Containment::Whole => "it is not wholly inside the cylinder",
+            };
+            return Err(bad(
+                path,
+                lines[i],
+                format!(
+                    "particle {i}: {what} (specimen.containment = {:?}, diameter {} mm, height {} mm)",
+                    cfg.containment, cfg.diameter_mm, cfg.height_mm
+                ),
+            ));
+        }
+    }
+    let (lo, hi) = cyl.centre_box(0.0, Containment::Centres);
+    let mut cells = Cells::new(lo, hi, (2.0 * rmax).max(1e-9));
+    for (i, (&p, &r)) in centres.iter().zip(radii).enumerate() {
+        let mut hit = None;
+        cells.any_near(p, |j, q| {
+            let s = r + radii[j as usize];
+            let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2);
+            let lim = s * (1.0 - OVERLAP_TOL);
+            if d2 < lim * lim {
+                hit = Some(j as usize);
+                true
+            } else {
+                false
+            }
+        });
+        if let Some(j) = hit {
+            return Err(bad(
+                path,
+                lines[i],
+                format!(
+                    "particle {i} overlaps particle {j} (line {}): the packing must not overlap",
+                    lines[j]
+                ),
+            ));
+        }
+        #[allow(
+            clippy::cast_possible_truncation,
+            reason = "at most 2^31 particles (parse)"
+        )]
+        cells.insert(i as u32, p);
+    }
+    Ok(())
+}
+
+/// Read `specimen.file` into a specimen.
+///
+/// # Errors
+///
+/// `SpecimenError::File` when the file is missing, unreadable or malformed,
+/// a particle lies outside the mould, or two overlap.
+pub fn read(cfg: &SpecimenConfig, cyl: Cylinder) -> Result<Specimen, SpecimenError> {
+    let path = cfg.file.as_deref().ok_or_else(|| {
+        SpecimenError::Range(crate::material::RangeError::choice(
+            "specimen.file",
+            "null",
+            "the path of a CSV packing when specimen.packing = file",
+        ))
+    })?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| bad(path, 0, format!("cannot read: {e}")))?;
+    let (centres, radii) = parse(path, &text)?;
+    let lines: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            let l = l.trim();
+            !l.is_empty() && !l.starts_with('#')
+        })
+        .skip(1)
+        .map(|(k, _)| k + 1)
+        .collect();
+    check(path, cfg, cyl, &centres, &radii, &lines)?;
+    Ok(Specimen {
+        cylinder: cyl,
+        centres,
+        radii,
+    })
+}
+
+/// Number of particle lines of the file (0 when it cannot be read), for the
+/// memory estimate.
+pub fn count(cfg: &SpecimenConfig) -> usize {
+    cfg.file
+        .as_deref()
+        .and_then(|p| std::fs::read_to_string(p).ok())
+        .map_or(0, |t| {
+            t.lines()
+                .filter(|l| {
+                    let l = l.trim();
+                    !l.is_empty() && !l.starts_with('#')
+                })
+                .count()
+                .saturating_sub(1)
+        })
+}
