@@ -5,6 +5,8 @@
 //! iterative one (PCG + smoothed aggregation); prints wall times, the forces'
 //! relative difference and LAMMPS' time over ours (iterative), all measured
 //! in the same run. Needs `lmp` and `yade`. Run: `cargo bench --bench crosscheck`.
+//! `-- --graded`: instead, the graded preset (`scenarios/graded-ac16.yaml`,
+//! 1 mm cut-off, extension of issue 13) against LAMMPS, with its agreement.
 
 mod common;
 
@@ -12,7 +14,45 @@ use asphalt_dem::crosscheck::{default_case, ours_with, run_lammps, run_yade};
 use asphalt_dem::solver::{SolverConfig, SolverKind};
 use std::time::Duration;
 
+/// The 1 mm graded preset against LAMMPS (minutes of LAMMPS' time).
+fn graded() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/graded-ac16.yaml");
+    let sc = asphalt_dem::scenario::Scenario::load(Some(&path), &[]).expect("preset");
+    let case = default_case(&sc).expect("case");
+    let (f_ours, u_ours, t_ours) = ours_with(&case, &sc.solver).expect("ours");
+    let dir = std::env::temp_dir().join("asphalt-dem-bench-cc-graded");
+    let l = run_lammps(&case, &dir, 1, Duration::from_secs(3600)).expect("lammps");
+    let c = asphalt_dem::crosscheck::compare(
+        "lammps",
+        "graded-1mm",
+        &case,
+        &(f_ours, u_ours, t_ours),
+        &l,
+        asphalt_dem::crosscheck::LAMMPS_TOL,
+        &dir,
+    );
+    println!("| case | nodes | elements | ours s | LAMMPS s | ours F N | LAMMPS F N | rel F | rel u | converged | pass |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "| graded-ac16 1 mm | {} | {} | {t_ours:.2} | {:.1} | {:.15e} | {:.15e} | {:.1e} | {:.1e} | {} | {} |",
+        case.network.nodes.len(),
+        case.network.elements.len(),
+        l.seconds,
+        c.ours_force,
+        c.engine_force,
+        c.rel_force,
+        c.rel_displacement,
+        c.converged,
+        c.pass
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn main() {
+    if std::env::args().any(|a| a == "--graded") {
+        graded();
+        return;
+    }
     println!(
         "| nodes | elements | ours direct s | ours iterative s | LAMMPS s | YADE s | LAMMPS / ours (iterative) | YADE / ours | |F_ours − F_LAMMPS|/F |"
     );

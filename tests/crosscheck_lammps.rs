@@ -5,7 +5,8 @@
 //! upper-head force and in the node displacements, LAMMPS converged on its
 //! force tolerance; the same deck under `mpirun -np 2` agrees with the serial
 //! run to 1e-9. Cases: the default Marshall specimen (1012 nodes, 4812
-//! elements) and an FCC nearest-neighbour lattice (3 × 3 × 3 cells).
+//! elements), an FCC nearest-neighbour lattice (3 × 3 × 3 cells), and the
+//! graded preset at a 5.6 mm cut-off (extension, issue 13).
 //!
 //! When `lmp` is missing the tests say so and pass, unless REQUIRE_ENGINES=1
 //! (set by .ci/run), where a missing engine fails.
@@ -109,4 +110,45 @@ fn lammps_and_ours_reproduce_columns_in_series() {
     assert!(r.converged);
     assert!(((r.force_top - exact) / exact).abs() < crosscheck::LAMMPS_TOL);
     std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A graded specimen (extension, issue 13: weighted Delaunay, unequal-radius
+/// elements, the deck carrying each particle's diameter): the preset with a
+/// 5.6 mm cut-off (487 particles). The 1 mm preset itself (21 684 particles)
+/// takes LAMMPS minutes: `cargo bench --bench crosscheck -- --graded`.
+#[test]
+fn lammps_agrees_on_a_graded_specimen() {
+    if !common::engine_available("lmp", "lammps") {
+        return;
+    }
+    let preset = common::root().join("scenarios/graded-ac16.yaml");
+    for (name, sets) in [("graded-5.6mm", vec!["gradation.cutoff_mm=5.6".to_owned()])] {
+        let sc = Scenario::load(Some(&preset), &sets).unwrap();
+        let case = default_case(&sc).unwrap();
+        let t0 = std::time::Instant::now();
+        let o = ours(&case).unwrap();
+        let t_ours = t0.elapsed().as_secs_f64();
+        let d = dir(name);
+        let t0 = std::time::Instant::now();
+        let r = run_lammps(&case, &d, 1, Duration::from_secs(1800)).unwrap();
+        let t_lammps = t0.elapsed().as_secs_f64();
+        let c = compare("lammps", name, &case, &o, &r, crosscheck::LAMMPS_TOL, &d);
+        eprintln!(
+            "{name}: {} nodes, {} elements: ours {} N ({t_ours:.1} s), lammps {} N ({t_lammps:.1} s), rel F {:e}, rel u {:e}",
+            case.network.nodes.len(),
+            case.network.elements.len(),
+            c.ours_force,
+            c.engine_force,
+            c.rel_force,
+            c.rel_displacement
+        );
+        assert!(c.converged, "LAMMPS did not stop on its force tolerance");
+        assert!(c.pass, "{c:?}");
+        let data = std::fs::read_to_string(d.join("network.data")).unwrap();
+        assert!(
+            data.contains("Atoms # hybrid"),
+            "the deck carries the diameters"
+        );
+        std::fs::remove_dir_all(&d).unwrap();
+    }
 }

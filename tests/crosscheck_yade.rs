@@ -3,7 +3,8 @@
 //! ks = 0, rest length fixed through `unp`, unbalanced force below 1e-9) and
 //! by our co-rotational Newton solve. Requirement: relative agreement ≤ 1e-5
 //! in the upper-head force and the node displacements, on the default
-//! Marshall specimen and on an FCC lattice.
+//! Marshall specimen, on an FCC lattice and on a small graded specimen (the
+//! preset `scenarios/graded-ac16.yaml` with a 5.6 mm cut-off: 487 particles).
 //!
 //! When `yade` is missing the tests say so and pass, unless REQUIRE_ENGINES=1
 //! (set by .ci/run), where a missing engine fails.
@@ -14,13 +15,20 @@ use asphalt_dem::scenario::Scenario;
 use std::time::Duration;
 
 #[test]
-fn yade_agrees_on_the_default_specimen_and_an_fcc_lattice() {
+fn yade_agrees_on_the_default_specimen_an_fcc_lattice_and_a_graded_specimen() {
     if !common::engine_available("yade", "yade") {
         return;
     }
+    let graded = Scenario::load(
+        Some(&common::root().join("scenarios/graded-ac16.yaml")),
+        &["gradation.cutoff_mm=5.6".into()],
+    )
+    .unwrap();
     for (name, case) in [
         ("default", default_case(&Scenario::canonical()).unwrap()),
         ("fcc", crosscheck::standard_fcc()),
+        // Extension (issue 13): 487 particles of 5.6–16 mm, weighted Delaunay, unequal elements.
+        ("graded-5.6mm", default_case(&graded).unwrap()),
     ] {
         let o = ours(&case).unwrap();
         let d =

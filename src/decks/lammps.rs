@@ -1,5 +1,7 @@
 //! LAMMPS deck (tested with Debian's "29 Sep 2021 - Update 2"): `atom_style
-//! bond`, `bond_style harmonic` with one bond type per element (harmonic
+//! hybrid bond sphere` (each atom carries its particle's diameter; the
+//! density, 2650 kg/m³, only sets masses, which a minimisation does not
+//! use), `bond_style harmonic` with one bond type per element (harmonic
 //! energy is K (r − r0)², so K = k_n / 2, and r0 is per type), `special_bonds
 //! lj/coul 0 1 1` and `bond_style` before `read_data`, `pair_style none`,
 //! `comm_modify cutoff` above the longest element (MPI runs otherwise lose
@@ -12,9 +14,27 @@
 use super::{LoadCase, f};
 use std::fmt::Write;
 
-/// Force tolerance of the minimisation, N (above the round-off floor of the
-/// force norm, ~1e-11 N for the default network).
+/// Force tolerance of the minimisation, N, for the paper's specimen: above
+/// the round-off floor of the force norm there (~1e-11 N).
 pub const FTOL: f64 = 1e-10;
+
+/// The minimisation's force tolerance for a load case, N: [`FTOL`] scaled
+/// with the round-off floor of the force two-norm, which grows with the
+/// largest element force k_max |u| (per newton beyond 1 N) and with the
+/// square root of the atom count (beyond the paper's 1012). The paper's
+/// specimen keeps 1e-10 N (k_max |u| = 0.71 N); the 1 mm graded preset
+/// (k_max |u| = 5.2 N, 21 684 atoms) gets 2.4e-9 N, where hftn's trust
+/// region stops at a force norm of 8.1e-10 N.
+pub fn force_tolerance(c: &LoadCase) -> f64 {
+    let kmax = c.network.elements.iter().map(|e| e.k_n).fold(0.0, f64::max);
+    #[allow(clippy::cast_precision_loss, reason = "an atom count, far below 2^52")]
+    let atoms = c.network.nodes.len() as f64;
+    FTOL * (kmax * c.u.abs()).max(1.0) * (atoms / 1012.0).sqrt().max(1.0)
+}
+
+/// Particle density in the data file, kg/m³ (granite; masses play no part
+/// in a minimisation).
+pub const PARTICLE_DENSITY: f64 = 2650.0;
 
 /// The data file `network.data`.
 pub fn data_file(c: &LoadCase) -> String {
@@ -52,10 +72,20 @@ pub fn data_file(c: &LoadCase) -> String {
         let _ = writeln!(s, "{} {} {}", k + 1, f(0.5 * e.k_n), f(e.length));
     }
     let _ = writeln!(s);
-    let _ = writeln!(s, "Atoms # bond");
+    // atom_style hybrid bond sphere: id type x y z molecule diameter density.
+    let _ = writeln!(s, "Atoms # hybrid");
     let _ = writeln!(s);
-    for (i, p) in net.nodes.iter().enumerate() {
-        let _ = writeln!(s, "{} 1 1 {} {} {}", i + 1, f(p[0]), f(p[1]), f(p[2]));
+    for (i, (p, r)) in net.nodes.iter().zip(&net.radii).enumerate() {
+        let _ = writeln!(
+            s,
+            "{} 1 {} {} {} 1 {} {}",
+            i + 1,
+            f(p[0]),
+            f(p[1]),
+            f(p[2]),
+            f(2.0 * r),
+            f(PARTICLE_DENSITY)
+        );
     }
     let _ = writeln!(s);
     let _ = writeln!(s, "Bonds");
@@ -89,7 +119,7 @@ pub fn input_script(c: &LoadCase) -> String {
     let _ = writeln!(s, "units si");
     let _ = writeln!(s, "dimension 3");
     let _ = writeln!(s, "boundary f f f");
-    let _ = writeln!(s, "atom_style bond");
+    let _ = writeln!(s, "atom_style hybrid bond sphere");
     let _ = writeln!(s, "atom_modify map array");
     let _ = writeln!(s, "bond_style harmonic");
     let _ = writeln!(s, "special_bonds lj/coul 0 1 1");
@@ -117,7 +147,7 @@ pub fn input_script(c: &LoadCase) -> String {
     }
     let _ = writeln!(s, "thermo_modify norm no");
     let _ = writeln!(s, "min_style hftn");
-    let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(FTOL));
+    let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(force_tolerance(c)));
     let _ = writeln!(s, "variable ftx equal f_holdtop[1]");
     let _ = writeln!(s, "variable fty equal f_holdtop[2]");
     let _ = writeln!(s, "variable ftz equal f_holdtop[3]");

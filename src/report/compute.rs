@@ -70,7 +70,30 @@ pub struct ReportData {
     pub errata: String,
     /// docs/crosscheck.json, when present.
     pub crosscheck: Option<serde_json::Value>,
+    /// What modulus the paper's network has (extension, issue 13).
+    pub modulus: ModulusSection,
+    /// docs/graded.json (the graded bench's results), when present.
+    pub graded: Option<serde_json::Value>,
 }
+
+/// What modulus the paper's network has, and what Table 4 implies
+/// (extension, issue 13).
+#[derive(Debug, Clone)]
+pub struct ModulusSection {
+    /// The uniform element stiffness of the canonical scenario (Table 2, no film), N/m.
+    pub k_table2: f64,
+    /// The network's affine and uniaxial moduli with that stiffness.
+    pub modulus: crate::network::modulus::Modulus,
+    /// F(3.8 mm) of the bands, small-strain, rate-independent run at that
+    /// stiffness (`marshall.modulus: table2`, `formulation: secant`), kN.
+    pub f_elastic_kn: f64,
+    /// Table 4's force without film at 3.8 mm (the paper's value, an input here), kN.
+    pub f_table4_kn: f64,
+}
+
+/// Table 4, no film, F at 3.8 mm (kN): the paper's number the implied
+/// modulus is computed for.
+pub const TABLE4_NO_FILM_KN: f64 = 10.99;
 
 /// Fig 12's film thicknesses with their labels.
 const FIG12_FILMS: [(&str, f64); 4] = [
@@ -106,7 +129,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
     let calibration = crate::calibrate::table2(&base)?;
     let fig5 = sweep::fig5(&base)?;
     let fig6 = sweep::fig6(&base)?;
-    let (_, built) = crate::pipeline::specimen_and_network(&sc)?;
+    let (sp, built) = crate::pipeline::specimen_and_network(&sc)?;
     let run = |s: &Scenario| crate::pipeline::simulate_on(s, built.clone());
     let with_film = |d: f64| {
         let mut s = sc.clone();
@@ -131,6 +154,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         table4.push((ef, o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN)));
     }
     let ensemble = crate::pipeline::ensemble::ensemble(&sc, ENSEMBLE_SEEDS, |_| {})?;
+    let modulus = modulus_section(&sc, &sp, &built)?;
     let mut options = Vec::new();
     for (boundary, geometry, label) in [
         (
@@ -176,6 +200,15 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         ),
         Err(_) => None,
     };
+    let graded = match std::fs::read_to_string(docs.join("graded.json")) {
+        Ok(text) => Some(
+            serde_json::from_str(&text).map_err(|source| ReportError::Json {
+                path: "docs/graded.json".into(),
+                source,
+            })?,
+        ),
+        Err(_) => None,
+    };
     Ok(ReportData {
         scenario: sc,
         outcomes,
@@ -189,6 +222,29 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         options,
         errata,
         crosscheck,
+        modulus,
+        graded,
+    })
+}
+
+/// The paper network's modulus at Table 2's element stiffness and the
+/// rate-independent Marshall force it gives (extension, issue 13).
+fn modulus_section(
+    sc: &Scenario,
+    sp: &crate::specimen::Specimen,
+    built: &crate::network::Built,
+) -> Result<ModulusSection, ReportError> {
+    let k_table2 = crate::contact::element_stiffness(&sc.contact_input())?.k_total;
+    let modulus = crate::pipeline::graded::modulus(sc, sp, built)?;
+    let mut elastic = sc.clone();
+    elastic.marshall.modulus = crate::marshall::ModulusSource::Table2;
+    elastic.marshall.formulation = crate::marshall::Formulation::Secant;
+    let o = crate::pipeline::simulate_on(&elastic, built.clone())?;
+    Ok(ModulusSection {
+        k_table2,
+        modulus,
+        f_elastic_kn: o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
+        f_table4_kn: TABLE4_NO_FILM_KN,
     })
 }
 

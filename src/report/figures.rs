@@ -39,6 +39,7 @@ pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         ("table4_film_modulus.svg", "table4", table4(d)),
         ("ensemble_spread.svg", "ensemble", ensemble(d)),
         ("boundary_options.svg", "options", options(d)),
+        ("graded_curve.svg", "graded", graded(d)),
     ];
     charts
         .into_iter()
@@ -163,6 +164,44 @@ fn options(d: &ReportData) -> svg::Chart {
         .collect();
     force_chart(
         "Marshall curve under the boundary and kinematics options",
+        series,
+        &d.scenario,
+    )
+}
+
+/// Extension (issue 13): the graded preset's curve (docs/graded.json) beside
+/// the canonical calibrated curve without film.
+fn graded(d: &ReportData) -> svg::Chart {
+    let mut series = Vec::new();
+    if let Some((name, points)) = d.fig12.first() {
+        series.push(svg::Series {
+            name: format!("paper specimen, {name}"),
+            points: points.clone(),
+        });
+    }
+    let curve = d
+        .graded
+        .as_ref()
+        .and_then(|g| g["cutoffs"].as_array().cloned())
+        .unwrap_or_default()
+        .into_iter()
+        .find(|r| r["curve"].is_array());
+    if let Some(r) = curve {
+        let points = r["curve"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|p| Some((p[0].as_f64()?, p[1].as_f64()?)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        series.push(svg::Series {
+            name: "graded AC 16 preset, 1 mm cut-off (extension)".into(),
+            points,
+        });
+    }
+    force_chart(
+        "Graded AC 16 specimen (extension, issue 13) and the paper's specimen",
         series,
         &d.scenario,
     )

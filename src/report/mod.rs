@@ -30,6 +30,9 @@ pub enum ReportError {
     /// A specimen, network or Marshall run failed.
     #[error(transparent)]
     Pipeline(#[from] crate::pipeline::PipelineError),
+    /// A linear solve failed (the network's modulus).
+    #[error(transparent)]
+    Solve(#[from] crate::solver::SolveError),
     /// A file the report includes could not be read.
     #[error("{path}: {source}")]
     Read {
@@ -58,6 +61,7 @@ pub const FILE_NAMES: &[&str] = &[
     "table4_film_modulus.svg",
     "ensemble_spread.svg",
     "boundary_options.svg",
+    "graded_curve.svg",
 ];
 
 /// Build the report files (name, bytes) for the cases in `cases_dir`.

@@ -58,6 +58,8 @@ pub fn markdown(d: &ReportData) -> String {
     figures(&mut md);
     errata(&mut md, d);
     crosscheck(&mut md, d);
+    modulus(&mut md, d);
+    graded(&mut md, d);
     let _ = writeln!(md, "## Limitations");
     let _ = writeln!(md);
     let _ = writeln!(
@@ -336,6 +338,138 @@ fn crosscheck(md: &mut String, d: &ReportData) {
             } else {
                 "NO"
             }
+        );
+    }
+}
+
+/// Extension (issue 13): the paper network's Young's modulus, and the
+/// Table 2 / Table 4 inconsistency as one number.
+fn modulus(md: &mut String, d: &ReportData) {
+    let m = &d.modulus;
+    let e = &m.modulus;
+    let factor = m.f_table4_kn / m.f_elastic_kn;
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Beyond the paper: what modulus the network has");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Extension (issue 13), information, no verdict. The paper's specimen (1012 equal spheres, 4812 elements) with every element at the \
+         two-particle stiffness of Table 2 without film, k = {} N/m. Affine (Voigt) estimate for central springs E_aff = Σ k ℓ² / (6V) \
+         (ν = 1/4); uniaxial: a numerical compression between frictionless platens one particle deep (`network::modulus`, \
+         `asphalt-dem specimen --modulus`). The network is linear in a uniform k, so the rate-independent Marshall force \
+         (`marshall.modulus: table2`, `formulation: secant`, bands, small strain) scales with it: Table 4's {} kN needs k × {:.3}.",
+        num(m.k_table2),
+        num(m.f_table4_kn),
+        factor
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(md, "| quantity | at Table 2's k | implied by Table 4's {} kN |", num(m.f_table4_kn));
+    let _ = writeln!(md, "|---|---|---|");
+    let _ = writeln!(md, "| element stiffness k (N/m) | {} | {} |", num(m.k_table2), num(m.k_table2 * factor));
+    let _ = writeln!(md, "| F(3.8 mm), rate-independent (kN) | {} | {} |", num(m.f_elastic_kn), num(m.f_table4_kn));
+    let _ = writeln!(md, "| E_aff, affine (MPa) | {} | {} |", num(1e-6 * e.affine_pa), num(1e-6 * e.affine_pa * factor));
+    let _ = writeln!(md, "| E, uniaxial compression (MPa) | {} | {} |", num(1e-6 * e.uniaxial_pa), num(1e-6 * e.uniaxial_pa * factor));
+    let _ = writeln!(md, "| network Poisson ratio (uniaxial) | {} | same |", num(e.poisson_ratio));
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "So Table 2's element stiffness makes a specimen of about {:.0} MPa, and Table 4's force asks for about {:.0} MPa: \
+         the factor {:.2} between them is the paper's Table 2 / Table 4 inconsistency (the declared Marshall calibration \
+         `marshall.modulus_factor` absorbs it). Typical moduli of AC 16 at 60 °C under the Marshall loading rate are not \
+         compared here: no source for them is at hand.",
+        1e-6 * e.uniaxial_pa,
+        1e-6 * e.uniaxial_pa * factor,
+        factor
+    );
+}
+
+/// Extension (issue 13): the graded AC 16 preset, from docs/graded.json.
+fn graded(md: &mut String, d: &ReportData) {
+    let _ = writeln!(md);
+    let _ = writeln!(md, "## Beyond the paper: a graded AC 16 specimen");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Extension (issue 13), information, no verdict: `scenarios/graded-ac16.yaml` — the AC 16 curve down to the cut-off, \
+         whole particles in the mould at the volume fraction the mix volumetrics give, the weighted (power) Delaunay \
+         triangulation, each element from its own two particles with their eqn (3) films (docs/model.md). The report reads \
+         `docs/graded.json`, written by `cargo bench --bench graded -- --write` (its runs take minutes; the machine and date \
+         are in docs/performance.md). Figure: [graded_curve.svg](graded_curve.svg)."
+    );
+    let _ = writeln!(md);
+    let Some(g) = &d.graded else {
+        let _ = writeln!(md, "**Not run** — no results file `docs/graded.json`.");
+        return;
+    };
+    let arr = |k: &str| g[k].as_array().cloned().unwrap_or_default();
+    let f = |v: &serde_json::Value| v.as_f64().map_or("—".to_owned(), num);
+    let _ = writeln!(
+        md,
+        "| cut-off (mm) | particles | elements | φ from the mix | φ reached | worst sieve difference (points) | specimen (s) | Marshall (s) | solver | F(3.8 mm) (kN) | stage-II angle (°) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in arr("cutoffs") {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            f(&r["cutoff_mm"]),
+            r["particles"],
+            r["elements"],
+            f(&r["volume_fraction_derived"]),
+            f(&r["volume_fraction_reached"]),
+            f(&r["sieve_worst_points"]),
+            f(&r["specimen_s"]),
+            f(&r["marshall_s"]),
+            r["solver"].as_str().unwrap_or("?"),
+            f(&r["force_at_3_8mm_kn"]),
+            f(&r["tangent_angle_deg"])
+        );
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "What each change does at 1 mm (seed 2014):");
+    let _ = writeln!(md);
+    let _ = writeln!(md, "| network | elements | F(3.8 mm) (kN) |");
+    let _ = writeln!(md, "|---|---|---|");
+    for r in arr("variants") {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            cell(r["variant"].as_str().unwrap_or("?")),
+            r["elements"],
+            f(&r["force_at_3_8mm_kn"])
+        );
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "Seed ensemble of the 1 mm preset:");
+    let _ = writeln!(md);
+    let _ = writeln!(md, "| quantity | mean | sd | 95 % interval of the mean |");
+    let _ = writeln!(md, "|---|---|---|---|");
+    for r in arr("ensemble") {
+        let ci = r["ci95"].as_array().cloned().unwrap_or_default();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | [{}, {}] |",
+            r["name"].as_str().unwrap_or("?"),
+            f(&r["mean"]),
+            f(&r["sd"]),
+            ci.first().map_or("—".into(), f),
+            ci.get(1).map_or("—".into(), f)
+        );
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "Network modulus:");
+    let _ = writeln!(md);
+    let _ = writeln!(md, "| specimen | E_aff (MPa) | E uniaxial (MPa) | Poisson ratio |");
+    let _ = writeln!(md, "|---|---|---|---|");
+    for r in arr("moduli") {
+        let mpa = |k: &str| r[k].as_f64().map_or("—".to_owned(), |v| num(1e-6 * v));
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            cell(r["specimen"].as_str().unwrap_or("?")),
+            mpa("affine_pa"),
+            mpa("uniaxial_pa"),
+            f(&r["poisson_ratio"])
         );
     }
 }
