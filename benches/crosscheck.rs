@@ -31,7 +31,9 @@ fn graded() {
         asphalt_dem::crosscheck::LAMMPS_TOL,
         &dir,
     );
-    println!("| case | nodes | elements | ours s | LAMMPS s | ours F N | LAMMPS F N | rel F | rel u | converged | pass |");
+    println!(
+        "| case | nodes | elements | ours s | LAMMPS s | ours F N | LAMMPS F N | rel F | rel u | converged | pass |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     println!(
         "| graded-ac16 1 mm | {} | {} | {t_ours:.2} | {:.1} | {:.15e} | {:.15e} | {:.1e} | {:.1e} | {} | {} |",

@@ -81,10 +81,26 @@ fn force(sc: &Scenario) -> (f64, usize) {
 fn variants() -> Value {
     let mut rows = Vec::new();
     for (tri, rule, label) in [
-        (Triangulation::Delaunay, StiffnessRule::Uniform, "Delaunay of centres, uniform k (the paper's element)"),
-        (Triangulation::Delaunay, StiffnessRule::TwoParticle, "Delaunay of centres, two-particle k"),
-        (Triangulation::Weighted, StiffnessRule::Uniform, "weighted Delaunay, uniform k"),
-        (Triangulation::Weighted, StiffnessRule::TwoParticle, "weighted Delaunay, two-particle k (the preset)"),
+        (
+            Triangulation::Delaunay,
+            StiffnessRule::Uniform,
+            "Delaunay of centres, uniform k (the paper's element)",
+        ),
+        (
+            Triangulation::Delaunay,
+            StiffnessRule::TwoParticle,
+            "Delaunay of centres, two-particle k",
+        ),
+        (
+            Triangulation::Weighted,
+            StiffnessRule::Uniform,
+            "weighted Delaunay, uniform k",
+        ),
+        (
+            Triangulation::Weighted,
+            StiffnessRule::TwoParticle,
+            "weighted Delaunay, two-particle k (the preset)",
+        ),
     ] {
         let mut sc = preset(&[]);
         sc.network.triangulation = tri;
@@ -105,19 +121,31 @@ fn ensemble() -> Value {
     let sc = preset(&[]);
     let stats = pipeline::ensemble::ensemble(&sc, SEEDS, |_| {}).expect("ensemble");
     for s in &stats {
-        println!("| {} | {:.4} | {:.4} | [{:.4}, {:.4}] |", s.name, s.mean, s.sd, s.ci95_low, s.ci95_high);
+        println!(
+            "| {} | {:.4} | {:.4} | [{:.4}, {:.4}] |",
+            s.name, s.mean, s.sd, s.ci95_low, s.ci95_high
+        );
     }
     json!(stats.iter().map(|s| json!({"name": s.name, "mean": s.mean, "sd": s.sd, "ci95": [s.ci95_low, s.ci95_high], "values": s.values})).collect::<Vec<_>>())
 }
 
 fn moduli() -> Value {
     let mut rows = Vec::new();
-    for (label, sc) in [("paper specimen (1012 equal spheres, Table 2 k, no film)", Scenario::canonical()), ("graded preset (1 mm)", preset(&[]))] {
+    for (label, sc) in [
+        (
+            "paper specimen (1012 equal spheres, Table 2 k, no film)",
+            Scenario::canonical(),
+        ),
+        ("graded preset (1 mm)", preset(&[])),
+    ] {
         let (sp, built) = pipeline::specimen_and_network(&sc).expect("network");
         let m = pipeline::graded::modulus(&sc, &sp, &built).expect("modulus");
         println!(
             "| {label} | {:.4e} | {:.4e} | {:.3} | {:.3} |",
-            m.affine_pa, m.uniaxial_pa, m.uniaxial_pa / m.affine_pa, m.poisson_ratio
+            m.affine_pa,
+            m.uniaxial_pa,
+            m.uniaxial_pa / m.affine_pa,
+            m.poisson_ratio
         );
         rows.push(json!({"specimen": label, "affine_pa": m.affine_pa, "uniaxial_pa": m.uniaxial_pa, "poisson_ratio": m.poisson_ratio, "platen_nodes": m.platen_nodes}));
     }
@@ -132,7 +160,9 @@ fn main() {
         return;
     }
     println!("## cut-off table (each in its own process)");
-    println!("| cut-off mm | particles | elements | phi derived | phi reached | sieve worst points | specimen s | marshall s | solver | peak MiB | F(3.8) kN | slope kN/mm | angle deg |");
+    println!(
+        "| cut-off mm | particles | elements | phi derived | phi reached | sieve worst points | specimen s | marshall s | solver | peak MiB | F(3.8) kN | slope kN/mm | angle deg |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut table = Vec::new();
     for c in CUTOFFS {
@@ -142,7 +172,8 @@ fn main() {
         } else {
             println!(
                 "| {c} | {} | {} | {:.4} | {:.4} | {:.3} | {:.1} | {:.1} | {} | {:.0} | {:.4} | {:.4} | {:.2} |",
-                v["particles"], v["elements"],
+                v["particles"],
+                v["elements"],
                 v["volume_fraction_derived"].as_f64().unwrap_or(f64::NAN),
                 v["volume_fraction_reached"].as_f64().unwrap_or(f64::NAN),
                 v["sieve_worst_points"].as_f64().unwrap_or(f64::NAN),
@@ -164,7 +195,9 @@ fn main() {
     println!("| quantity | mean | sd | 95 % interval |\n|---|---|---|---|");
     let ens = ensemble();
     println!("\n## network modulus");
-    println!("| specimen | affine (Voigt) Pa | uniaxial Pa | ratio | Poisson |\n|---|---|---|---|---|");
+    println!(
+        "| specimen | affine (Voigt) Pa | uniaxial Pa | ratio | Poisson |\n|---|---|---|---|---|"
+    );
     let mods = moduli();
     if args.iter().any(|a| a == "--write") {
         let doc = json!({

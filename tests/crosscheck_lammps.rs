@@ -122,33 +122,32 @@ fn lammps_agrees_on_a_graded_specimen() {
         return;
     }
     let preset = common::root().join("scenarios/graded-ac16.yaml");
-    for (name, sets) in [("graded-5.6mm", vec!["gradation.cutoff_mm=5.6".to_owned()])] {
-        let sc = Scenario::load(Some(&preset), &sets).unwrap();
-        let case = default_case(&sc).unwrap();
-        let t0 = std::time::Instant::now();
-        let o = ours(&case).unwrap();
-        let t_ours = t0.elapsed().as_secs_f64();
-        let d = dir(name);
-        let t0 = std::time::Instant::now();
-        let r = run_lammps(&case, &d, 1, Duration::from_secs(1800)).unwrap();
-        let t_lammps = t0.elapsed().as_secs_f64();
-        let c = compare("lammps", name, &case, &o, &r, crosscheck::LAMMPS_TOL, &d);
-        eprintln!(
-            "{name}: {} nodes, {} elements: ours {} N ({t_ours:.1} s), lammps {} N ({t_lammps:.1} s), rel F {:e}, rel u {:e}",
-            case.network.nodes.len(),
-            case.network.elements.len(),
-            c.ours_force,
-            c.engine_force,
-            c.rel_force,
-            c.rel_displacement
-        );
-        assert!(c.converged, "LAMMPS did not stop on its force tolerance");
-        assert!(c.pass, "{c:?}");
-        let data = std::fs::read_to_string(d.join("network.data")).unwrap();
-        assert!(
-            data.contains("Atoms # hybrid"),
-            "the deck carries the diameters"
-        );
-        std::fs::remove_dir_all(&d).unwrap();
-    }
+    let (name, sets) = ("graded-5.6mm", vec!["gradation.cutoff_mm=5.6".to_owned()]);
+    let sc = Scenario::load(Some(&preset), &sets).unwrap();
+    let case = default_case(&sc).unwrap();
+    let t0 = std::time::Instant::now();
+    let o = ours(&case).unwrap();
+    let t_ours = t0.elapsed().as_secs_f64();
+    let d = dir(name);
+    let t0 = std::time::Instant::now();
+    let r = run_lammps(&case, &d, 1, Duration::from_secs(1800)).unwrap();
+    let t_lammps = t0.elapsed().as_secs_f64();
+    let c = compare("lammps", name, &case, &o, &r, crosscheck::LAMMPS_TOL, &d);
+    eprintln!(
+        "{name}: {} nodes, {} elements: ours {} N ({t_ours:.1} s), lammps {} N ({t_lammps:.1} s), rel F {:e}, rel u {:e}",
+        case.network.nodes.len(),
+        case.network.elements.len(),
+        c.ours_force,
+        c.engine_force,
+        c.rel_force,
+        c.rel_displacement
+    );
+    assert!(c.converged, "LAMMPS did not stop on its force tolerance");
+    assert!(c.pass, "{c:?}");
+    let data = std::fs::read_to_string(d.join("network.data")).unwrap();
+    assert!(
+        data.contains("Atoms # hybrid"),
+        "the deck carries the diameters"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
 }

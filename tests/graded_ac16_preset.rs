@@ -326,3 +326,25 @@ fn bad_mixes_name_the_key() {
         "{err}"
     );
 }
+
+/// The resolved preset (`validate`: the derived volume fraction written into
+/// `specimen.target_volume_fraction`) re-reads to the same text.
+#[test]
+fn resolved_preset_rereads_to_the_same_text() {
+    let o = run(&["validate", "--scenario", preset().to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("volume_fraction: mix"), "{text}");
+    let dir = tmpdir("validate");
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("resolved.yaml");
+    std::fs::write(&f, &text).unwrap();
+    let o2 = run(&["validate", "--scenario", f.to_str().unwrap()]);
+    assert!(
+        o2.status.success(),
+        "{}",
+        String::from_utf8_lossy(&o2.stderr)
+    );
+    assert_eq!(String::from_utf8(o2.stdout).unwrap(), text);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -363,13 +363,41 @@ fn modulus(md: &mut String, d: &ReportData) {
         factor
     );
     let _ = writeln!(md);
-    let _ = writeln!(md, "| quantity | at Table 2's k | implied by Table 4's {} kN |", num(m.f_table4_kn));
+    let _ = writeln!(
+        md,
+        "| quantity | at Table 2's k | implied by Table 4's {} kN |",
+        num(m.f_table4_kn)
+    );
     let _ = writeln!(md, "|---|---|---|");
-    let _ = writeln!(md, "| element stiffness k (N/m) | {} | {} |", num(m.k_table2), num(m.k_table2 * factor));
-    let _ = writeln!(md, "| F(3.8 mm), rate-independent (kN) | {} | {} |", num(m.f_elastic_kn), num(m.f_table4_kn));
-    let _ = writeln!(md, "| E_aff, affine (MPa) | {} | {} |", num(1e-6 * e.affine_pa), num(1e-6 * e.affine_pa * factor));
-    let _ = writeln!(md, "| E, uniaxial compression (MPa) | {} | {} |", num(1e-6 * e.uniaxial_pa), num(1e-6 * e.uniaxial_pa * factor));
-    let _ = writeln!(md, "| network Poisson ratio (uniaxial) | {} | same |", num(e.poisson_ratio));
+    let _ = writeln!(
+        md,
+        "| element stiffness k (N/m) | {} | {} |",
+        num(m.k_table2),
+        num(m.k_table2 * factor)
+    );
+    let _ = writeln!(
+        md,
+        "| F(3.8 mm), rate-independent (kN) | {} | {} |",
+        num(m.f_elastic_kn),
+        num(m.f_table4_kn)
+    );
+    let _ = writeln!(
+        md,
+        "| E_aff, affine (MPa) | {} | {} |",
+        num(1e-6 * e.affine_pa),
+        num(1e-6 * e.affine_pa * factor)
+    );
+    let _ = writeln!(
+        md,
+        "| E, uniaxial compression (MPa) | {} | {} |",
+        num(1e-6 * e.uniaxial_pa),
+        num(1e-6 * e.uniaxial_pa * factor)
+    );
+    let _ = writeln!(
+        md,
+        "| network Poisson ratio (uniaxial) | {} | same |",
+        num(e.poisson_ratio)
+    );
     let _ = writeln!(md);
     let _ = writeln!(
         md,
@@ -459,7 +487,10 @@ fn graded(md: &mut String, d: &ReportData) {
     let _ = writeln!(md);
     let _ = writeln!(md, "Network modulus:");
     let _ = writeln!(md);
-    let _ = writeln!(md, "| specimen | E_aff (MPa) | E uniaxial (MPa) | Poisson ratio |");
+    let _ = writeln!(
+        md,
+        "| specimen | E_aff (MPa) | E uniaxial (MPa) | Poisson ratio |"
+    );
     let _ = writeln!(md, "|---|---|---|---|");
     for r in arr("moduli") {
         let mpa = |k: &str| r[k].as_f64().map_or("—".to_owned(), |v| num(1e-6 * v));
