@@ -365,12 +365,12 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
         ));
         files.push((
             "sieve.svg".to_owned(),
-            pipeline::graded::sieve_svg(a)?.into_bytes(),
+            pipeline::graded::sieve_svg(a, &s.gradation)?.into_bytes(),
         ));
     }
     if with_modulus {
         let m = pipeline::graded::modulus(&s, &sp, &built)
-            .map_err(|e| Failure::Other(format!("the uniaxial compression of the network: {e}")))?;
+            .map_err(|e| Failure::of(e.is_input(), &e))?;
         outln!(
             "modulus: affine (Voigt) {:.4e} Pa, uniaxial compression {:.4e} Pa (ratio {:.3}), Poisson ratio {:.3}",
             m.affine_pa,

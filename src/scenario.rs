@@ -234,6 +234,9 @@ impl Scenario {
             )
         })?;
         mix.validate()?;
+        // The sieve curve is read below: check it first (an empty or ragged
+        // table must be a named error, not an index out of range).
+        self.gradation.validate("gradation")?;
         self.specimen.target_volume_fraction = self
             .volumetrics()
             .map_or(self.specimen.target_volume_fraction, |v| {
@@ -343,6 +346,9 @@ impl Scenario {
                 )
                 .into());
             }
+        }
+        if let Some(m) = &self.mix {
+            m.validate()?;
         }
         self.matrix.binder.validate("matrix.binder")?;
         Elastic::new("matrix", 1.0, self.matrix.poisson_ratio)?;

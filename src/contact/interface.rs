@@ -23,9 +23,14 @@ fn surfaces(g: GapGeometry) -> f64 {
 
 /// Eqn (21): length of the co-axial interface line at radius `r` ≤ `big_r`.
 pub fn interface_length(geometry: GapGeometry, lg: f64, big_r: f64, r: f64) -> f64 {
-    // R − √(R² − r²) written as r² / (R + √(R² − r²)): no cancellation near r = 0.
+    lg + surfaces(geometry) * sagitta(big_r, r)
+}
+
+/// The sagitta R − √(R² − r²) of a sphere of radius R at radius r ≤ R, written
+/// as r² / (R + √(R² − r²)): no cancellation near r = 0.
+pub fn sagitta(big_r: f64, r: f64) -> f64 {
     let z = libm::sqrt(((big_r - r) * (big_r + r)).max(0.0));
-    lg + surfaces(geometry) * r * r / (big_r + z)
+    r * r / (big_r + z)
 }
 
 /// Closed form of ∫₀^R r / L_int(r) dr (m) for eqn (22).
@@ -109,10 +114,32 @@ pub fn integral_quadrature(
     }
     let g = lg / big_r;
     let f = |x: f64| x / interface_length(geometry, g, 1.0, x);
-    // Piece boundaries.
+    let o = integrate_unit(f, libm::sqrt(2.0 * g / surfaces(geometry)), lg)?;
+    Ok(QuadratureOutcome {
+        integral: o.integral * big_r,
+        error_estimate: o.error_estimate * big_r,
+        evaluations: o.evaluations,
+    })
+}
+
+/// ∫₀¹ f(x) dx of a dimensionless interface integrand (x = r/R) that peaks
+/// where the gap and the sagitta meet, x ≈ `width` for thin gaps: [0, 1] is
+/// split at width/4 · 4^k below 1/2, a coarse pass sets the scale, and the
+/// crate's *absolute* tolerance is then [`QUADRATURE_RTOL`] of it (a relative
+/// one). An error estimate above 100 × that, or a non-finite integrand, is
+/// an error. `lg` (m) only labels the message. Shared by eqn (22) and the
+/// unequal pair ([`super::pair`]).
+///
+/// # Errors
+///
+/// `ContactError::Quadrature` when the integrand is not finite or the rule misses its tolerance.
+pub(crate) fn integrate_unit<F: Fn(f64) -> f64 + Copy>(
+    f: F,
+    width: f64,
+    lg: f64,
+) -> Result<QuadratureOutcome, ContactError> {
     let mut cuts = vec![0.0];
-    let w = libm::sqrt(2.0 * g / surfaces(geometry));
-    let mut x = 0.25 * w;
+    let mut x = 0.25 * width;
     while x < 0.5 {
         cuts.push(x);
         x *= 4.0;
@@ -144,8 +171,8 @@ pub fn integral_quadrature(
         )));
     }
     Ok(QuadratureOutcome {
-        integral: total * big_r,
-        error_estimate: err * big_r,
+        integral: total,
+        error_estimate: err,
         evaluations: evals,
     })
 }

@@ -39,11 +39,11 @@
 //!        + q ln((q R_1 + p R_2 + c)/(p − R_2)) − q ln((q + √c)/p)
 //! ```
 //!
-//! One-sided: ∫ r/(Lg + (h_1 + h_2)/2) dr = 2 I(2 Lg). Against a 50-digit
-//! quadrature (mpmath) the closed form keeps 1e-12 for R_1/R_2 ∈ [1 + 1e-9, 64] and
-//! g/R_2 ∈ [1e-4, 100] (worst 4e-12 at ratio 64, g/R_2 = 1e-4; wide gaps lose
-//! digits like the equal-radius form, so above g/R_2 = 10 the integral is
-//! taken by quadrature). For R_1 = R_2 exactly the paper's closed form
+//! One-sided: ∫ r/(Lg + (h_1 + h_2)/2) dr = 2 I(2 Lg). Against a 40- to
+//! 50-digit quadrature (mpmath) the closed form keeps 1.1e-13 for R_1/R_2 ∈
+//! [1 + 1e-9, 64] and g/R_2 ∈ [1e-4, 10]; wider gaps lose digits like the
+//! equal-radius form (3.7e-12 at g/R_2 = 100), so above g/R_2 = 10 the
+//! integral is taken by quadrature. For R_1 = R_2 exactly the paper's closed form
 //! ([`interface::integral_closed_form`]) is used, so the equal-radius
 //! element is the paper's to the last bit.
 
@@ -130,15 +130,15 @@ impl PairInput {
 
 /// Eqn (21) generalised: the interface line at radius r ≤ min(R_1, R_2).
 pub fn interface_length(geometry: GapGeometry, lg: f64, r1: f64, r2: f64, r: f64) -> f64 {
-    let sag = |big_r: f64| {
-        let z = libm::sqrt(((big_r - r) * (big_r + r)).max(0.0));
-        r * r / (big_r + z)
-    };
-    let w = match geometry {
+    lg + weight(geometry) * (interface::sagitta(r1, r) + interface::sagitta(r2, r))
+}
+
+/// The weight w of the two sagittas: ½ one-sided (eqn 21 as printed), 1 two-sphere.
+fn weight(geometry: GapGeometry) -> f64 {
+    match geometry {
         GapGeometry::OneSided => 0.5,
         GapGeometry::TwoSphere => 1.0,
-    };
-    lg + w * (sag(r1) + sag(r2))
+    }
 }
 
 /// The two-sphere integral I(g) in closed form for r1 ≠ r2 (module doc).
@@ -179,36 +179,9 @@ pub fn integral_quadrature(
     let rho = r1.min(r2);
     let (g, a, b) = (lg / rho, r1 / rho, r2 / rho);
     let f = |x: f64| x / interface_length(geometry, g, a, b, x);
-    let mut cuts = vec![0.0];
-    let mut x = 0.25 * libm::sqrt(2.0 * g);
-    while x < 0.5 {
-        cuts.push(x);
-        x *= 4.0;
-    }
-    cuts.extend([0.9, 0.99, 1.0]);
-    let mut coarse = 0.0;
-    for w in cuts.windows(2) {
-        coarse += interface::integrate_guarded(f, w[0], w[1], 1e-6)?.integral;
-    }
-    if !(coarse.is_finite() && coarse > 0.0) {
-        return Err(ContactError::Quadrature(format!(
-            "coarse pass gave {coarse}"
-        )));
-    }
-    let target = interface::QUADRATURE_RTOL * coarse / (cuts.len() - 1) as f64;
-    let (mut total, mut err) = (0.0, 0.0);
-    for w in cuts.windows(2) {
-        let o = interface::integrate_guarded(f, w[0], w[1], target)?;
-        total += o.integral;
-        err += o.error_estimate;
-    }
-    if err.is_nan() || err > 100.0 * interface::QUADRATURE_RTOL * total {
-        return Err(ContactError::Quadrature(format!(
-            "error estimate {err:e} exceeds 100 x {:e} x integral {total:e} (gap {lg} m, radii {r1}, {r2} m)",
-            interface::QUADRATURE_RTOL
-        )));
-    }
-    Ok(total * rho)
+    // Thin gaps: L ≈ g + w x² (1/a + 1/b)/2 peaks at x ≈ √(2g / (w (1/a + 1/b))).
+    let width = libm::sqrt(2.0 * g / (weight(geometry) * (1.0 / a + 1.0 / b)));
+    Ok(interface::integrate_unit(f, width, lg)?.integral * rho)
 }
 
 /// The interface integral of an unequal pair by the reading's method; for
@@ -255,9 +228,12 @@ pub fn pair_parts(input: &PairInput) -> Result<PairParts, ContactError> {
     input.bond.validate("interface")?;
     for k in 0..2 {
         if !(input.rp_m[k].is_finite() && input.rp_m[k] > 0.0) {
-            return Err(
-                RangeError::new("particle radius", input.rp_m[k] * 1e3, "(0, +inf) mm").into(),
-            );
+            return Err(RangeError::new(
+                "particle.diameter_mm (a particle's radius)",
+                input.rp_m[k] * 1e3,
+                "(0, +inf) mm",
+            )
+            .into());
         }
         if !(input.delta_m[k].is_finite() && input.delta_m[k] >= 0.0) {
             return Err(RangeError::new(
@@ -269,7 +245,12 @@ pub fn pair_parts(input: &PairInput) -> Result<PairParts, ContactError> {
         }
     }
     if !(input.gap0_m.is_finite() && input.gap0_m > 0.0) {
-        return Err(RangeError::new("element gap", input.gap0_m * 1e3, "(0, +inf) mm").into());
+        return Err(RangeError::new(
+            "the element's gap (network.min_gap_mm floors it)",
+            input.gap0_m * 1e3,
+            "(0, +inf) mm",
+        )
+        .into());
     }
     let lg = input.gap();
     if lg <= 0.0 {

@@ -420,6 +420,7 @@ pub fn simulate(
                 Ok(crate::network::element_k(
                     &input.network,
                     &c,
+                    crate::network::Films::Uniform,
                     f64::NAN,
                     ri,
                     rj,

@@ -89,17 +89,8 @@ impl Mix {
             3000.0,
             "[500, 3000] kg/m3",
         )?;
-        let v = self.volumetrics(0.0);
-        if v.vfb_percent < 0.0 {
-            return Err(RangeError::new(
-                "mix.air_voids_percent",
-                self.air_voids_percent,
-                format!(
-                    "below the VMA of {:.2} % (no room for binder: VFB would be negative)",
-                    v.vma_percent
-                ),
-            ));
-        }
+        // VMA − V_a = ρ_bulk P_b / ρ_b > 0 for every value in these ranges:
+        // the binder always has room, VFB is in (0, 100].
         Ok(())
     }
 

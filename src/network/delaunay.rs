@@ -281,7 +281,30 @@ impl<'a> Builder<'a> {
             // empty (it lies inside other spheres).
             return Err(DelaunayError::Hidden(qi));
         }
-        // Fallback (degenerate input only): scan for any conflicting tet.
+        // Fallback (degenerate input only; the walk hit its step cap).
+        if self.radii.is_some() {
+            // Weighted: only the tetrahedron containing q (or a ghost that
+            // sees it) decides; a non-conflicting container means q is hidden.
+            for (i, t) in self.t.iter().enumerate() {
+                let i = i as u32;
+                if !t.alive {
+                    continue;
+                }
+                if self.is_ghost(i) {
+                    if self.conflict(i, q, qr) {
+                        return Ok(i);
+                    }
+                } else if (0..4).all(|k| self.orient_replaced(i, k, q) >= 0.0) {
+                    return if self.conflict(i, q, qr) {
+                        Ok(i)
+                    } else {
+                        Err(DelaunayError::Hidden(qi))
+                    };
+                }
+            }
+            return Err(DelaunayError::Hidden(qi));
+        }
+        // Plain: scan for any conflicting tet.
         for (i, t) in self.t.iter().enumerate() {
             if t.alive && self.conflict(i as u32, q, qr) {
                 return Ok(i as u32);

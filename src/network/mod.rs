@@ -162,7 +162,9 @@ pub struct Built {
     /// Rigidity certificate.
     pub rigidity: rigidity::RigidityReport,
     /// Under [`StiffnessRule::TwoParticle`]: each element's parts that do not
-    /// depend on the matrix modulus (empty under the other rules).
+    /// depend on the matrix modulus (empty under the other rules), from the
+    /// contact input and films `build` was given; a Marshall run on this
+    /// network must use the same scenario (the pipeline always does).
     #[serde(skip)]
     pub pairs: Vec<crate::contact::pair::PairParts>,
 }
@@ -198,6 +200,7 @@ pub fn pair_input(
 pub fn element_k(
     cfg: &NetworkConfig,
     base: &crate::contact::ContactInput,
+    films: Films,
     uniform_k: f64,
     ri: f64,
     rj: f64,
@@ -206,7 +209,7 @@ pub fn element_k(
     match cfg.stiffness {
         StiffnessRule::Uniform => Ok(uniform_k),
         StiffnessRule::TwoParticle => {
-            let pi = pair_input(cfg, base, Films::Uniform, [ri, rj], gap);
+            let pi = pair_input(cfg, base, films, [ri, rj], gap);
             Ok(crate::contact::pair::pair_parts(&pi)?.k_total(base.bond))
         }
         StiffnessRule::GapDependent => {
@@ -280,7 +283,7 @@ pub fn build(
             pairs.push(parts);
             parts.k_total(base.bond)
         } else {
-            element_k(cfg, base, uniform_k, r[0], r[1], e.gap)?
+            element_k(cfg, base, films, uniform_k, r[0], r[1], e.gap)?
         };
         elements.push(e);
     }

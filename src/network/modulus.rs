@@ -16,6 +16,7 @@
 
 use super::{Element, Network};
 use crate::solver::{Dofs, LinearSolver, SolveError, SolverConfig, amg, assemble};
+
 use serde::Serialize;
 
 /// The strain of the numerical compression (the problem is linear).
@@ -46,29 +47,65 @@ pub fn affine(elements: &[Element], v: f64) -> f64 {
         / (6.0 * v)
 }
 
+/// Why the uniaxial compression could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModulusError {
+    /// A platen holds no node, or the two platens share nodes.
+    #[error(
+        "the uniaxial compression needs nodes within {band_mm} mm of each end face and none in both: found {top} at the top, {bottom} at the bottom, {shared} in both (a specimen taller than twice the platen depth, with particles at both ends)"
+    )]
+    Platens {
+        /// Platen depth, mm.
+        band_mm: f64,
+        /// Nodes of the upper platen.
+        top: usize,
+        /// Nodes of the lower platen.
+        bottom: usize,
+        /// Nodes in both.
+        shared: usize,
+    },
+    /// The solve failed (a mechanism, or no convergence).
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+}
+
+impl ModulusError {
+    /// Is this the user's input (exit code 2)?
+    pub fn is_input(&self) -> bool {
+        matches!(self, ModulusError::Platens { .. })
+    }
+}
+
 /// Both estimates for the network in the cylinder of radius `radius` and
 /// height `height` (m), platens `band` (m) deep.
 ///
 /// # Errors
 ///
-/// `SolveError` when the compressed network is singular or the solve does
-/// not converge.
+/// `ModulusError` when a platen holds no node or the platens overlap, or
+/// the compressed network is singular or its solve does not converge.
 pub fn modulus(
     net: &Network,
     radius: f64,
     height: f64,
     band: f64,
     solver: &SolverConfig,
-) -> Result<Modulus, SolveError> {
+) -> Result<Modulus, ModulusError> {
     let n = net.nodes.len();
     let area = std::f64::consts::PI * radius * radius;
     let affine_pa = affine(&net.elements, area * height);
-    let top: Vec<usize> = (0..n)
-        .filter(|&i| net.nodes[i][1] >= 0.5 * height - band)
-        .collect();
-    let bottom: Vec<usize> = (0..n)
-        .filter(|&i| net.nodes[i][1] <= -0.5 * height + band)
-        .collect();
+    let on_top = |i: usize| net.nodes[i][1] >= 0.5 * height - band;
+    let on_bottom = |i: usize| net.nodes[i][1] <= -0.5 * height + band;
+    let top: Vec<usize> = (0..n).filter(|&i| on_top(i)).collect();
+    let bottom: Vec<usize> = (0..n).filter(|&i| on_bottom(i)).collect();
+    let shared = top.iter().filter(|&&i| on_bottom(i)).count();
+    if top.is_empty() || bottom.is_empty() || shared > 0 {
+        return Err(ModulusError::Platens {
+            band_mm: band * 1e3,
+            top: top.len(),
+            bottom: bottom.len(),
+            shared,
+        });
+    }
     let mut fixed = vec![false; 3 * n];
     let mut x = vec![0.0; 3 * n];
     for &i in top.iter().chain(&bottom) {
@@ -76,14 +113,25 @@ pub fn modulus(
         x[3 * i + 1] = -STRAIN * net.nodes[i][1];
     }
     // Rigid-body modes left by frictionless platens: translation in x and z
-    // (hold one node) and rotation about y (hold a second node's x).
-    let (a, b) = (
-        top.first().copied().unwrap_or(0),
-        bottom.first().copied().unwrap_or(0),
-    );
+    // (hold node a) and rotation about y (hold node b, the platen node
+    // farthest from a across the axis, in the direction that rotation
+    // would move it: b − a ⟂ y, so ω × (b − a) is (ω Δz, −ω Δx)).
+    let a = top[0];
+    let pa = net.nodes[a];
+    let b = top
+        .iter()
+        .chain(&bottom)
+        .copied()
+        .max_by(|&i, &j| {
+            let d =
+                |k: usize| (net.nodes[k][0] - pa[0]).powi(2) + (net.nodes[k][2] - pa[2]).powi(2);
+            d(i).total_cmp(&d(j)).then(j.cmp(&i))
+        })
+        .unwrap_or(a);
+    let (dx, dz) = (net.nodes[b][0] - pa[0], net.nodes[b][2] - pa[2]);
     fixed[3 * a] = true;
     fixed[3 * a + 2] = true;
-    fixed[3 * b] = true;
+    fixed[3 * b + if dz.abs() >= dx.abs() { 0 } else { 2 }] = true;
     let dofs = Dofs::new(&fixed);
     let (lower, coupling) = assemble(&net.elements, &dofs);
     let mut rhs = vec![0.0; dofs.n_free];

@@ -84,32 +84,44 @@ pub fn sieve_csv(a: &Analysis) -> String {
 /// # Errors
 ///
 /// `IoError` when the chart cannot be drawn.
-pub fn sieve_svg(a: &Analysis) -> Result<String, crate::io::IoError> {
-    let curve = |f: fn(&crate::specimen::sieve::SieveRow) -> f64| -> Vec<(f64, f64)> {
-        a.rows.iter().map(|r| (r.sieve_mm, f(r))).collect()
-    };
+pub fn sieve_svg(
+    a: &Analysis,
+    g: &crate::material::Gradation,
+) -> Result<String, crate::io::IoError> {
+    let target: Vec<(f64, f64)> = g
+        .sieves_mm
+        .iter()
+        .copied()
+        .zip(g.passing_percent.iter().copied())
+        .collect();
+    let mut series = vec![Series {
+        name: "target (gradation)".into(),
+        points: target,
+    }];
+    if !a.rows.is_empty() {
+        series.push(Series {
+            name: "generated (specimen)".into(),
+            points: a
+                .rows
+                .iter()
+                .map(|r| (r.sieve_mm, r.generated_percent))
+                .collect(),
+        });
+    }
     crate::io::svg::line_chart(
         "sieve.svg",
         &Chart {
             title: format!(
-                "Sieve analysis of the specimen ({} particles >= {} mm; worst difference {:.2} points)",
+                "Sieve analysis of the specimen ({} particles >= {} mm; worst difference {:.2} points over {} sieves)",
                 a.particles,
                 crate::numfmt::fmt_num(a.smallest_mm),
-                a.worst_difference_points
+                a.worst_difference_points,
+                a.rows.len()
             ),
             x_label: "sieve (mm)".into(),
             y_label: "mass passing (%)".into(),
             log_x: true,
-            series: vec![
-                Series {
-                    name: "target (gradation)".into(),
-                    points: curve(|r| r.target_percent),
-                },
-                Series {
-                    name: "generated (specimen)".into(),
-                    points: curve(|r| r.generated_percent),
-                },
-            ],
+            series,
             markers: Vec::new(),
             marker_label: String::new(),
         },
@@ -120,12 +132,12 @@ pub fn sieve_svg(a: &Analysis) -> Result<String, crate::io::IoError> {
 ///
 /// # Errors
 ///
-/// `SolveError` when the compressed network is singular or does not converge.
+/// `ModulusError` when a platen is empty or the compressed network's solve fails.
 pub fn modulus(
     sc: &Scenario,
     sp: &Specimen,
     built: &Built,
-) -> Result<Modulus, crate::solver::SolveError> {
+) -> Result<Modulus, crate::network::modulus::ModulusError> {
     let band = 2.0 * sp.radii.iter().copied().fold(0.0, f64::max);
     crate::network::modulus::modulus(
         &built.network,

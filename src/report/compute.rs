@@ -89,6 +89,10 @@ pub struct ModulusSection {
     pub f_elastic_kn: f64,
     /// Table 4's force without film at 3.8 mm (the paper's value, an input here), kN.
     pub f_table4_kn: f64,
+    /// Nodes of the network.
+    pub nodes: usize,
+    /// Elements of the network.
+    pub elements: usize,
 }
 
 /// Table 4, no film, F at 3.8 mm (kN): the paper's number the implied
@@ -245,6 +249,8 @@ fn modulus_section(
         modulus,
         f_elastic_kn: o.summary.force_at_3_8mm_kn.unwrap_or(f64::NAN),
         f_table4_kn: TABLE4_NO_FILM_KN,
+        nodes: built.stats.nodes,
+        elements: built.stats.elements,
     })
 }
 

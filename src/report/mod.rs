@@ -30,9 +30,9 @@ pub enum ReportError {
     /// A specimen, network or Marshall run failed.
     #[error(transparent)]
     Pipeline(#[from] crate::pipeline::PipelineError),
-    /// A linear solve failed (the network's modulus).
+    /// The network's modulus could not be measured.
     #[error(transparent)]
-    Solve(#[from] crate::solver::SolveError),
+    Modulus(#[from] crate::network::modulus::ModulusError),
     /// A file the report includes could not be read.
     #[error("{path}: {source}")]
     Read {

@@ -353,11 +353,13 @@ fn modulus(md: &mut String, d: &ReportData) {
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "Extension (issue 13), information, no verdict. The paper's specimen (1012 equal spheres, 4812 elements) with every element at the \
+        "Extension (issue 13), information, no verdict. The paper's specimen ({} equal spheres, {} elements) with every element at the \
          two-particle stiffness of Table 2 without film, k = {} N/m. Affine (Voigt) estimate for central springs E_aff = Σ k ℓ² / (6V) \
          (ν = 1/4); uniaxial: a numerical compression between frictionless platens one particle deep (`network::modulus`, \
          `asphalt-dem specimen --modulus`). The network is linear in a uniform k, so the rate-independent Marshall force \
          (`marshall.modulus: table2`, `formulation: secant`, bands, small strain) scales with it: Table 4's {} kN needs k × {:.3}.",
+        m.nodes,
+        m.elements,
         num(m.k_table2),
         num(m.f_table4_kn),
         factor
