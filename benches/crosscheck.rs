@@ -5,6 +5,10 @@
 //! iterative one (PCG + smoothed aggregation); prints wall times, the forces'
 //! relative difference and LAMMPS' time over ours (iterative), all measured
 //! in the same run. Needs `lmp` and `yade`. Run: `cargo bench --bench crosscheck`.
+//! `-- --curve [--write]`: instead, the whole loading curve to 3.8 mm in
+//! both engines (three element laws); `--write` stores docs/crosscheck-curve.json.
+//! `-- --mpi`: instead, LAMMPS under `mpirun -np 1` and `-np 2` at 10^4
+//! nodes (10^5 with `CROSSCHECK_BENCH_1E5=1`) against ours.
 //! `-- --graded`: instead, the graded preset (`scenarios/graded-ac16.yaml`,
 //! 1 mm cut-off, extension of issue 13) against LAMMPS, with its agreement.
 
@@ -50,9 +54,134 @@ fn graded() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// LAMMPS under `mpirun -np 1` and `-np 2` at 10^4 (and 10^5 with
+/// `CROSSCHECK_BENCH_1E5=1`) nodes against ours (issue 15, item 5).
+fn mpi() {
+    println!(
+        "| nodes | elements | ours s | LAMMPS np=1 s | LAMMPS np=2 s | np=1 / ours | np=2 / ours | rel F ours vs np=1 | rel F np=1 vs np=2 |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let mut sizes = vec![10_000usize];
+    if std::env::var("CROSSCHECK_BENCH_1E5").is_ok_and(|v| v == "1") {
+        sizes.push(100_000);
+    }
+    for n in sizes {
+        let sc = common::scaled(n);
+        let case = default_case(&sc).expect("case");
+        let (f_ours, _, t_ours) = ours_with(&case, &sc.solver).expect("ours");
+        let dir = std::env::temp_dir().join(format!("asphalt-dem-bench-mpi-{n}"));
+        let l1 = run_lammps(&case, &dir, 1, Duration::from_secs(3600)).expect("lammps np1");
+        let l2 = run_lammps(&case, &dir, 2, Duration::from_secs(3600)).expect("lammps np2");
+        println!(
+            "| {n} | {} | {t_ours:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1e} | {:.1e} |",
+            case.network.elements.len(),
+            l1.seconds,
+            l2.seconds,
+            l1.seconds / t_ours,
+            l2.seconds / t_ours,
+            ((f_ours - l1.force_top) / l1.force_top).abs(),
+            ((l2.force_top - l1.force_top) / l1.force_top).abs()
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// The whole loading curve (issue 15): the paper's specimen in 10
+/// increments to 3.8 mm — rate-independent elements, the gap-dependent
+/// secant curve with a 50 µm film, the hereditary curve — in LAMMPS (np 1
+/// and 2) and YADE; `--write` stores the rows in docs/crosscheck-curve.json
+/// (the report's curve section).
+fn curve(write: bool) {
+    use asphalt_dem::crosscheck::{
+        LAMMPS_CURVE_TOL, YADE_CURVE_TOL, compare_curve, curve_check, run_lammps_curve,
+        run_yade_curve,
+    };
+    let cases: [(&str, &[&str]); 3] = [
+        (
+            "rate-independent (table2, secant)",
+            &["marshall.modulus=table2", "marshall.formulation=secant"],
+        ),
+        (
+            "gap-dependent secant, 50 um film",
+            &[
+                "network.stiffness=gap_dependent",
+                "film.thickness_um=50",
+                "marshall.formulation=secant",
+            ],
+        ),
+        (
+            "hereditary (canonical modulus)",
+            &["marshall.formulation=hereditary"],
+        ),
+    ];
+    println!(
+        "| case | engine | increments | u mm | worst rel F | rel u (last) | converged | required | pass | engine s | ours s |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut rows = Vec::new();
+    for (name, sets) in cases {
+        let sets: Vec<String> = sets.iter().map(|s| (*s).to_owned()).collect();
+        let sc = asphalt_dem::scenario::Scenario::from_yaml("bench", "", &sets).expect("scenario");
+        let cc = curve_check(&sc, 10, 3.8).expect("ours");
+        let dir = std::env::temp_dir().join("asphalt-dem-bench-curve");
+        let mut runs = Vec::new();
+        for np in [1usize, 2] {
+            let t0 = std::time::Instant::now();
+            let e = run_lammps_curve(
+                &cc,
+                &dir.join(format!("lammps{np}")),
+                np,
+                Duration::from_secs(3600),
+            )
+            .expect("lammps");
+            runs.push((
+                compare_curve(&format!("lammps np={np}"), name, &cc, &e, LAMMPS_CURVE_TOL),
+                t0.elapsed().as_secs_f64(),
+            ));
+        }
+        let t0 = std::time::Instant::now();
+        let e = run_yade_curve(&cc, &dir.join("yade"), Duration::from_secs(3600)).expect("yade");
+        runs.push((
+            compare_curve("yade", name, &cc, &e, YADE_CURVE_TOL),
+            t0.elapsed().as_secs_f64(),
+        ));
+        for (c, t) in runs {
+            println!(
+                "| {name} | {} {} | {} | {} | {:.2e} | {:.2e} | {} | {:e} | {} | {t:.1} | {:.2} |",
+                c.engine,
+                c.version,
+                c.points,
+                c.u_mm,
+                c.worst_rel_force,
+                c.rel_displacement,
+                c.converged,
+                c.tolerance,
+                c.pass,
+                cc.seconds
+            );
+            rows.push(c);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    if write {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/crosscheck-curve.json");
+        std::fs::write(&path, serde_json::to_string_pretty(&rows).expect("json")).expect("write");
+        println!("wrote {}", path.display());
+    }
+}
+
 fn main() {
+    if std::env::args().any(|a| a == "--curve") {
+        curve(std::env::args().any(|a| a == "--write"));
+        return;
+    }
     if std::env::args().any(|a| a == "--graded") {
         graded();
+        return;
+    }
+    if std::env::args().any(|a| a == "--mpi") {
+        mpi();
         return;
     }
     println!(

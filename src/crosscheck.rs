@@ -220,6 +220,17 @@ pub fn run_lammps(
     np: usize,
     limit: Duration,
 ) -> Result<EngineResult, CrossError> {
+    run_lammps_script(case, dir, np, limit, decks::lammps::input_script(case))
+}
+
+/// [`run_lammps`] with a given input script (one step or a curve).
+fn run_lammps_script(
+    case: &LoadCase,
+    dir: &Path,
+    np: usize,
+    limit: Duration,
+    script: String,
+) -> Result<EngineResult, CrossError> {
     let lmp = which("lmp").ok_or(CrossError::Missing {
         engine: "lammps",
         program: "lmp".into(),
@@ -232,10 +243,7 @@ pub fn run_lammps(
                 "network.data".into(),
                 decks::lammps::data_file(case).into_bytes(),
             ),
-            (
-                "in.network".into(),
-                decks::lammps::input_script(case).into_bytes(),
-            ),
+            ("in.network".into(), script.into_bytes()),
         ],
     )?;
     let log = dir.join(format!("run-np{np}.log"));
@@ -307,6 +315,16 @@ pub fn run_lammps(
 ///
 /// `CrossError` when an engine is missing or fails, a deck cannot be written, or our own solve fails.
 pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineResult, CrossError> {
+    run_yade_json(case, dir, limit, decks::yade::network_json(case))
+}
+
+/// [`run_yade`] with a given `network.json` (one step or a curve).
+fn run_yade_json(
+    case: &LoadCase,
+    dir: &Path,
+    limit: Duration,
+    json: String,
+) -> Result<EngineResult, CrossError> {
     let yade = which("yade").ok_or(CrossError::Missing {
         engine: "yade",
         program: "yade".into(),
@@ -315,10 +333,7 @@ pub fn run_yade(case: &LoadCase, dir: &Path, limit: Duration) -> Result<EngineRe
         dir,
         "crosscheck-yade",
         &[
-            (
-                "network.json".into(),
-                decks::yade::network_json(case).into_bytes(),
-            ),
+            ("network.json".into(), json.into_bytes()),
             ("run.py".into(), decks::yade::RUN_PY.as_bytes().to_vec()),
         ],
     )?;
@@ -436,6 +451,11 @@ pub const LAMMPS_TOL: f64 = 1e-6;
 /// Required relative agreement with YADE (its damped relaxation stops at an
 /// unbalanced-force ratio of 1e-9).
 pub const YADE_TOL: f64 = 1e-5;
+/// Required relative agreement with LAMMPS along a loading curve (issue 15:
+/// at every increment, up to the Marshall end point).
+pub const LAMMPS_CURVE_TOL: f64 = 1e-9;
+/// Required relative agreement with YADE along a loading curve.
+pub const YADE_CURVE_TOL: f64 = 1e-6;
 /// Bar stiffness of the lattice cases, N/m (Table 2, no film).
 pub const LATTICE_K: f64 = 7.15e4;
 /// Lattice constant of the lattice cases, m.
@@ -749,4 +769,297 @@ pub fn central_virial(case: &LoadCase, positions: &[[f64; 3]], a: f64) -> [[f64;
         }
     }
     s
+}
+
+/// The whole loading curve of a scenario, to compare with the engines
+/// (issue 15): our co-rotational Marshall curve in `points` increments to
+/// `u_mm`, with each increment's springs, on the scenario's specimen under
+/// its bands.
+#[derive(Debug, Clone)]
+pub struct CurveCheck {
+    /// The network and heads (u = the last increment).
+    pub case: LoadCase,
+    /// The increments: displacement and springs.
+    pub increments: Vec<decks::lammps::Increment>,
+    /// Our force on the upper head after each increment, N.
+    pub ours: Vec<f64>,
+    /// Our node displacements after the last increment, m (3 per node).
+    pub ours_u: Vec<f64>,
+    /// Our wall time, s.
+    pub seconds: f64,
+}
+
+/// Build the curve check: the scenario's network, `marshall.geometry:
+/// corotational` (needs `boundary: bands`) with its formulation and
+/// modulus, `points` steps to `u_mm`.
+///
+/// # Errors
+///
+/// `CrossError` when the network or our curve fails (a bad scenario is the
+/// user's input).
+pub fn curve_check(
+    sc: &crate::scenario::Scenario,
+    points: usize,
+    u_mm: f64,
+) -> Result<CurveCheck, CrossError> {
+    let mut s = sc.clone();
+    s.marshall.geometry = crate::marshall::Geometry::Corotational;
+    s.marshall.steps = points;
+    s.marshall.max_displacement_mm = u_mm;
+    let (_, built) = crate::pipeline::specimen_and_network(&s)?;
+    let t0 = Instant::now();
+    let o = crate::pipeline::simulate_path(
+        &s,
+        built,
+        Some(crate::marshall::run::run_corotational_recording),
+    )?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let c = &o.curve;
+    let increments = c
+        .springs
+        .iter()
+        .zip(c.u.iter().skip(1))
+        .map(|(sp, &u)| decks::lammps::Increment {
+            u,
+            springs: sp.clone(),
+        })
+        .collect();
+    let ours_u = c
+        .displacement
+        .iter()
+        .flat_map(|d| d.iter().copied())
+        .collect();
+    Ok(CurveCheck {
+        case: LoadCase {
+            network: o.built.network,
+            top: o.heads.top,
+            bottom: o.heads.bottom,
+            u: u_mm * 1e-3,
+            rollers: Vec::new(),
+            affine: None,
+        },
+        increments,
+        ours: c.f_top[1..].to_vec(),
+        ours_u,
+        seconds,
+    })
+}
+
+/// An engine's curve: the upper-head force per increment, the final
+/// positions, whether every increment met the engine's own criterion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngineCurve {
+    /// Upper-head force after each increment, N.
+    pub force_top: Vec<f64>,
+    /// Lower-head force after each increment, N.
+    pub force_bottom: Vec<f64>,
+    /// Every increment converged on the engine's own criterion.
+    pub converged: bool,
+    /// The final result (last increment) as a single-step answer.
+    pub last: EngineResult,
+}
+
+/// `ASPHALT_DEM_STEP k top bottom …` lines in order.
+fn step_lines(text: &str) -> Vec<(f64, f64)> {
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix("ASPHALT_DEM_STEP"))
+        .filter_map(|rest| {
+            let v: Vec<f64> = rest
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            (v.len() >= 3).then(|| (v[1], v[2]))
+        })
+        .collect()
+}
+
+/// Run LAMMPS on the curve in `dir` with `np` processes.
+///
+/// # Errors
+///
+/// `CrossError` when LAMMPS is missing or fails, or prints fewer increments.
+pub fn run_lammps_curve(
+    cc: &CurveCheck,
+    dir: &Path,
+    np: usize,
+    limit: Duration,
+) -> Result<EngineCurve, CrossError> {
+    let script = decks::lammps::curve_script(&cc.case, &cc.increments);
+    let last = run_lammps_script(&cc.case, dir, np, limit, script)?;
+    let log = dir.join(format!("run-np{np}.log"));
+    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
+        engine: "lammps",
+        path: log.display().to_string(),
+        source,
+    })?;
+    let steps = step_lines(&text);
+    // Each minimisation's stopping criterion precedes its STEP line.
+    let mut criteria = Vec::new();
+    let mut current = "";
+    for l in text.lines() {
+        if let Some(c) = l.trim().strip_prefix("Stopping criterion = ") {
+            current = c;
+        }
+        if l.trim().starts_with("ASPHALT_DEM_STEP") {
+            criteria.push(current == "force tolerance");
+        }
+    }
+    engine_curve(cc, steps, criteria.iter().all(|c| *c), last, "lammps", &log)
+}
+
+/// Run YADE on the curve in `dir`.
+///
+/// # Errors
+///
+/// `CrossError` when YADE is missing or fails, or prints fewer increments.
+pub fn run_yade_curve(
+    cc: &CurveCheck,
+    dir: &Path,
+    limit: Duration,
+) -> Result<EngineCurve, CrossError> {
+    let json = decks::yade::curve_json(&cc.case, &cc.increments);
+    let last = run_yade_json(&cc.case, dir, limit, json)?;
+    let log = dir.join("run.log");
+    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
+        engine: "yade",
+        path: log.display().to_string(),
+        source,
+    })?;
+    let steps = step_lines(&text);
+    let all_ok = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("ASPHALT_DEM_STEP"))
+        .all(|rest| rest.trim_end().ends_with(" 1"));
+    let converged = last.converged && all_ok;
+    engine_curve(cc, steps, converged, last, "yade", &log)
+}
+
+fn engine_curve(
+    cc: &CurveCheck,
+    steps: Vec<(f64, f64)>,
+    converged: bool,
+    last: EngineResult,
+    engine: &'static str,
+    log: &Path,
+) -> Result<EngineCurve, CrossError> {
+    if steps.len() != cc.increments.len() {
+        return Err(CrossError::Failed {
+            engine,
+            why: format!(
+                "printed {} of {} increments",
+                steps.len(),
+                cc.increments.len()
+            ),
+            log: log.display().to_string(),
+        });
+    }
+    Ok(EngineCurve {
+        force_top: steps.iter().map(|s| s.0).collect(),
+        force_bottom: steps.iter().map(|s| s.1).collect(),
+        converged,
+        last,
+    })
+}
+
+/// One engine's agreement with our curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CurveComparison {
+    /// Engine (and process count).
+    pub engine: String,
+    /// Case name.
+    pub case: String,
+    /// Increments.
+    pub points: usize,
+    /// Final head displacement, mm.
+    pub u_mm: f64,
+    /// (u mm, ours N, engine N, relative difference) per increment.
+    pub rows: Vec<[f64; 4]>,
+    /// Largest relative force difference over the increments.
+    pub worst_rel_force: f64,
+    /// max |Δ displacement| / max |our displacement| after the last increment.
+    pub rel_displacement: f64,
+    /// Every increment converged.
+    pub converged: bool,
+    /// Required agreement.
+    pub tolerance: f64,
+    /// Within the tolerance at every increment and converged.
+    pub pass: bool,
+    /// Engine version.
+    pub version: String,
+}
+
+/// Compare an engine's curve with ours.
+pub fn compare_curve(
+    engine: &str,
+    name: &str,
+    cc: &CurveCheck,
+    e: &EngineCurve,
+    tol: f64,
+) -> CurveComparison {
+    let rows: Vec<[f64; 4]> = cc
+        .increments
+        .iter()
+        .zip(&cc.ours)
+        .zip(&e.force_top)
+        .map(|((inc, &o), &f)| [inc.u * 1e3, o, f, ((f - o) / o).abs()])
+        .collect();
+    let worst = rows.iter().map(|r| r[3]).fold(0.0, f64::max);
+    let last = compare(
+        engine,
+        name,
+        &cc.case,
+        &(
+            cc.ours.last().copied().unwrap_or(f64::NAN),
+            cc.ours_u.clone(),
+            0.0,
+        ),
+        &e.last,
+        tol,
+        Path::new(""),
+    );
+    let pass = e.converged && worst <= tol && last.rel_displacement <= tol;
+    CurveComparison {
+        engine: engine.to_owned(),
+        case: name.to_owned(),
+        points: rows.len(),
+        u_mm: cc.case.u * 1e3,
+        rows,
+        worst_rel_force: worst,
+        rel_displacement: last.rel_displacement,
+        converged: e.converged,
+        tolerance: tol,
+        pass,
+        version: e.last.version.clone(),
+    }
+}
+
+/// The curve comparisons as a text table: every increment, then each
+/// engine's worst difference.
+pub fn curve_rows_text(rows: &[CurveComparison]) -> String {
+    let mut o = format!(
+        "{:<14} {:>8} {:>24} {:>24} {:>10}\n",
+        "engine", "u mm", "ours F_top N", "engine F_top N", "rel F"
+    );
+    for r in rows {
+        for x in &r.rows {
+            o.push_str(&format!(
+                "{:<14} {:>8.4} {:>24.15e} {:>24.15e} {:>10.2e}\n",
+                r.engine, x[0], x[1], x[2], x[3]
+            ));
+        }
+    }
+    for r in rows {
+        o.push_str(&format!(
+            "{}: {} increments to {} mm, worst rel F {:.2e}, rel u (last) {:.2e}, converged {}, required {:e}: {}\n",
+            r.engine,
+            r.points,
+            r.u_mm,
+            r.worst_rel_force,
+            r.rel_displacement,
+            r.converged,
+            r.tolerance,
+            if r.pass { "pass" } else { "FAIL" }
+        ));
+    }
+    o
 }

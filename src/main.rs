@@ -136,6 +136,15 @@ enum Command {
         /// Print JSON.
         #[arg(long)]
         json: bool,
+        /// Compare the whole loading curve instead of one small step: our
+        /// co-rotational Marshall curve (the scenario's modulus and
+        /// formulation) in this many increments, each increment re-solved by
+        /// the engines with the springs our step used.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
+        points: Option<u32>,
+        /// End of the loading curve, mm (default: marshall.max_displacement_mm).
+        #[arg(long, requires = "points")]
+        u_mm: Option<f64>,
     },
     /// Regenerate the verification report (REPORT.md and its figures).
     Report {
@@ -504,6 +513,65 @@ fn crosscheck(
     Ok(())
 }
 
+/// `crosscheck --points N [--u-mm U]`: the whole loading curve (issue 15).
+fn crosscheck_curve(
+    engine: Engines,
+    sc: &ScenarioArgs,
+    out: &Path,
+    mpi: Option<u32>,
+    as_json: bool,
+    points: u32,
+    u_mm: Option<f64>,
+) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let u = u_mm.unwrap_or(s.marshall.max_displacement_mm);
+    prepare_out::<&str>(out, &[])?;
+    let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
+    let limit = std::time::Duration::from_secs(3600);
+    let curve = cc::curve_check(&s, points as usize, u)?;
+    let name = format!(
+        "{} ({:?}, {:?}, {:?} stiffness)",
+        s.name, s.marshall.modulus, s.marshall.formulation, s.network.stiffness
+    );
+    let mut rows = Vec::new();
+    if do_lammps {
+        let mut nps = vec![1];
+        nps.extend(mpi.map(|n| n as usize));
+        for np in nps {
+            let dir = out.join(format!("lammps-curve-np{np}"));
+            let e = cc::run_lammps_curve(&curve, &dir, np, limit)?;
+            rows.push(cc::compare_curve(
+                &format!("lammps np={np}"),
+                &name,
+                &curve,
+                &e,
+                cc::LAMMPS_CURVE_TOL,
+            ));
+        }
+    }
+    if do_yade {
+        let e = cc::run_yade_curve(&curve, &out.join("yade-curve"), limit)?;
+        rows.push(cc::compare_curve(
+            "yade",
+            &name,
+            &curve,
+            &e,
+            cc::YADE_CURVE_TOL,
+        ));
+    }
+    if as_json {
+        outln!("{}", json(&rows)?);
+    } else {
+        out!("{}", cc::curve_rows_text(&rows));
+    }
+    if rows.iter().any(|r| !r.pass) {
+        return Err(Failure::Other(
+            "cross-check failed: an increment is outside its tolerance or did not converge".into(),
+        ));
+    }
+    Ok(())
+}
+
 fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
     prepare_out(out, asphalt_dem::report::FILE_NAMES)?;
     let files = asphalt_dem::report::build(cases)?;
@@ -572,6 +640,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
             out,
             mpi,
             json,
+            points: Some(points),
+            u_mm,
+        } => crosscheck_curve(engine, &sc, &out, mpi, json, points, u_mm),
+        Command::Crosscheck {
+            engine,
+            sc,
+            out,
+            mpi,
+            json,
+            ..
         } => crosscheck(engine, &sc, &out, mpi, json),
         Command::Report { out, cases } => report(&out, &cases),
         Command::Sweep { sc, out } => sweep_run(&sc, &out),

@@ -34,7 +34,11 @@ fn fcc_block(n: usize) -> (f64, f64, f64) {
     // Platen area: the block's section, as a circle of the same area.
     let radius = side / std::f64::consts::PI.sqrt();
     let m = modulus(&net, radius, side, 0.25 * a, &SolverConfig::default()).unwrap();
-    let bonds_l2: f64 = net.elements.iter().map(|e| e.k_n * e.length * e.length).sum();
+    let bonds_l2: f64 = net
+        .elements
+        .iter()
+        .map(|e| e.k_n * e.length * e.length)
+        .sum();
     // The affine formula is its definition: Σ k ℓ² / (6V).
     assert!(common::rel_diff(m.affine_pa, bonds_l2 / (6.0 * side.powi(3))) <= 1e-14);
     (m.uniaxial_pa, m.poisson_ratio, m.affine_pa)

@@ -4,6 +4,7 @@
 //! use), `bond_style harmonic` with one bond type per element (harmonic
 //! energy is K (r − r0)², so K = k_n / 2, and r0 is per type), `special_bonds
 //! lj/coul 0 1 1` and `bond_style` before `read_data`, `pair_style none`,
+//! `boundary s s s` (shrink-wrapped: any displacement holds),
 //! `comm_modify cutoff` above the longest element (MPI runs otherwise lose
 //! bond atoms). The upper head is applied with `displace_atoms` (a `fix move`
 //! is ignored by `minimize`), both heads are held by `fix setforce 0 0 0`,
@@ -27,9 +28,7 @@ pub const FTOL: f64 = 1e-10;
 /// region stops at a force norm of 8.1e-10 N.
 pub fn force_tolerance(c: &LoadCase) -> f64 {
     let kmax = c.network.elements.iter().map(|e| e.k_n).fold(0.0, f64::max);
-    #[allow(clippy::cast_precision_loss, reason = "an atom count, far below 2^52")]
-    let atoms = c.network.nodes.len() as f64;
-    FTOL * (kmax * c.u.abs()).max(1.0) * (atoms / 1012.0).sqrt().max(1.0)
+    FTOL * (kmax * c.u.abs()).max(1.0) * atoms_factor(c)
 }
 
 /// Particle density in the data file, kg/m³ (granite; masses play no part
@@ -105,6 +104,87 @@ fn id_list(ids: &[u32]) -> String {
 
 /// The input script `in.network`.
 pub fn input_script(c: &LoadCase) -> String {
+    let mut s = preamble(c, "quasi-static diametral compression, one load step");
+    let _ = writeln!(s, "displace_atoms top move 0 0 {} units box", f(-c.u));
+    fixes_and_minimiser(&mut s, c);
+    let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(force_tolerance(c)));
+    reactions(&mut s);
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_TOP_Z ${{sftz}}\"");
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
+    final_dump(&mut s);
+    s
+}
+
+/// One increment of a loading curve: the upper head's total displacement
+/// (m, downwards) and every bond's spring (stiffness N/m, rest length m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Increment {
+    /// Head displacement after the increment, m.
+    pub u: f64,
+    /// Per element: [k_n, rest length].
+    pub springs: Vec<[f64; 2]>,
+}
+
+/// The input script of a loading curve: per increment, the bonds whose
+/// spring changed get new `bond_coeff` (K = k/2, r0), the upper head moves
+/// by the increment (`displace_atoms`), a minimisation to the force
+/// tolerance at that size, and a line `ASPHALT_DEM_STEP k F_top F_bottom`.
+pub fn curve_script(c: &LoadCase, increments: &[Increment]) -> String {
+    let mut s = preamble(
+        c,
+        &format!(
+            "quasi-static diametral compression, {} increments",
+            increments.len()
+        ),
+    );
+    fixes_and_minimiser(&mut s, c);
+    reactions(&mut s);
+    let atoms_factor = atoms_factor(c);
+    let mut u_prev = 0.0;
+    let mut prev: Vec<[f64; 2]> = c
+        .network
+        .elements
+        .iter()
+        .map(|e| [e.k_n, e.length])
+        .collect();
+    for (k, inc) in increments.iter().enumerate() {
+        let _ = writeln!(s, "# increment {}: u = {} m", k + 1, f(inc.u));
+        for (b, (new, old)) in inc.springs.iter().zip(&prev).enumerate() {
+            #[allow(clippy::float_cmp, reason = "an unchanged spring is written once")]
+            if new != old {
+                let _ = writeln!(s, "bond_coeff {} {} {}", b + 1, f(0.5 * new[0]), f(new[1]));
+            }
+        }
+        let _ = writeln!(
+            s,
+            "displace_atoms top move 0 0 {} units box",
+            f(u_prev - inc.u)
+        );
+        let kmax = inc.springs.iter().map(|p| p[0]).fold(0.0, f64::max);
+        let ftol = FTOL * (kmax * inc.u.abs()).max(1.0) * atoms_factor;
+        let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(ftol));
+        let _ = writeln!(
+            s,
+            "print \"ASPHALT_DEM_STEP {} ${{sftz}} ${{sfbz}}\"",
+            k + 1
+        );
+        u_prev = inc.u;
+        prev.clone_from(&inc.springs);
+    }
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_TOP_Z ${{sftz}}\"");
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
+    final_dump(&mut s);
+    s
+}
+
+/// √(atoms/1012), at least 1: the force norm's round-off floor grows with it.
+fn atoms_factor(c: &LoadCase) -> f64 {
+    #[allow(clippy::cast_precision_loss, reason = "an atom count, far below 2^52")]
+    let atoms = c.network.nodes.len() as f64;
+    (atoms / 1012.0).sqrt().max(1.0)
+}
+
+fn preamble(c: &LoadCase, what: &str) -> String {
     let longest = c
         .network
         .elements
@@ -112,13 +192,12 @@ pub fn input_script(c: &LoadCase) -> String {
         .map(|e| e.length)
         .fold(0.0, f64::max);
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# asphalt-dem network: quasi-static diametral compression, one load step"
-    );
+    let _ = writeln!(s, "# asphalt-dem network: {what}");
     let _ = writeln!(s, "units si");
     let _ = writeln!(s, "dimension 3");
-    let _ = writeln!(s, "boundary f f f");
+    // Shrink-wrapped: the box follows the atoms, so any head displacement
+    // holds (a fixed box loses atoms that leave it: "Bond atoms missing").
+    let _ = writeln!(s, "boundary s s s");
     let _ = writeln!(s, "atom_style hybrid bond sphere");
     let _ = writeln!(s, "atom_modify map array");
     let _ = writeln!(s, "bond_style harmonic");
@@ -128,7 +207,10 @@ pub fn input_script(c: &LoadCase) -> String {
     let _ = writeln!(s, "comm_modify cutoff {}", f(2.0 * longest));
     let _ = writeln!(s, "group top id {}", id_list(&c.top));
     let _ = writeln!(s, "group bottom id {}", id_list(&c.bottom));
-    let _ = writeln!(s, "displace_atoms top move 0 0 {} units box", f(-c.u));
+    s
+}
+
+fn fixes_and_minimiser(s: &mut String, c: &LoadCase) {
     let _ = writeln!(s, "fix holdtop top setforce 0.0 0.0 0.0");
     let _ = writeln!(s, "fix holdbottom bottom setforce 0.0 0.0 0.0");
     if let Some((h, ids)) = &c.affine {
@@ -147,18 +229,20 @@ pub fn input_script(c: &LoadCase) -> String {
     }
     let _ = writeln!(s, "thermo_modify norm no");
     let _ = writeln!(s, "min_style hftn");
-    let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(force_tolerance(c)));
+}
+
+fn reactions(s: &mut String) {
     let _ = writeln!(s, "variable ftx equal f_holdtop[1]");
     let _ = writeln!(s, "variable fty equal f_holdtop[2]");
     let _ = writeln!(s, "variable ftz equal f_holdtop[3]");
     let _ = writeln!(s, "variable fbz equal f_holdbottom[3]");
     let _ = writeln!(s, "variable sftz format ftz %.17g");
     let _ = writeln!(s, "variable sfbz format fbz %.17g");
-    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_TOP_Z ${{sftz}}\"");
-    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
+}
+
+fn final_dump(s: &mut String) {
     let _ = writeln!(
         s,
         "write_dump all custom final.dump id x y z modify sort id format float %.17g"
     );
-    s
 }

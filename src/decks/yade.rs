@@ -72,6 +72,30 @@ pub fn network_json(c: &LoadCase) -> String {
     s
 }
 
+/// `network.json` of a loading curve: [`network_json`] plus `curve`, one
+/// `[u, [[k_n, rest length], …]]` per increment (the same increments as the
+/// LAMMPS curve deck, [`super::lammps::Increment`]).
+pub fn curve_json(c: &LoadCase, increments: &[super::lammps::Increment]) -> String {
+    let mut s = network_json(c);
+    s.pop();
+    let _ = write!(s, ", \"curve\": [");
+    for (k, inc) in increments.iter().enumerate() {
+        let _ = write!(s, "{}[{}, [", if k > 0 { ", " } else { "" }, f(inc.u));
+        for (b, p) in inc.springs.iter().enumerate() {
+            let _ = write!(
+                s,
+                "{}[{}, {}]",
+                if b > 0 { ", " } else { "" },
+                f(p[0]),
+                f(p[1])
+            );
+        }
+        let _ = write!(s, "]]");
+    }
+    let _ = write!(s, "]}}");
+    s
+}
+
 /// The fixed script `run.py`.
 pub const RUN_PY: &str = r#"# asphalt-dem: quasi-static network step in YADE. Reads network.json; no other input.
 import json, math, sys
@@ -116,13 +140,39 @@ for i in d['strained']:
     x = b.state.pos
     h = d['gradient']
     b.state.pos = x + tuple(h[r][0] * x[0] + h[r][1] * x[1] + h[r][2] * x[2] for r in range(3))
+curve = d.get('curve', [])
+for u, springs in curve:
+    for (i, j, kn), (k, l0) in zip(d['bonds'], springs):
+        ksum[int(i)] += max(k - kn, 0.0)
+        ksum[int(j)] += max(k - kn, 0.0)
 O.dt = 0.2 * min(math.sqrt(b.state.mass / max(ksum[b.id], 1e-300)) for b in O.bodies)
-converged = False
-for chunk in range(4000):
-    O.run(500, True)
-    if utils.unbalancedForce() < d['tol']:
-        converged = True
-        break
+
+def relax():
+    for chunk in range(4000):
+        O.run(500, True)
+        if utils.unbalancedForce() < d['tol']:
+            return True
+    return False
+
+if curve:
+    # A loading curve: per increment, each bond's spring (stiffness, rest
+    # length through unp = r_i + r_j - l0), the upper head moved to -u, relax.
+    start = {i: O.bodies[i].state.pos + (0.0, 0.0, d['u']) for i in d['top']}
+    converged = True
+    for step, (u, springs) in enumerate(curve):
+        for (i, j, kn), (k, l0) in zip(d['bonds'], springs):
+            ph = O.interactions[int(i), int(j)].phys
+            ph.kn = k
+            ph.unp = O.bodies[int(i)].shape.radius + O.bodies[int(j)].shape.radius - l0
+        for i in d['top']:
+            O.bodies[i].state.pos = start[i] + (0.0, 0.0, -u)
+        ok = relax()
+        converged = converged and ok
+        top = sum(O.forces.f(i)[2] for i in d['top'])
+        bottom = sum(O.forces.f(i)[2] for i in d['bottom'])
+        print('ASPHALT_DEM_STEP %d %.17g %.17g %.17g %d' % (step + 1, top, bottom, utils.unbalancedForce(), ok))
+else:
+    converged = relax()
 top = sum(O.forces.f(i)[2] for i in d['top'])
 bottom = sum(O.forces.f(i)[2] for i in d['bottom'])
 print('ASPHALT_DEM_ITERATIONS %d' % O.iter)

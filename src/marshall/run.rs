@@ -70,6 +70,11 @@ pub struct Curve {
     pub timing: [f64; 3],
     /// What the linear solves did (`summary.json` → `solver`).
     pub solver: SolveStats,
+    /// The springs of each step of [`run_corotational_recording`]: per
+    /// element (stiffness N/m, rest length m) — the secant k_n(t) and the
+    /// initial length, or the hereditary κ E_incr and L0 − a_n/E_incr.
+    /// Empty on every other path (engine decks of the whole curve read it).
+    pub springs: Vec<Vec<[f64; 2]>>,
 }
 
 impl Curve {
@@ -85,6 +90,7 @@ impl Curve {
             displacement: vec![[0.0; 3]; n_nodes],
             timing: [0.0; 3],
             solver: SolveStats::default(),
+            springs: Vec::new(),
         }
     }
 
@@ -845,6 +851,21 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
 ///
 /// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
+    corotational_path(p, false)
+}
+
+/// [`run_corotational`] that also keeps each step's springs in
+/// [`Curve::springs`] (steps × elements × 2 numbers), for engine decks that
+/// load the same network along the same curve.
+///
+/// # Errors
+///
+/// As [`run_corotational`].
+pub fn run_corotational_recording(p: &Problem) -> Result<Curve, MarshallError> {
+    corotational_path(p, true)
+}
+
+fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> {
     let s = setup(p);
     let els = &p.network.elements;
     let n_nodes = p.network.nodes.len();
@@ -892,6 +913,11 @@ pub fn run_corotational(p: &Problem) -> Result<Curve, MarshallError> {
                 })
                 .collect(),
         };
+        if record {
+            curve
+                .springs
+                .push(kels.iter().map(|e| [e.k_n, e.length]).collect());
+        }
         for &d in &s.top_dof {
             u[d] = -un;
         }

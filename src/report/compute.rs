@@ -74,6 +74,8 @@ pub struct ReportData {
     pub modulus: ModulusSection,
     /// docs/graded.json (the graded bench's results), when present.
     pub graded: Option<serde_json::Value>,
+    /// docs/crosscheck-curve.json (the whole-curve cross-check), when present.
+    pub crosscheck_curve: Option<serde_json::Value>,
 }
 
 /// What modulus the paper's network has, and what Table 4 implies
@@ -195,24 +197,9 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         path: "docs/errata.md".into(),
         source,
     })?;
-    let crosscheck = match std::fs::read_to_string(docs.join("crosscheck.json")) {
-        Ok(text) => Some(
-            serde_json::from_str(&text).map_err(|source| ReportError::Json {
-                path: "docs/crosscheck.json".into(),
-                source,
-            })?,
-        ),
-        Err(_) => None,
-    };
-    let graded = match std::fs::read_to_string(docs.join("graded.json")) {
-        Ok(text) => Some(
-            serde_json::from_str(&text).map_err(|source| ReportError::Json {
-                path: "docs/graded.json".into(),
-                source,
-            })?,
-        ),
-        Err(_) => None,
-    };
+    let crosscheck = optional_json(&docs, "crosscheck.json")?;
+    let graded = optional_json(&docs, "graded.json")?;
+    let crosscheck_curve = optional_json(&docs, "crosscheck-curve.json")?;
     Ok(ReportData {
         scenario: sc,
         outcomes,
@@ -228,7 +215,21 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         crosscheck,
         modulus,
         graded,
+        crosscheck_curve,
     })
+}
+
+/// A results file the report includes when it is there (docs/`name`).
+fn optional_json(docs: &Path, name: &str) -> Result<Option<serde_json::Value>, ReportError> {
+    match std::fs::read_to_string(docs.join(name)) {
+        Ok(text) => Ok(Some(serde_json::from_str(&text).map_err(|source| {
+            ReportError::Json {
+                path: format!("docs/{name}"),
+                source,
+            }
+        })?)),
+        Err(_) => Ok(None),
+    }
 }
 
 /// The paper network's modulus at Table 2's element stiffness and the

@@ -40,6 +40,11 @@ pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         ("ensemble_spread.svg", "ensemble", ensemble(d)),
         ("boundary_options.svg", "options", options(d)),
         ("graded_curve.svg", "graded", graded(d)),
+        (
+            "crosscheck_curve.svg",
+            "crosscheck_curve",
+            crosscheck_curve(d),
+        ),
     ];
     charts
         .into_iter()
@@ -205,4 +210,56 @@ fn graded(d: &ReportData) -> svg::Chart {
         series,
         &d.scenario,
     )
+}
+
+/// The whole-curve cross-check (issue 15): ours and each engine's forces at
+/// the increments of the first case in docs/crosscheck-curve.json.
+fn crosscheck_curve(d: &ReportData) -> svg::Chart {
+    let rows = d
+        .crosscheck_curve
+        .as_ref()
+        .and_then(|v| v.as_array().cloned())
+        .unwrap_or_default();
+    let first = rows
+        .first()
+        .and_then(|r| r["case"].as_str())
+        .unwrap_or("")
+        .to_owned();
+    let points = |r: &serde_json::Value, col: usize| -> Vec<(f64, f64)> {
+        std::iter::once((0.0, 0.0))
+            .chain(
+                r["rows"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|x| Some((x[0].as_f64()?, 1e-3 * x[col].as_f64()?))),
+            )
+            .collect()
+    };
+    let mut series = Vec::new();
+    for (k, r) in rows
+        .iter()
+        .filter(|r| r["case"].as_str() == Some(&first))
+        .enumerate()
+    {
+        if k == 0 {
+            series.push(svg::Series {
+                name: "asphalt-dem (co-rotational)".into(),
+                points: points(r, 1),
+            });
+        }
+        series.push(svg::Series {
+            name: r["engine"].as_str().unwrap_or("?").to_owned(),
+            points: points(r, 2),
+        });
+    }
+    svg::Chart {
+        title: format!("Whole loading curve in the engines: {first}"),
+        x_label: "displacement (mm)".into(),
+        y_label: "force (kN)".into(),
+        log_x: false,
+        series,
+        markers: Vec::new(),
+        marker_label: String::new(),
+    }
 }

@@ -62,6 +62,7 @@ pub const FILE_NAMES: &[&str] = &[
     "ensemble_spread.svg",
     "boundary_options.svg",
     "graded_curve.svg",
+    "crosscheck_curve.svg",
 ];
 
 /// Build the report files (name, bytes) for the cases in `cases_dir`.

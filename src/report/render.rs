@@ -58,6 +58,7 @@ pub fn markdown(d: &ReportData) -> String {
     figures(&mut md);
     errata(&mut md, d);
     crosscheck(&mut md, d);
+    crosscheck_curve(&mut md, d);
     modulus(&mut md, d);
     graded(&mut md, d);
     let _ = writeln!(md, "## Limitations");
@@ -503,6 +504,55 @@ fn graded(md: &mut String, d: &ReportData) {
             mpa("affine_pa"),
             mpa("uniaxial_pa"),
             f(&r["poisson_ratio"])
+        );
+    }
+}
+
+/// The whole loading curve in the engines (issue 15), from docs/crosscheck-curve.json.
+fn crosscheck_curve(md: &mut String, d: &ReportData) {
+    let _ = writeln!(md);
+    let _ = writeln!(md, "### The whole loading curve");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Our co-rotational Marshall curve of the paper's specimen in 10 increments to 3.8 mm, and the same network loaded along the \
+         same increments in LAMMPS (displace, minimise, shrink-wrapped box) and YADE (move, relax), each increment with the springs \
+         our step used (new `bond_coeff` lines, or YADE's `kn` and `unp`, when they change). The engines re-solve each increment's \
+         large-displacement equilibrium; the viscoelastic update of the springs is ours alone. Results file \
+         `docs/crosscheck-curve.json`, written by `cargo bench --bench crosscheck -- --curve --write`; \
+         `tests/crosscheck_curve.rs` re-runs the engines on every CI run. Figure: [crosscheck_curve.svg](crosscheck_curve.svg)."
+    );
+    let _ = writeln!(md);
+    let Some(rows) = &d.crosscheck_curve else {
+        let _ = writeln!(
+            md,
+            "**Not run: engine missing** — no results file `docs/crosscheck-curve.json`."
+        );
+        return;
+    };
+    let _ = writeln!(
+        md,
+        "| case | engine | version | increments | to (mm) | worst rel. force | rel. displacement (last) | required | pass |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+    for r in rows.as_array().map(Vec::as_slice).unwrap_or(&[]) {
+        let g = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {:.2e} | {:.2e} | {:e} | {} |",
+            cell(r["case"].as_str().unwrap_or("?")),
+            r["engine"].as_str().unwrap_or("?"),
+            r["version"].as_str().unwrap_or("?"),
+            r["points"],
+            num(g("u_mm")),
+            g("worst_rel_force"),
+            g("rel_displacement"),
+            g("tolerance"),
+            if r["pass"].as_bool() == Some(true) {
+                "yes"
+            } else {
+                "NO"
+            }
         );
     }
 }
