@@ -175,6 +175,15 @@ fn run_with_timeout(
     }
 }
 
+/// An engine's log as text.
+fn read_log(engine: &'static str, log: &Path) -> Result<String, CrossError> {
+    std::fs::read_to_string(log).map_err(|source| CrossError::Log {
+        engine,
+        path: log.display().to_string(),
+        source,
+    })
+}
+
 /// The number after the last line starting with `key` in an engine's output.
 fn last_value(text: &str, key: &str) -> Option<f64> {
     text.lines()
@@ -277,11 +286,7 @@ fn run_lammps_script(
         why,
         log: log.display().to_string(),
     };
-    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
-        engine: "lammps",
-        path: log.display().to_string(),
-        source,
-    })?;
+    let text = read_log("lammps", &log)?;
     let grab = |key: &str| {
         last_value(&text, key).ok_or_else(|| fail(format!("no `{key}` line in the output")))
     };
@@ -348,11 +353,7 @@ fn run_yade_json(
         why,
         log: log.display().to_string(),
     };
-    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
-        engine: "yade",
-        path: log.display().to_string(),
-        source,
-    })?;
+    let text = read_log("yade", &log)?;
     let converged = match status {
         Ok(()) => true,
         Err(CrossError::Failed { why, .. }) if why.contains("exit status: 3") => false,
@@ -887,11 +888,7 @@ pub fn run_lammps_curve(
     let script = decks::lammps::curve_script(&cc.case, &cc.increments);
     let last = run_lammps_script(&cc.case, dir, np, limit, script)?;
     let log = dir.join(format!("run-np{np}.log"));
-    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
-        engine: "lammps",
-        path: log.display().to_string(),
-        source,
-    })?;
+    let text = read_log("lammps", &log)?;
     let steps = step_lines(&text);
     // Each minimisation's stopping criterion precedes its STEP line.
     let mut criteria = Vec::new();
@@ -920,11 +917,7 @@ pub fn run_yade_curve(
     let json = decks::yade::curve_json(&cc.case, &cc.increments);
     let last = run_yade_json(&cc.case, dir, limit, json)?;
     let log = dir.join("run.log");
-    let text = std::fs::read_to_string(&log).map_err(|source| CrossError::Log {
-        engine: "yade",
-        path: log.display().to_string(),
-        source,
-    })?;
+    let text = read_log("yade", &log)?;
     let steps = step_lines(&text);
     let all_ok = text
         .lines()

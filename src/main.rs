@@ -500,15 +500,33 @@ fn crosscheck(
             ));
         }
     }
+    let passed = rows.iter().all(|r| r.pass);
+    print_rows(
+        &rows,
+        as_json,
+        &cc::rows_text(&rows),
+        passed,
+        "a comparison",
+    )
+}
+
+/// Print the cross-check rows (JSON or the table) and fail when one did not pass.
+fn print_rows<T: serde::Serialize>(
+    rows: &[T],
+    as_json: bool,
+    table: &str,
+    passed: bool,
+    what: &str,
+) -> Result<(), Failure> {
     if as_json {
         outln!("{}", json(&rows)?);
     } else {
-        out!("{}", cc::rows_text(&rows));
+        out!("{table}");
     }
-    if rows.iter().any(|r| !r.pass) {
-        return Err(Failure::Other(
-            "cross-check failed: a comparison is outside its tolerance or did not converge".into(),
-        ));
+    if !passed {
+        return Err(Failure::Other(format!(
+            "cross-check failed: {what} is outside its tolerance or did not converge"
+        )));
     }
     Ok(())
 }
@@ -559,17 +577,14 @@ fn crosscheck_curve(
             cc::YADE_CURVE_TOL,
         ));
     }
-    if as_json {
-        outln!("{}", json(&rows)?);
-    } else {
-        out!("{}", cc::curve_rows_text(&rows));
-    }
-    if rows.iter().any(|r| !r.pass) {
-        return Err(Failure::Other(
-            "cross-check failed: an increment is outside its tolerance or did not converge".into(),
-        ));
-    }
-    Ok(())
+    let passed = rows.iter().all(|r| r.pass);
+    print_rows(
+        &rows,
+        as_json,
+        &cc::curve_rows_text(&rows),
+        passed,
+        "an increment",
+    )
 }
 
 fn report(out: &Path, cases: &Path) -> Result<(), Failure> {

@@ -44,27 +44,38 @@ fn scenario(sets: &[&str]) -> Scenario {
     Scenario::from_yaml("test", "", &sets).unwrap()
 }
 
-fn lammps_case(name: &str, sets: &[&str]) {
-    let cc = curve_check(&scenario(sets), POINTS, U_MM).unwrap();
-    let d = dir(name);
-    let e = run_lammps_curve(&cc, &d, 1, Duration::from_secs(900)).unwrap();
-    let c = compare_curve("lammps", name, &cc, &e, crosscheck::LAMMPS_CURVE_TOL);
+/// Our curve in `points` increments and the engine's, compared at every increment.
+fn check(engine: &str, name: &str, sets: &[&str], points: usize) {
+    let cc = curve_check(&scenario(sets), points, U_MM).unwrap();
+    let d = dir(&format!("{engine}-{name}"));
+    let (e, tol) = if engine == "lammps" {
+        let e = run_lammps_curve(&cc, &d, 1, Duration::from_secs(900)).unwrap();
+        (e, crosscheck::LAMMPS_CURVE_TOL)
+    } else {
+        let e = run_yade_curve(&cc, &d, Duration::from_secs(1800)).unwrap();
+        (e, crosscheck::YADE_CURVE_TOL)
+    };
+    let c = compare_curve(engine, name, &cc, &e, tol);
     for r in &c.rows {
         eprintln!(
-            "{name}: u {:.2} mm: ours {:.12e} N, lammps {:.12e} N, rel {:.1e}",
+            "{engine} {name}: u {:.2} mm: ours {:.12e} N, engine {:.12e} N, rel {:.1e}",
             r[0], r[1], r[2], r[3]
         );
     }
     eprintln!(
-        "{name}: worst rel F {:.2e}, rel u (last) {:.2e}, converged {}",
+        "{engine} {name}: worst rel F {:.2e}, rel u (last) {:.2e}, converged {}",
         c.worst_rel_force, c.rel_displacement, c.converged
     );
     assert!(
         c.converged,
-        "LAMMPS did not meet its force tolerance at every increment"
+        "{engine} did not meet its own tolerance at every increment"
     );
     assert!(c.pass, "{c:?}");
     std::fs::remove_dir_all(&d).unwrap();
+}
+
+fn lammps_case(name: &str, sets: &[&str]) {
+    check("lammps", name, sets, POINTS);
 }
 
 #[test]
@@ -102,26 +113,7 @@ fn lammps_hereditary_curve() {
 }
 
 fn yade_case(name: &str, sets: &[&str], points: usize) {
-    let cc = curve_check(&scenario(sets), points, U_MM).unwrap();
-    let d = dir(&format!("yade-{name}"));
-    let e = run_yade_curve(&cc, &d, Duration::from_secs(1800)).unwrap();
-    let c = compare_curve("yade", name, &cc, &e, crosscheck::YADE_CURVE_TOL);
-    for r in &c.rows {
-        eprintln!(
-            "yade {name}: u {:.2} mm: ours {:.12e} N, yade {:.12e} N, rel {:.1e}",
-            r[0], r[1], r[2], r[3]
-        );
-    }
-    eprintln!(
-        "yade {name}: worst rel F {:.2e}, rel u (last) {:.2e}, converged {}",
-        c.worst_rel_force, c.rel_displacement, c.converged
-    );
-    assert!(
-        c.converged,
-        "YADE did not reach its unbalanced-force tolerance at every increment"
-    );
-    assert!(c.pass, "{c:?}");
-    std::fs::remove_dir_all(&d).unwrap();
+    check("yade", name, sets, points);
 }
 
 #[test]
