@@ -803,10 +803,31 @@ pub fn curve_check(
     points: usize,
     u_mm: f64,
 ) -> Result<CurveCheck, CrossError> {
+    use crate::material::RangeError;
+    if sc.marshall.boundary != crate::marshall::Boundary::Bands {
+        return Err(crate::marshall::MarshallError::from(RangeError::choice(
+            "marshall.boundary",
+            "rigid_heads",
+            "bands with crosscheck --points (the curve is the co-rotational one, which has bands only)",
+        ))
+        .into());
+    }
+    let radius_mm = 0.5 * sc.specimen.diameter_mm;
+    if !(u_mm.is_finite() && u_mm > 0.0 && u_mm < radius_mm) {
+        return Err(crate::marshall::MarshallError::from(RangeError::new(
+            "--u-mm",
+            u_mm,
+            format!("(0, {radius_mm}) mm (the specimen radius)"),
+        ))
+        .into());
+    }
     let mut s = sc.clone();
     s.marshall.geometry = crate::marshall::Geometry::Corotational;
     s.marshall.steps = points;
     s.marshall.max_displacement_mm = u_mm;
+    // The curve's own summary is not compared: a window over the whole
+    // curve keeps its validation satisfied for any --points and --u-mm.
+    s.marshall.stage2_window_mm = [0.0, u_mm];
     let (_, built) = crate::pipeline::specimen_and_network(&s)?;
     let t0 = Instant::now();
     let o = crate::pipeline::simulate_path(
@@ -860,8 +881,9 @@ pub struct EngineCurve {
     pub last: EngineResult,
 }
 
-/// `ASPHALT_DEM_STEP k top bottom …` lines in order.
-fn step_lines(text: &str) -> Vec<(f64, f64)> {
+/// `ASPHALT_DEM_STEP k top bottom [unbalanced ok]` lines in order:
+/// (top, bottom, ok), `ok` the fifth field when there is one (YADE), else true.
+fn step_lines(text: &str) -> Vec<(f64, f64, bool)> {
     text.lines()
         .filter_map(|l| l.trim().strip_prefix("ASPHALT_DEM_STEP"))
         .filter_map(|rest| {
@@ -869,7 +891,9 @@ fn step_lines(text: &str) -> Vec<(f64, f64)> {
                 .split_whitespace()
                 .filter_map(|x| x.parse().ok())
                 .collect();
-            (v.len() >= 3).then(|| (v[1], v[2]))
+            #[allow(clippy::float_cmp, reason = "the flag is printed as 0 or 1")]
+            let ok = v.get(4).is_none_or(|f| *f == 1.0);
+            (v.len() >= 3).then(|| (v[1], v[2], ok))
         })
         .collect()
 }
@@ -919,17 +943,13 @@ pub fn run_yade_curve(
     let log = dir.join("run.log");
     let text = read_log("yade", &log)?;
     let steps = step_lines(&text);
-    let all_ok = text
-        .lines()
-        .filter_map(|l| l.trim().strip_prefix("ASPHALT_DEM_STEP"))
-        .all(|rest| rest.trim_end().ends_with(" 1"));
-    let converged = last.converged && all_ok;
+    let converged = last.converged && steps.iter().all(|s| s.2);
     engine_curve(cc, steps, converged, last, "yade", &log)
 }
 
 fn engine_curve(
     cc: &CurveCheck,
-    steps: Vec<(f64, f64)>,
+    steps: Vec<(f64, f64, bool)>,
     converged: bool,
     last: EngineResult,
     engine: &'static str,
@@ -997,6 +1017,8 @@ pub fn compare_curve(
         .map(|((inc, &o), &f)| [inc.u * 1e3, o, f, ((f - o) / o).abs()])
         .collect();
     let worst = rows.iter().map(|r| r[3]).fold(0.0, f64::max);
+    // Every increment within the tolerance (a NaN fails; a max would drop it).
+    let all_within = rows.iter().all(|r| r[3] <= tol);
     let last = compare(
         engine,
         name,
@@ -1010,7 +1032,7 @@ pub fn compare_curve(
         tol,
         Path::new(""),
     );
-    let pass = e.converged && worst <= tol && last.rel_displacement <= tol;
+    let pass = e.converged && all_within && last.rel_displacement <= tol;
     CurveComparison {
         engine: engine.to_owned(),
         case: name.to_owned(),

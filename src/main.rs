@@ -140,7 +140,8 @@ enum Command {
         /// co-rotational Marshall curve (the scenario's modulus and
         /// formulation) in this many increments, each increment re-solved by
         /// the engines with the springs our step used.
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
+        /// (At most 1000: each increment's springs are kept and written.)
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1000))]
         points: Option<u32>,
         /// End of the loading curve, mm (default: marshall.max_displacement_mm).
         #[arg(long, requires = "points")]
@@ -470,9 +471,7 @@ fn crosscheck(
     for (k, (name, case)) in cc::standard_cases(&s)?.iter().enumerate() {
         let ours = cc::ours(case)?;
         if do_lammps {
-            let mut nps = vec![1];
-            nps.extend(mpi.map(|n| n as usize));
-            for np in nps {
+            for np in process_counts(mpi) {
                 let dir = out.join(format!("lammps-case{k}"));
                 let r = cc::run_lammps(case, &dir, np, limit)?;
                 rows.push(cc::compare(
@@ -508,6 +507,13 @@ fn crosscheck(
         passed,
         "a comparison",
     )
+}
+
+/// LAMMPS runs serial, and under mpirun with `--mpi` processes (once each).
+fn process_counts(mpi: Option<u32>) -> Vec<usize> {
+    let mut nps = vec![1];
+    nps.extend(mpi.map(|n| n as usize).filter(|&n| n > 1));
+    nps
 }
 
 /// Print the cross-check rows (JSON or the table) and fail when one did not pass.
@@ -553,9 +559,7 @@ fn crosscheck_curve(
     );
     let mut rows = Vec::new();
     if do_lammps {
-        let mut nps = vec![1];
-        nps.extend(mpi.map(|n| n as usize));
-        for np in nps {
+        for np in process_counts(mpi) {
             let dir = out.join(format!("lammps-curve-np{np}"));
             let e = cc::run_lammps_curve(&curve, &dir, np, limit)?;
             rows.push(cc::compare_curve(

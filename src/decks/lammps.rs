@@ -28,7 +28,12 @@ pub const FTOL: f64 = 1e-10;
 /// region stops at a force norm of 8.1e-10 N.
 pub fn force_tolerance(c: &LoadCase) -> f64 {
     let kmax = c.network.elements.iter().map(|e| e.k_n).fold(0.0, f64::max);
-    FTOL * (kmax * c.u.abs()).max(1.0) * atoms_factor(c)
+    tolerance(c, kmax, c.u)
+}
+
+/// [`FTOL`] × max(1, k_max |u|) × [`atoms_factor`], N.
+fn tolerance(c: &LoadCase, kmax: f64, u: f64) -> f64 {
+    FTOL * (kmax * u.abs()).max(1.0) * atoms_factor(c)
 }
 
 /// Particle density in the data file, kg/m³ (granite; masses play no part
@@ -139,7 +144,6 @@ pub fn curve_script(c: &LoadCase, increments: &[Increment]) -> String {
     );
     fixes_and_minimiser(&mut s, c);
     reactions(&mut s);
-    let atoms_factor = atoms_factor(c);
     let mut u_prev = 0.0;
     let mut prev: Vec<[f64; 2]> = c
         .network
@@ -161,7 +165,7 @@ pub fn curve_script(c: &LoadCase, increments: &[Increment]) -> String {
             f(u_prev - inc.u)
         );
         let kmax = inc.springs.iter().map(|p| p[0]).fold(0.0, f64::max);
-        let ftol = FTOL * (kmax * inc.u.abs()).max(1.0) * atoms_factor;
+        let ftol = tolerance(c, kmax, inc.u);
         let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(ftol));
         let _ = writeln!(
             s,

@@ -141,10 +141,13 @@ for i in d['strained']:
     h = d['gradient']
     b.state.pos = x + tuple(h[r][0] * x[0] + h[r][1] * x[1] + h[r][2] * x[2] for r in range(3))
 curve = d.get('curve', [])
-for u, springs in curve:
-    for (i, j, kn), (k, l0) in zip(d['bonds'], springs):
-        ksum[int(i)] += max(k - kn, 0.0)
-        ksum[int(j)] += max(k - kn, 0.0)
+if curve:
+    # The time step from each bond's stiffest spring along the curve.
+    ksum = [0.0] * len(d['nodes'])
+    for b, (i, j, kn) in enumerate(d['bonds']):
+        kmax = max([kn] + [springs[b][0] for u, springs in curve])
+        ksum[int(i)] += kmax
+        ksum[int(j)] += kmax
 O.dt = 0.2 * min(math.sqrt(b.state.mass / max(ksum[b.id], 1e-300)) for b in O.bodies)
 
 def relax():

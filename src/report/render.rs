@@ -515,18 +515,19 @@ fn crosscheck_curve(md: &mut String, d: &ReportData) {
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "Our co-rotational Marshall curve of the paper's specimen in 10 increments to 3.8 mm, and the same network loaded along the \
+        "Our co-rotational Marshall curve of the paper's specimen, and the same network loaded along the \
          same increments in LAMMPS (displace, minimise, shrink-wrapped box) and YADE (move, relax), each increment with the springs \
          our step used (new `bond_coeff` lines, or YADE's `kn` and `unp`, when they change). The engines re-solve each increment's \
          large-displacement equilibrium; the viscoelastic update of the springs is ours alone. Results file \
          `docs/crosscheck-curve.json`, written by `cargo bench --bench crosscheck -- --curve --write`; \
-         `tests/crosscheck_curve.rs` re-runs the engines on every CI run. Figure: [crosscheck_curve.svg](crosscheck_curve.svg)."
+         `tests/crosscheck_curve.rs` re-runs LAMMPS on all three element laws and YADE on two of them in CI (`.ci/run` installs the engines \
+         and sets `REQUIRE_ENGINES=1`). Figure: [crosscheck_curve.svg](crosscheck_curve.svg)."
     );
     let _ = writeln!(md);
     let Some(rows) = &d.crosscheck_curve else {
         let _ = writeln!(
             md,
-            "**Not run: engine missing** — no results file `docs/crosscheck-curve.json`."
+            "**Not run** — no results file `docs/crosscheck-curve.json`; no engine agreement along the curve is claimed."
         );
         return;
     };
