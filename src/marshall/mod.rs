@@ -417,11 +417,9 @@ pub fn simulate(
             crate::network::StiffnessRule::GapDependent => {
                 let el = &net.elements[e];
                 let (ri, rj) = (net.radii[el.i as usize], net.radii[el.j as usize]);
-                Ok(crate::network::element_k(
+                Ok(crate::network::gap_dependent_k(
                     &input.network,
                     &c,
-                    crate::network::Films::Uniform,
-                    f64::NAN,
                     ri,
                     rj,
                     el.gap,

@@ -45,6 +45,7 @@ use super::loading::{Candidate, Heads, RigidHeads};
 use super::{Formulation, MarshallError};
 use crate::network::{Element, Network};
 use crate::solver::amg::rigid_body_modes;
+use crate::solver::element::resisting;
 use crate::solver::viscoelastic::{History, Relaxation};
 use crate::solver::{Dofs, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble};
 
@@ -182,11 +183,6 @@ fn with_k(els: &[Element], k: &[f64]) -> Vec<Element> {
         .collect()
 }
 
-fn elongation(e: &Element, u: &[f64]) -> f64 {
-    let (i, j) = (3 * e.i as usize, 3 * e.j as usize);
-    (0..3).map(|a| e.normal[a] * (u[j + a] - u[i + a])).sum()
-}
-
 /// Forces the elements exert on the head nodes: (upper head, lower head), z, N.
 fn head_forces(els: &[Element], f: &[f64], s: &Setup, n_nodes: usize) -> (f64, f64) {
     let r = resisting(els, f, n_nodes);
@@ -282,7 +278,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
             let f1: Vec<f64> = els
                 .iter()
                 .zip(&kappa)
-                .map(|(e, k)| k * elongation(e, &u1))
+                .map(|(e, k)| k * e.elongation(&u1))
                 .collect();
             let (ft1, fb1) = head_forces(els, &f1, &s, n_nodes);
             let decay = p.relaxation.decay(dt);
@@ -313,7 +309,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
                 let f: Vec<f64> = els
                     .iter()
                     .zip(&k_now)
-                    .map(|(e, k)| k * un * elongation(e, &u1))
+                    .map(|(e, k)| k * un * e.elongation(&u1))
                     .collect();
                 let (ft, fb) = head_forces(els, &f, &s, n_nodes);
                 curve.push(t, un, ft, fb, curve.contacts[0]);
@@ -568,19 +564,6 @@ fn solve_iterative(
     Ok(())
 }
 
-/// Internal (resisting) force vector of element tensions `f`: node i gets
-/// −f n, node j +f n; a tied node's head reaction equals it.
-fn resisting(els: &[Element], f: &[f64], n_nodes: usize) -> Vec<f64> {
-    let mut r = vec![0.0; 3 * n_nodes];
-    for (e, &fe) in els.iter().zip(f) {
-        for a in 0..3 {
-            r[3 * e.i as usize + a] -= fe * e.normal[a];
-            r[3 * e.j as usize + a] += fe * e.normal[a];
-        }
-    }
-    r
-}
-
 /// A node tied to a head: its displacement is `anchor` plus the head's.
 #[derive(Clone, Copy, PartialEq)]
 struct Tie {
@@ -611,14 +594,14 @@ fn element_forces(
     match p.formulation {
         Formulation::Hereditary => (0..els.len())
             .map(|k| {
-                let eps = elongation(&els[k], u_new);
+                let eps = els[k].elongation(u_new);
                 kappa[k] * hist[k].peek(&p.relaxation, decay, eps)
             })
             .collect(),
         Formulation::Secant => els
             .iter()
             .zip(k_now)
-            .map(|(e, k)| k * elongation(e, u_new))
+            .map(|(e, k)| k * e.elongation(u_new))
             .collect(),
     }
 }
@@ -804,7 +787,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         };
         if p.formulation == Formulation::Hereditary {
             for (k, e) in els.iter().enumerate() {
-                hist[k].step(&p.relaxation, &decay, elongation(e, &u_new));
+                hist[k].step(&p.relaxation, &decay, e.elongation(&u_new));
             }
         }
         u = u_new;

@@ -192,34 +192,27 @@ pub fn pair_input(
     }
 }
 
-/// Element stiffness under the chosen rule.
+/// Element stiffness under [`StiffnessRule::GapDependent`]: the
+/// equal-radius two-particle model at the mean of the two radii and the
+/// element's own gap, floored at `min_gap_mm` (plus the film the reading
+/// takes out of the gap). The network builder and the Marshall test's
+/// modulus history both call it.
 ///
 /// # Errors
 ///
-/// `NetworkError` when the triangulation, the selection, an element stiffness or the rigidity check fails.
-pub fn element_k(
+/// `NetworkError::Contact` when the element stiffness fails.
+pub fn gap_dependent_k(
     cfg: &NetworkConfig,
     base: &crate::contact::ContactInput,
-    films: Films,
-    uniform_k: f64,
     ri: f64,
     rj: f64,
     gap: f64,
 ) -> Result<f64, NetworkError> {
-    match cfg.stiffness {
-        StiffnessRule::Uniform => Ok(uniform_k),
-        StiffnessRule::TwoParticle => {
-            let pi = pair_input(cfg, base, films, [ri, rj], gap);
-            Ok(crate::contact::pair::pair_parts(&pi)?.k_total(base.bond))
-        }
-        StiffnessRule::GapDependent => {
-            let mut c = *base;
-            c.rp_m = 0.5 * (ri + rj);
-            let floor = cfg.min_gap_mm * 1e-3 + c.readings.film_gap.shrink_factor() * c.delta_m;
-            c.gap0_m = gap.max(floor);
-            Ok(crate::contact::element_stiffness(&c)?.k_total)
-        }
-    }
+    let mut c = *base;
+    c.rp_m = 0.5 * (ri + rj);
+    let floor = cfg.min_gap_mm * 1e-3 + c.readings.film_gap.shrink_factor() * c.delta_m;
+    c.gap0_m = gap.max(floor);
+    Ok(crate::contact::element_stiffness(&c)?.k_total)
 }
 
 /// Check the section's ranges.
@@ -278,12 +271,15 @@ pub fn build(
     for (i, j) in selected {
         let mut e = Element::new(i, j, &sp.centres, &sp.radii, 0.0);
         let r = [sp.radii[i as usize], sp.radii[j as usize]];
-        e.k_n = if cfg.stiffness == StiffnessRule::TwoParticle {
-            let parts = crate::contact::pair::pair_parts(&pair_input(cfg, base, films, r, e.gap))?;
-            pairs.push(parts);
-            parts.k_total(base.bond)
-        } else {
-            element_k(cfg, base, films, uniform_k, r[0], r[1], e.gap)?
+        e.k_n = match cfg.stiffness {
+            StiffnessRule::Uniform => uniform_k,
+            StiffnessRule::GapDependent => gap_dependent_k(cfg, base, r[0], r[1], e.gap)?,
+            StiffnessRule::TwoParticle => {
+                let input = pair_input(cfg, base, films, r, e.gap);
+                let parts = crate::contact::pair::pair_parts(&input)?;
+                pairs.push(parts);
+                parts.k_total(base.bond)
+            }
         };
         elements.push(e);
     }

@@ -148,17 +148,15 @@ pub fn modulus(
             x[d] = xf[*q];
         }
     }
-    // Axial force on the upper platen: the elements' pull on its nodes.
-    let mut fy = vec![0.0; n];
-    for e in &net.elements {
-        let (i, j) = (3 * e.i as usize, 3 * e.j as usize);
-        let stretch: f64 = (0..3).map(|k| e.normal[k] * (x[j + k] - x[i + k])).sum();
-        let t = e.k_n * stretch;
-        fy[e.i as usize] -= t * e.normal[1];
-        fy[e.j as usize] += t * e.normal[1];
-    }
-    // fy is the resisting force; the platen pushes down with −Σ fy.
-    let force: f64 = -top.iter().map(|&i| fy[i]).sum::<f64>();
+    // Axial force on the upper platen: the elements' tensions on its nodes
+    // (the resisting force r; the platen pushes down with −Σ r_y).
+    let tension: Vec<f64> = net
+        .elements
+        .iter()
+        .map(|e| e.k_n * e.elongation(&x))
+        .collect();
+    let r = crate::solver::element::resisting(&net.elements, &tension, n);
+    let force: f64 = -top.iter().map(|&i| r[3 * i + 1]).sum::<f64>();
     let uniaxial_pa = force / area / STRAIN;
     // Lateral strain from the radial displacement of the nodes near mid-height.
     let (mut num, mut den) = (0.0, 0.0);

@@ -235,11 +235,7 @@ pub fn check_with(
     cfg: &SolverConfig,
 ) -> Result<RigidityReport, RigidityError> {
     at_least_four(nodes)?;
-    let mut degree = vec![0usize; nodes.len()];
-    for e in elements {
-        degree[e.i as usize] += 1;
-        degree[e.j as usize] += 1;
-    }
+    let degree = super::stats::degrees(nodes.len(), elements);
     let weak: Vec<u32> = (0..nodes.len())
         .filter(|&i| degree[i] < 3)
         .map(|i| i as u32)

@@ -74,6 +74,16 @@ pub struct Stats {
     pub zero_modes: usize,
 }
 
+/// Elements per node (coordination numbers) of `n_nodes` nodes.
+pub fn degrees(n_nodes: usize, elements: &[super::Element]) -> Vec<usize> {
+    let mut deg = vec![0usize; n_nodes];
+    for e in elements {
+        deg[e.i as usize] += 1;
+        deg[e.j as usize] += 1;
+    }
+    deg
+}
+
 /// Compute the statistics.
 pub fn stats(
     net: &Network,
@@ -82,11 +92,7 @@ pub fn stats(
     volume_fraction: f64,
     rig: &super::rigidity::RigidityReport,
 ) -> Stats {
-    let mut deg = vec![0usize; net.nodes.len()];
-    for e in &net.elements {
-        deg[e.i as usize] += 1;
-        deg[e.j as usize] += 1;
-    }
+    let deg = degrees(net.nodes.len(), &net.elements);
     let l: Vec<f64> = net.elements.iter().map(|e| e.length).collect();
     let g: Vec<f64> = net.elements.iter().map(|e| e.gap).collect();
     let k: Vec<f64> = net.elements.iter().map(|e| e.k_n).collect();

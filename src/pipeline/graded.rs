@@ -35,11 +35,7 @@ pub fn packing_report(sc: &Scenario, sp: &Specimen, built: &Built) -> Option<Pac
         Packing::File => sp.radii.iter().copied().fold(f64::INFINITY, f64::min) * 2e3,
         _ => crate::specimen::poly::smallest_mm(&sc.specimen, &sc.gradation),
     };
-    let mut degree = vec![0usize; sp.radii.len()];
-    for e in &built.network.elements {
-        degree[e.i as usize] += 1;
-        degree[e.j as usize] += 1;
-    }
+    let degree = crate::network::stats::degrees(sp.radii.len(), &built.network.elements);
     let mut hist = std::collections::BTreeMap::new();
     for d in degree {
         *hist.entry(d).or_insert(0) += 1;

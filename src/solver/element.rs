@@ -49,4 +49,24 @@ impl Element {
         }
         b
     }
+
+    /// Small-strain elongation u_n = (U_j − U_i)·n (Eqn 9) under the nodal
+    /// displacements `u` (3 per node).
+    pub fn elongation(&self, u: &[f64]) -> f64 {
+        let (i, j) = (3 * self.i as usize, 3 * self.j as usize);
+        (0..3).map(|a| self.normal[a] * (u[j + a] - u[i + a])).sum()
+    }
+}
+
+/// Internal (resisting) force vector of element tensions `f`: node i gets
+/// −f n, node j +f n (3 per node); a held node's reaction equals it.
+pub fn resisting(els: &[Element], f: &[f64], n_nodes: usize) -> Vec<f64> {
+    let mut r = vec![0.0; 3 * n_nodes];
+    for (e, &fe) in els.iter().zip(f) {
+        for a in 0..3 {
+            r[3 * e.i as usize + a] -= fe * e.normal[a];
+            r[3 * e.j as usize + a] += fe * e.normal[a];
+        }
+    }
+    r
 }

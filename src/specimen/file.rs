@@ -19,6 +19,14 @@ const OVERLAP_TOL: f64 = 1e-6;
 /// Most particles a file may give (ids are 32-bit).
 const MAX_PARTICLES: usize = 1 << 31;
 
+/// The lines that carry data (not blank, not `#`), with their 1-based numbers.
+fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(k, l)| (k + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
+}
+
 fn bad(path: &str, line: usize, why: impl Into<String>) -> SpecimenError {
     SpecimenError::File {
         path: path.to_owned(),
@@ -36,12 +44,7 @@ pub fn parse(path: &str, text: &str) -> Result<(Vec<[f64; 3]>, Vec<f64>), Specim
     let mut centres = Vec::new();
     let mut radii = Vec::new();
     let mut header_seen = false;
-    for (k, raw) in text.lines().enumerate() {
-        let line = k + 1;
-        let l = raw.trim();
-        if l.is_empty() || l.starts_with('#') {
-            continue;
-        }
+    for (line, l) in data_lines(text) {
         if !header_seen {
             if l.replace(' ', "") != HEADER {
                 return Err(bad(
@@ -182,16 +185,7 @@ pub fn read(cfg: &SpecimenConfig, cyl: Cylinder) -> Result<Specimen, SpecimenErr
     let text =
         std::fs::read_to_string(path).map_err(|e| bad(path, 0, format!("cannot read: {e}")))?;
     let (centres, radii) = parse(path, &text)?;
-    let lines: Vec<usize> = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| {
-            let l = l.trim();
-            !l.is_empty() && !l.starts_with('#')
-        })
-        .skip(1)
-        .map(|(k, _)| k + 1)
-        .collect();
+    let lines: Vec<usize> = data_lines(&text).skip(1).map(|(n, _)| n).collect();
     check(path, cfg, cyl, &centres, &radii, &lines)?;
     Ok(Specimen {
         cylinder: cyl,
@@ -206,13 +200,5 @@ pub fn count(cfg: &SpecimenConfig) -> usize {
     cfg.file
         .as_deref()
         .and_then(|p| std::fs::read_to_string(p).ok())
-        .map_or(0, |t| {
-            t.lines()
-                .filter(|l| {
-                    let l = l.trim();
-                    !l.is_empty() && !l.starts_with('#')
-                })
-                .count()
-                .saturating_sub(1)
-        })
+        .map_or(0, |t| data_lines(&t).count().saturating_sub(1))
 }
