@@ -64,6 +64,7 @@ marshall:                        # §5, §6; EN 12697-34 / ASTM D6927
   head_radius_mm: 50.8           # rigid_heads: inner radius of the breaking heads (EN 12697-34)
   head_half_angle_deg: 60        # rigid_heads: each head an arc of +-60 deg about the vertical (assumption)
   seat_contacts: 3               # rigid_heads: particles each head touches at seating (u = 0)
+  head_contact: no_slip          # rigid_heads: no_slip (particles move with the head) or frictionless (normal contact only)
   modulus: prony                 # eqn (1) in reduced time (eqn 2) at matrix.temperature_c
   modulus_factor: 0.8705789      # declared Marshall calibration (the mastic factor of §5.2 would be 2)
   modulus_provenance: "calibrated to Table 4 (no film, 10.99 kN at 3.8 mm) by asphalt-dem calibrate --marshall; tests/marshall_calibration.rs re-derives it"

@@ -21,6 +21,7 @@
 )]
 
 use super::MarshallError;
+use serde::{Deserialize, Serialize};
 
 /// Nodes under the heads.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,6 +78,19 @@ pub struct Candidate {
     pub gap: f64,
 }
 
+/// How a particle in contact moves with a rigid head.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeadContact {
+    /// Rough steel: a particle in contact moves with its head (all three
+    /// displacement components tied).
+    #[default]
+    NoSlip,
+    /// Frictionless: only the displacement along the head's normal at the
+    /// particle is tied; it slides freely along the head (the engines' walls).
+    Frictionless,
+}
+
 /// Rigid curved heads (option `rigid_heads`): the particles each head may touch.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidHeads {
@@ -84,6 +98,13 @@ pub struct RigidHeads {
     pub top: Vec<Candidate>,
     /// Candidates of the lower (fixed) head.
     pub bottom: Vec<Candidate>,
+    /// Tangential behaviour of the contacts.
+    pub contact: HeadContact,
+    /// Inner radius of the heads, m.
+    pub radius: f64,
+    /// z of each head's axis (upper, lower) at u = 0, m (the axes are parallel
+    /// to the specimen's, y, through x = 0).
+    pub centre_z: [f64; 2],
 }
 
 impl RigidHeads {
@@ -97,6 +118,28 @@ impl RigidHeads {
             bottom: pick(&self.bottom),
         }
     }
+
+    /// Frictionless heads leave the specimen free to translate along their
+    /// axis (y: every contact normal lies in the x–z plane). The one dof
+    /// (3·node + 1) that removes that mode: y of the node nearest the
+    /// specimen's centre that no head can touch. Its reaction is zero (the
+    /// mode does no work under the elements' and the heads' forces), so the
+    /// curve does not depend on the choice. `None` for no-slip heads (they
+    /// hold all three components) or when every node is a candidate.
+    pub fn axial_pin(&self, nodes: &[[f64; 3]]) -> Option<usize> {
+        if self.contact == HeadContact::NoSlip {
+            return None;
+        }
+        let mut candidate = vec![false; nodes.len()];
+        for c in self.top.iter().chain(&self.bottom) {
+            candidate[c.node as usize] = true;
+        }
+        let r2 = |p: &[f64; 3]| p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+        (0..nodes.len())
+            .filter(|&i| !candidate[i])
+            .min_by(|&a, &b| r2(&nodes[a]).total_cmp(&r2(&nodes[b])))
+            .map(|i| 3 * i + 1)
+    }
 }
 
 /// Geometry of the rigid heads.
@@ -108,19 +151,29 @@ pub struct HeadGeometry {
     pub half_angle: f64,
     /// Particles each head touches at seating.
     pub seat_contacts: usize,
+    /// Tangential behaviour of the contacts.
+    pub contact: HeadContact,
 }
 
 /// Candidates of the two rigid heads and their seating.
 ///
-/// A particle of centre (x, y, z) and radius r at ρ = √(x² + z²) from the
-/// specimen axis (y) lies under the upper head when z > 0 and its polar angle
-/// from +z is at most the half angle (the lower head: from −z). Its gap to the
-/// head surface is g = R_h − ρ − r, closed by a head approach d at the rate
-/// |n_z|, so the head reaches it at d = g/|n_z|. Seating (the start of the
-/// paper's stage I, Fig 8): each head is brought, with the specimen rigid, to
-/// the `seat_contacts`-th particle it reaches; the particles reached by then
-/// touch it stress-free (the specimen's surface irregularity is taken up at
-/// seating), the others keep the gap g − d_s |n_z| > 0. u = 0 is this state.
+/// A particle of centre (x, y, z) and radius r lies under the upper head
+/// when z > 0 and its polar angle about the specimen axis (y), measured from
+/// +z, is at most the half angle (the lower head: from −z). Seating (the
+/// start of the paper's stage I, Fig 8): each head, its axis on the specimen's
+/// at first, is brought along z with the specimen rigid to the
+/// `seat_contacts`-th particle it reaches. The upper head reaches a particle
+/// at the approach d where its surface meets the particle's,
+/// √(x² + (z + d)²) = R_h − r, i.e. d = √((R_h − r)² − x²) − z (the lower
+/// head: d = √((R_h − r)² − x²) + z; a particle with |x| ≥ R_h − r is never
+/// reached and is no candidate). d < 0 when particles stand out of the
+/// mould's cylinder: the head then seats further out. With the head's axis
+/// at z_c = ∓d_s, each candidate's normal is n = (x, 0, z − z_c)/ρ_c and its
+/// gap g = R_h − r − ρ_c, ρ_c = √(x² + (z − z_c)²): exact at seating (the
+/// earlier linearised gap g₀ − d_s |n_z| was off by ≈ d_s² n_x²/(2ρ), 0.4 mm
+/// on the default specimen, where d_s ≈ −5.8 mm). The particles reached by
+/// then touch the head stress-free (gap 0: the specimen's surface
+/// irregularity is taken up at seating); u = 0 is this state.
 ///
 /// # Errors
 ///
@@ -130,26 +183,23 @@ pub fn rigid_heads(
     radii: &[f64],
     g: &HeadGeometry,
 ) -> Result<RigidHeads, MarshallError> {
-    let side = |sign: f64, head: &'static str| -> Result<Vec<Candidate>, MarshallError> {
-        let mut c: Vec<(f64, Candidate)> = Vec::new();
+    let side = |sign: f64, head: &'static str| -> Result<(Vec<Candidate>, f64), MarshallError> {
+        // (approach d, node)
+        let mut c: Vec<(f64, u32)> = Vec::new();
         for (i, p) in nodes.iter().enumerate() {
             let rho = p[0].hypot(p[2]);
             if rho == 0.0 || sign * p[2] <= 0.0 {
                 continue;
             }
-            let n = [p[0] / rho, 0.0, p[2] / rho];
-            if (sign * n[2]).acos() > g.half_angle {
+            if (sign * p[2] / rho).acos() > g.half_angle {
                 continue;
             }
-            let gap = g.radius - rho - radii[i];
-            c.push((
-                gap / n[2].abs(),
-                Candidate {
-                    node: i as u32,
-                    normal: n,
-                    gap,
-                },
-            ));
+            let reach = g.radius - radii[i];
+            if reach <= p[0].abs() {
+                continue;
+            }
+            let d = (reach * reach - p[0] * p[0]).sqrt() - sign * p[2];
+            c.push((d, i as u32));
         }
         if c.len() < g.seat_contacts {
             return Err(MarshallError::Seating {
@@ -161,19 +211,34 @@ pub fn rigid_heads(
         let mut approach: Vec<f64> = c.iter().map(|x| x.0).collect();
         approach.sort_by(f64::total_cmp);
         let d_s = approach[g.seat_contacts - 1];
-        Ok(c.into_iter()
-            .map(|(d, mut k)| {
-                k.gap = if d <= d_s {
+        let zc = -sign * d_s;
+        let cands = c
+            .into_iter()
+            .map(|(d, node)| {
+                let p = nodes[node as usize];
+                let rho_c = p[0].hypot(p[2] - zc);
+                let gap = if d <= d_s {
                     0.0
                 } else {
-                    k.gap - d_s * k.normal[2].abs()
+                    // Positive (reached later); rounding must not seat it.
+                    (g.radius - radii[node as usize] - rho_c).max(f64::MIN_POSITIVE)
                 };
-                k
+                Candidate {
+                    node,
+                    normal: [p[0] / rho_c, 0.0, (p[2] - zc) / rho_c],
+                    gap,
+                }
             })
-            .collect())
+            .collect();
+        Ok((cands, zc))
     };
+    let (top, zt) = side(1.0, "top")?;
+    let (bottom, zb) = side(-1.0, "bottom")?;
     Ok(RigidHeads {
-        top: side(1.0, "top")?,
-        bottom: side(-1.0, "bottom")?,
+        top,
+        bottom,
+        contact: g.contact,
+        radius: g.radius,
+        centre_z: [zt, zb],
     })
 }

@@ -85,6 +85,11 @@ pub struct MarshallConfig {
     pub head_half_angle_deg: f64,
     /// Particles each rigid head touches at seating (`rigid_heads`).
     pub seat_contacts: usize,
+    /// Tangential behaviour of the rigid heads' contacts (`rigid_heads`):
+    /// `no_slip` (default) or `frictionless` (normal contact only, as the
+    /// engines' walls; an extension for the engine cross-check).
+    #[serde(default)]
+    pub head_contact: loading::HeadContact,
     /// Matrix modulus source.
     pub modulus: ModulusSource,
     /// Multiplier of eqn (1) for `modulus: prony` (the mastic factor 2 of §5.2 if uncalibrated).
@@ -374,6 +379,7 @@ pub fn simulate(
                 radius: cfg.head_radius_mm * 1e-3,
                 half_angle: cfg.head_half_angle_deg.to_radians(),
                 seat_contacts: cfg.seat_contacts,
+                contact: cfg.head_contact,
             },
         )?),
     };
@@ -438,7 +444,11 @@ pub fn simulate(
         max_u: cfg.max_displacement_mm * 1e-3,
         steps: cfg.steps,
         contact: rigid.as_ref(),
-        extra_fixed: Vec::new(),
+        extra_fixed: rigid
+            .as_ref()
+            .and_then(|r| r.axial_pin(&net.nodes))
+            .into_iter()
+            .collect(),
         solver: input.solver,
     };
     let path = path.unwrap_or(match cfg.geometry {

@@ -41,13 +41,16 @@
     reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries"
 )]
 
-use super::loading::{Candidate, Heads, RigidHeads};
+use super::loading::{Candidate, HeadContact, Heads, RigidHeads};
 use super::{Formulation, MarshallError};
 use crate::network::{Element, Network};
 use crate::solver::amg::rigid_body_modes;
 use crate::solver::element::resisting;
 use crate::solver::viscoelastic::{History, Relaxation};
-use crate::solver::{Dofs, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble};
+use crate::solver::{
+    Dofs, Frame, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble,
+    assemble_framed,
+};
 
 /// A force–displacement curve with the final displacement field.
 #[derive(Debug, Clone, PartialEq)]
@@ -339,6 +342,7 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
 /// each solve starts from the previous solution.
 struct System {
     fixed: Vec<bool>,
+    frames: Vec<Option<Frame>>,
     k: Vec<f64>,
     dofs: Dofs,
     coupling: Triplets,
@@ -361,8 +365,25 @@ impl System {
     }
 }
 
+/// Express the 3-vectors of the nodes with a frame in it (q = Q v), or
+/// back in global coordinates (v = Qᵀ q) when `back`.
+fn to_frames(v: &mut [f64], frames: &[Option<Frame>], back: bool) {
+    for (i, f) in frames.iter().enumerate() {
+        let Some(q) = f else { continue };
+        let w = [v[3 * i], v[3 * i + 1], v[3 * i + 2]];
+        for a in 0..3 {
+            v[3 * i + a] = (0..3)
+                .map(|b| if back { q[b][a] * w[b] } else { q[a][b] * w[b] })
+                .sum();
+        }
+    }
+}
+
 /// Solve K_ff x_f = −(b_f + K_fp x_p) for the full vector x (x_p taken from
-/// `x` at the fixed dofs), as [`System`] describes.
+/// `x` at the fixed dofs), as [`System`] describes. A node with a frame
+/// (`frames[node]`, frictionless contact) has its dofs — `fixed`, and the
+/// parts of `b` and `x` — in that frame inside the solve; `b` and `x` are
+/// global on entry and `x` is global on return.
 #[allow(
     clippy::too_many_arguments,
     reason = "one solve of the stepping loop: its state and inputs"
@@ -372,6 +393,33 @@ fn solve_linear(
     p: &Problem,
     k: &[f64],
     fixed: &[bool],
+    frames: &[Option<Frame>],
+    b: &[f64],
+    x: &mut [f64],
+    timing: &mut [f64; 3],
+) -> Result<(), SolveError> {
+    if frames.iter().all(Option::is_none) {
+        return solve_in_frames(sys, p, k, fixed, &[], b, x, timing);
+    }
+    let mut bl = b.to_vec();
+    to_frames(&mut bl, frames, false);
+    to_frames(x, frames, false);
+    let r = solve_in_frames(sys, p, k, fixed, frames, &bl, x, timing);
+    to_frames(x, frames, true);
+    r
+}
+
+/// [`solve_linear`] with `b` and `x` already in the nodes' frames.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one solve of the stepping loop: its state and inputs"
+)]
+fn solve_in_frames(
+    sys: &mut Option<System>,
+    p: &Problem,
+    k: &[f64],
+    fixed: &[bool],
+    frames: &[Option<Frame>],
     b: &[f64],
     x: &mut [f64],
     timing: &mut [f64; 3],
@@ -384,14 +432,16 @@ fn solve_linear(
     }
     let n_base = base.iter().filter(|f| !**f).count();
     if p.solver.iterative_for(n_base) {
-        return solve_iterative(sys, p, k, fixed, &base, b, x, timing);
+        return solve_iterative(sys, p, k, fixed, frames, &base, b, x, timing);
     }
     let clock = std::time::Instant::now;
-    let same_set = sys.as_ref().is_some_and(|s| s.fixed == fixed);
+    let same_set = sys
+        .as_ref()
+        .is_some_and(|s| s.fixed == fixed && s.frames == frames);
     if !(same_set && sys.as_ref().is_some_and(|s| s.k == k)) {
         let t0 = clock();
         let dofs = Dofs::new(fixed);
-        let (lower, coupling) = assemble(&with_k(els, k), &dofs);
+        let (lower, coupling) = assemble_framed(&with_k(els, k), &dofs, frames);
         timing[0] += t0.elapsed().as_secs_f64();
         let t0 = clock();
         let mut stats = sys.as_ref().map(System::stats).unwrap_or_default();
@@ -410,7 +460,7 @@ fn solve_linear(
             }
             _ if dofs.n_free > 0 => {
                 Some(LinearSolver::new(dofs.n_free, &lower, &p.solver, || {
-                    rigid_body_modes(&dofs.eq, dofs.n_free, &p.network.nodes)
+                    framed_modes(&dofs, frames, &p.network.nodes)
                 })?)
             }
             _ => None,
@@ -418,6 +468,7 @@ fn solve_linear(
         timing[1] += t0.elapsed().as_secs_f64();
         *sys = Some(System {
             fixed: fixed.to_vec(),
+            frames: frames.to_vec(),
             k: k.to_vec(),
             dofs,
             coupling,
@@ -464,6 +515,7 @@ fn solve_iterative(
     p: &Problem,
     k: &[f64],
     fixed: &[bool],
+    frames: &[Option<Frame>],
     base: &[bool],
     b: &[f64],
     x: &mut [f64],
@@ -471,11 +523,13 @@ fn solve_iterative(
 ) -> Result<(), SolveError> {
     let clock = std::time::Instant::now;
     let els = &p.network.elements;
-    let unchanged = sys.as_ref().is_some_and(|s| s.fixed == fixed && s.k == k);
+    let unchanged = sys
+        .as_ref()
+        .is_some_and(|s| s.fixed == fixed && s.frames == frames && s.k == k);
     if !unchanged {
         let t0 = clock();
         let dofs = Dofs::new(base);
-        let (lower, coupling) = assemble(&with_k(els, k), &dofs);
+        let (lower, coupling) = assemble_framed(&with_k(els, k), &dofs, frames);
         let mut tied = vec![false; dofs.n_free];
         for (d, eq) in dofs.eq.iter().enumerate() {
             if let Some(q) = eq {
@@ -512,7 +566,7 @@ fn solve_iterative(
             }
             _ if dofs.n_free > 0 => (
                 Some(LinearSolver::new(dofs.n_free, &reduced, &p.solver, || {
-                    rigid_body_modes(&dofs.eq, dofs.n_free, &p.network.nodes)
+                    framed_modes(&dofs, frames, &p.network.nodes)
                 })?),
                 SolveStats::default(),
                 None,
@@ -522,6 +576,7 @@ fn solve_iterative(
         timing[1] += t0.elapsed().as_secs_f64();
         *sys = Some(System {
             fixed: fixed.to_vec(),
+            frames: frames.to_vec(),
             k: k.to_vec(),
             dofs,
             coupling: all,
@@ -564,11 +619,34 @@ fn solve_iterative(
     Ok(())
 }
 
-/// A node tied to a head: its displacement is `anchor` plus the head's.
+/// The rigid-body modes of the free dofs, in the nodes' frames.
+fn framed_modes(
+    dofs: &Dofs,
+    frames: &[Option<Frame>],
+    nodes: &[[f64; 3]],
+) -> crate::solver::amg::NearNull {
+    let mut m = rigid_body_modes(&dofs.eq, dofs.n_free, nodes);
+    m.rotate(&dofs.eq, frames);
+    m
+}
+
+/// A node tied to a head: its displacement is `anchor` plus the head's —
+/// all three components (no slip), or only the component along the head's
+/// normal `normal` (frictionless: it slides along the head).
 #[derive(Clone, Copy, PartialEq)]
 struct Tie {
     head: usize,
     anchor: [f64; 3],
+    normal: Option<[f64; 3]>,
+}
+
+impl Tie {
+    /// The frame of a frictionless tie: rows n, e_y, n × e_y (n lies in the
+    /// x–z plane, so the three are orthonormal); local dof 0 is the tied one.
+    fn frame(&self) -> Option<Frame> {
+        self.normal
+            .map(|n| [n, [0.0, 1.0, 0.0], [-n[2], 0.0, n[0]]])
+    }
 }
 
 /// Largest number of active-set passes in one step before giving up.
@@ -621,10 +699,14 @@ fn prescribed(
     for &d in &p.extra_fixed {
         fixed[d] = true;
     }
+    let mut tied = vec![false; n];
     for (i, tie) in ties.iter().enumerate() {
         if let Some(tie) = tie {
+            // Frictionless: the normal (local dof 0) only; x stays global here.
+            let held = if tie.normal.is_some() { 1 } else { 3 };
             for a in 0..3 {
-                fixed[3 * i + a] = true;
+                fixed[3 * i + a] |= a < held;
+                tied[3 * i + a] = true;
                 x[3 * i + a] = tie.anchor[a] + head_u[tie.head][a];
             }
         }
@@ -632,7 +714,7 @@ fn prescribed(
     if p.formulation == Formulation::Hereditary {
         // Increments: prescribed minus previous.
         for d in 0..n {
-            if fixed[d] {
+            if fixed[d] || tied[d] {
                 x[d] -= u[d];
             }
         }
@@ -641,16 +723,25 @@ fn prescribed(
 }
 
 /// One active-set pass of the unilateral heads (module doc): a tied particle
-/// the head would pull (P·n > 1e-9 of the largest contact force) leaves; a
+/// the head would pull (P·n > 1e-9 of the largest contact force, or of
+/// `force_floor` when every contact force is smaller: the round-off of a
+/// state in which the contacts carry nothing, e.g. frictionless heads that
+/// let the specimen move rigidly, is no pull) leaves; a
 /// free candidate whose gap has closed (g < −`gap_tol`) is tied at its
 /// projection onto the head. Returns whether the tie set changed.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one active-set pass: the candidates, the ties and the state it reads"
+)]
 fn update_ties(
     cands: &[&[Candidate]; 2],
+    slip: HeadContact,
     ties: &mut [Option<Tie>],
     r: &[f64],
     u_new: &[f64],
     head_u: &[[f64; 3]; 2],
     gap_tol: f64,
+    force_floor: f64,
 ) -> bool {
     let mut changed = false;
     // Leave: the head would pull the particle (P·n > 0).
@@ -662,12 +753,29 @@ fn update_ties(
         .iter()
         .flat_map(|c| c.iter())
         .filter(|c| ties[c.node as usize].is_some())
-        .fold(0.0_f64, |m, c| m.max(pull(c).abs()));
+        .fold(force_floor, |m, c| m.max(pull(c).abs()));
+    // Frictionless: only the most pulled particle leaves per pass (releasing
+    // every pulled one at once can strip the heads to a mechanism; the
+    // others are pulled no more once it has gone, or leave in later passes).
+    let worst = (slip == HeadContact::Frictionless)
+        .then(|| {
+            cands
+                .iter()
+                .flat_map(|c| c.iter())
+                .filter(|c| ties[c.node as usize].is_some() && pull(c) > 1e-9 * scale)
+                .max_by(|a, b| pull(a).total_cmp(&pull(b)))
+                .map(|c| c.node)
+        })
+        .flatten();
+    let leaves = |c: &Candidate| match slip {
+        HeadContact::NoSlip => pull(c) > 1e-9 * scale,
+        HeadContact::Frictionless => worst == Some(c.node),
+    };
     for (head, cs) in cands.iter().enumerate() {
         for c in cs.iter() {
             let i = c.node as usize;
             match ties[i] {
-                Some(_) if pull(c) > 1e-9 * scale => {
+                Some(_) if leaves(c) => {
                     ties[i] = None;
                     changed = true;
                 }
@@ -683,7 +791,11 @@ fn update_ties(
                         for a in 0..3 {
                             anchor[a] = u_new[3 * i + a] + g * c.normal[a] - head_u[head][a];
                         }
-                        ties[i] = Some(Tie { head, anchor });
+                        ties[i] = Some(Tie {
+                            head,
+                            anchor,
+                            normal: (slip == HeadContact::Frictionless).then_some(c.normal),
+                        });
                         changed = true;
                     }
                 }
@@ -721,12 +833,20 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         Some(c) => c.seated(),
         None => p.heads.clone(),
     };
+    let slip = p.contact.map_or(HeadContact::NoSlip, |c| c.contact);
     let mut ties: Vec<Option<Tie>> = vec![None; n_nodes];
     for (head, ids) in [&initial.top, &initial.bottom].into_iter().enumerate() {
         for &i in ids {
+            let normal = match slip {
+                HeadContact::NoSlip => None,
+                HeadContact::Frictionless => {
+                    cands[head].iter().find(|c| c.node == i).map(|c| c.normal)
+                }
+            };
             ties[i as usize] = Some(Tie {
                 head,
                 anchor: [0.0; 3],
+                normal,
             });
         }
     }
@@ -767,7 +887,22 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         let mut passes = 0;
         let (u_new, r) = loop {
             let (fixed, mut x) = prescribed(p, &ties, &head_u, &u);
-            solve_linear(&mut sys, p, &k_now, &fixed, &b, &mut x, &mut curve.timing)?;
+            let frames: Vec<Option<Frame>> = match slip {
+                HeadContact::NoSlip => Vec::new(),
+                HeadContact::Frictionless => {
+                    ties.iter().map(|t| t.and_then(|t| t.frame())).collect()
+                }
+            };
+            solve_linear(
+                &mut sys,
+                p,
+                &k_now,
+                &fixed,
+                &frames,
+                &b,
+                &mut x,
+                &mut curve.timing,
+            )?;
             let u_new: Vec<f64> = match p.formulation {
                 Formulation::Hereditary => u.iter().zip(&x).map(|(a, b)| a + b).collect(),
                 Formulation::Secant => x,
@@ -777,7 +912,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             if p.contact.is_none() {
                 break (u_new, r);
             }
-            if !update_ties(&cands, &mut ties, &r, &u_new, &head_u, gap_tol) {
+            let floor = k_now.iter().fold(0.0_f64, |m, k| m.max(*k)) * du;
+            if !update_ties(&cands, slip, &mut ties, &r, &u_new, &head_u, gap_tol, floor) {
                 break (u_new, r);
             }
             passes += 1;

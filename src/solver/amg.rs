@@ -103,6 +103,34 @@ pub fn rigid_body_modes(eq: &[Option<usize>], n_free: usize, coords: &[[f64; 3]]
     NearNull { block_ptr, modes }
 }
 
+impl NearNull {
+    /// Express the rows of the nodes that have a frame (`frames[node]`, as
+    /// [`super::assembly::assemble_framed`]) in that frame: rows q = Q m.
+    /// A node with a prescribed dof keeps its rows.
+    pub fn rotate(&mut self, eq: &[Option<usize>], frames: &[Option<super::assembly::Frame>]) {
+        for (node, f) in frames.iter().enumerate() {
+            let Some(q) = f else { continue };
+            let rows: Vec<usize> = (0..3).filter_map(|a| eq[3 * node + a]).collect();
+            if rows.len() < 3 {
+                continue;
+            }
+            let old: Vec<[f64; MODES]> = rows
+                .iter()
+                .map(|&r| {
+                    let mut m = [0.0; MODES];
+                    m.copy_from_slice(&self.modes[r * MODES..(r + 1) * MODES]);
+                    m
+                })
+                .collect();
+            for (a, &r) in rows.iter().enumerate() {
+                for m in 0..MODES {
+                    self.modes[r * MODES + m] = (0..3).map(|b| q[a][b] * old[b][m]).sum();
+                }
+            }
+        }
+    }
+}
+
 struct Level {
     a: Csr,
     /// The Gauss–Seidel chunks and their ℓ1 inverse diagonal

@@ -24,6 +24,6 @@ pub mod pcg;
 pub mod sparse;
 pub mod viscoelastic;
 
-pub use assembly::{Dofs, Triplets, assemble};
+pub use assembly::{Dofs, Frame, Triplets, assemble, assemble_framed};
 pub use cholesky::{SolveError, SpdSolver};
 pub use linear::{LinearSolver, SolveStats, SolverConfig, SolverKind};
