@@ -9,6 +9,9 @@
 //! both engines (three element laws); `--write` stores docs/crosscheck-curve.json.
 //! `-- --mpi`: instead, LAMMPS under `mpirun -np 1` and `-np 2` at 10^4
 //! nodes (10^5 with `CROSSCHECK_BENCH_1E5=1`) against ours.
+//! `-- --heads [--write]`: instead, frictionless rigid heads against both
+//! engines (issue 15 item 4, src/crosscheck/heads.rs); `--write` stores
+//! docs/crosscheck-heads.json.
 //! `-- --graded`: instead, the graded preset (`scenarios/graded-ac16.yaml`,
 //! 1 mm cut-off, extension of issue 13) against LAMMPS, with its agreement.
 
@@ -171,7 +174,42 @@ fn curve(write: bool) {
     }
 }
 
+/// Frictionless rigid heads in both engines, three wall stiffnesses each.
+fn heads(write: bool) {
+    use asphalt_dem::crosscheck::heads::{self, heads_check, heads_rows_text, run_heads};
+    let sets: Vec<String> = heads::SPECIMEN.iter().map(|s| (*s).to_owned()).collect();
+    let sc = asphalt_dem::scenario::Scenario::from_yaml("bench", "", &sets).expect("scenario");
+    let dir = std::env::temp_dir().join("asphalt-dem-bench-heads");
+    let mut rows = Vec::new();
+    for (engine, increments) in [
+        ("lammps", &heads::INCREMENTS_MM[..]),
+        ("yade", &heads::YADE_INCREMENTS_MM[..]),
+    ] {
+        let hc = heads_check(&sc, increments, heads::STEP_MM).expect("ours");
+        println!(
+            "specimen: {} particles, {} elements; ours {:.3} s",
+            hc.deck.case.network.nodes.len(),
+            hc.deck.case.network.elements.len(),
+            hc.seconds
+        );
+        let c = run_heads(engine, &hc, &dir, Duration::from_secs(7200)).expect("engine");
+        println!("{}engine wall time {:.1} s", heads_rows_text(&c), c.seconds);
+        rows.push(c);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    if write {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/crosscheck-heads.json");
+        std::fs::write(&path, serde_json::to_string_pretty(&rows).expect("json")).expect("write");
+        println!("wrote {}", path.display());
+    }
+}
+
 fn main() {
+    if std::env::args().any(|a| a == "--heads") {
+        heads(std::env::args().any(|a| a == "--write"));
+        return;
+    }
     if std::env::args().any(|a| a == "--curve") {
         curve(std::env::args().any(|a| a == "--write"));
         return;

@@ -181,6 +181,130 @@ pub fn curve_script(c: &LoadCase, increments: &[Increment]) -> String {
     s
 }
 
+/// The input script of frictionless rigid heads ([`super::HeadsDeck`]).
+///
+/// Each head is a cylinder of radius R_h about an axis parallel to y through
+/// (0, z_c): the upper one at z_c(u) = z_c0 − u. A candidate at distance
+/// ρ_c from the axis penetrates it by p = r + o − (R_h − ρ_c) (o: the
+/// seating offset, [`super::HeadsDeck::offsets`], a per-atom property) and
+/// gets the frictionless force k_w p⁺ along −(x, 0, z − z_c)/ρ_c with the
+/// energy ½ k_w p⁺². The law is written with `fix addforce` on atom-style
+/// variables (with `energy` and `fix_modify energy yes`, so `minimize` sees
+/// it), not with `fix wall/region`: in this LAMMPS (29 Sep 2021) that fix's
+/// energy is computed once and then frozen (fixed upstream in PR #3953,
+/// 2023), and hftn and cg stop at once ("trust region too small", "linesearch
+/// alpha is zero"). Nothing is held. Minimiser: FIRE (force-based; hftn
+/// and cg crawl here: the penalty contacts switch on and off along the way
+/// and the frictionless specimen has a soft rolling mode), the time step
+/// from the network (0.1 √(m/Σk) per atom) with each candidate's mass scaled
+/// by (Σk + k_w)/Σk, so the wall does not shrink it (masses play no part in
+/// the equilibrium). Per increment: every atom placed at
+/// [`super::HeadsDeck::starts`] (when given), the axis moved, a minimisation
+/// to a force norm of 1e-6 of the head force, and `ASPHALT_DEM_HEADS k
+/// F_top F_bottom n_top n_bottom` (forces the heads apply, compression
+/// positive; particles penetrating by more than 1e-9 u).
+pub fn heads_script(d: &super::HeadsDeck) -> String {
+    let c = &d.case;
+    let mut s = preamble(
+        c,
+        &format!(
+            "frictionless rigid heads, {} increments, wall stiffness {} N/m",
+            d.increments.len(),
+            f(d.k_wall)
+        ),
+    );
+    let _ = writeln!(s, "fix offsets all property/atom d_off");
+    for (node, _, o) in d.offsets() {
+        if o < 0.0 {
+            let _ = writeln!(s, "set atom {} d_off {}", node + 1, f(o));
+        }
+    }
+    // Atom-style variables read per-atom values through computes here.
+    let _ = writeln!(s, "compute rad all property/atom radius");
+    let _ = writeln!(s, "compute off all property/atom d_off");
+    let _ = writeln!(s, "variable R equal {}", f(d.heads.radius));
+    let _ = writeln!(s, "variable kw equal {}", f(d.k_wall));
+    let _ = writeln!(s, "variable ut equal 0.0");
+    let _ = writeln!(s, "variable thr equal 0.0");
+    let _ = writeln!(s, "variable zt equal {}-v_ut", f(d.heads.centre_z[0]));
+    let _ = writeln!(s, "variable zb equal {}", f(d.heads.centre_z[1]));
+    for (h, group) in [("t", "top"), ("b", "bottom")] {
+        let _ = writeln!(s, "variable d{h} atom sqrt(x*x+(z-v_z{h})^2)");
+        let _ = writeln!(s, "variable p{h} atom c_rad+c_off-(v_R-v_d{h})");
+        let _ = writeln!(s, "variable q{h} atom (v_p{h}>0)*v_p{h}");
+        let _ = writeln!(s, "variable fx{h} atom -v_kw*v_q{h}*x/v_d{h}");
+        let _ = writeln!(s, "variable fz{h} atom -v_kw*v_q{h}*(z-v_z{h})/v_d{h}");
+        let _ = writeln!(s, "variable e{h} atom 0.5*v_kw*v_q{h}*v_q{h}");
+        let _ = writeln!(s, "variable n{h} atom v_p{h}>v_thr");
+        let _ = writeln!(
+            s,
+            "fix head{h} {group} addforce v_fx{h} 0.0 v_fz{h} energy v_e{h}"
+        );
+        let _ = writeln!(s, "fix_modify head{h} energy yes");
+        let _ = writeln!(s, "compute h{h} {group} reduce sum v_fz{h} v_n{h}");
+    }
+    // Invoked by thermo at the end of each minimisation (a compute read
+    // between runs must be current).
+    let _ = writeln!(
+        s,
+        "thermo_style custom step pe fnorm c_ht[1] c_hb[1] c_ht[2] c_hb[2]"
+    );
+    let _ = writeln!(s, "thermo_modify norm no");
+    let _ = writeln!(s, "variable ftz equal -c_ht[1]");
+    let _ = writeln!(s, "variable fbz equal c_hb[1]");
+    let _ = writeln!(s, "variable sftz format ftz %.17g");
+    let _ = writeln!(s, "variable sfbz format fbz %.17g");
+    let _ = writeln!(s, "variable cnt equal c_ht[2]");
+    let _ = writeln!(s, "variable cnb equal c_hb[2]");
+    // Mass scaling of the candidates and the time step.
+    let net = &c.network;
+    let mut ksum = vec![0.0; net.nodes.len()];
+    for e in &net.elements {
+        ksum[e.i as usize] += e.k_n;
+        ksum[e.j as usize] += e.k_n;
+    }
+    let mass =
+        |i: usize| PARTICLE_DENSITY * 4.0 / 3.0 * std::f64::consts::PI * net.radii[i].powi(3);
+    for &i in c.top.iter().chain(&c.bottom) {
+        let i = i as usize;
+        let scaled = mass(i) * (ksum[i] + d.k_wall) / ksum[i].max(f64::MIN_POSITIVE);
+        let _ = writeln!(s, "set atom {} mass {}", i + 1, f(scaled));
+    }
+    let dt = (0..net.nodes.len())
+        .map(|i| 0.1 * (mass(i) / ksum[i].max(f64::MIN_POSITIVE)).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    let _ = writeln!(s, "min_style fire");
+    let _ = writeln!(s, "timestep {}", f(dt));
+    for (k, &u) in d.increments.iter().enumerate() {
+        let _ = writeln!(s, "# increment {}: u = {} m", k + 1, f(u));
+        if let Some(start) = d.starts.get(k) {
+            for (i, p) in start.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    "set atom {} x {} y {} z {}",
+                    i + 1,
+                    f(p[0]),
+                    f(p[1]),
+                    f(p[2])
+                );
+            }
+        }
+        let _ = writeln!(s, "variable ut equal {}", f(u));
+        let _ = writeln!(s, "variable thr equal {}", f(1e-9 * u));
+        let ftol = d.force_tolerance.get(k).copied().unwrap_or(FTOL);
+        let _ = writeln!(s, "minimize 0.0 {} 1000000 1000000", f(ftol));
+        let _ = writeln!(
+            s,
+            "print \"ASPHALT_DEM_HEADS {} ${{sftz}} ${{sfbz}} ${{cnt}} ${{cnb}}\"",
+            k + 1
+        );
+    }
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_TOP_Z ${{sftz}}\"");
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
+    final_dump(&mut s);
+    s
+}
+
 /// √(atoms/1012), at least 1: the force norm's round-off floor grows with it.
 fn atoms_factor(c: &LoadCase) -> f64 {
     #[allow(clippy::cast_precision_loss, reason = "an atom count, far below 2^52")]

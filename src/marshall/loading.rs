@@ -214,20 +214,25 @@ pub fn rigid_heads(
         let zc = -sign * d_s;
         let cands = c
             .into_iter()
-            .map(|(d, node)| {
+            .filter_map(|(d, node)| {
                 let p = nodes[node as usize];
                 let rho_c = p[0].hypot(p[2] - zc);
+                // A particle on the seated axis has no normal (and is no
+                // candidate: it lies a head radius away from the head).
+                if rho_c <= 0.0 {
+                    return None;
+                }
                 let gap = if d <= d_s {
                     0.0
                 } else {
                     // Positive (reached later); rounding must not seat it.
                     (g.radius - radii[node as usize] - rho_c).max(f64::MIN_POSITIVE)
                 };
-                Candidate {
+                Some(Candidate {
                     node,
                     normal: [p[0] / rho_c, 0.0, (p[2] - zc) / rho_c],
                     gap,
-                }
+                })
             })
             .collect();
         Ok((cands, zc))

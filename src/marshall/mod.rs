@@ -256,6 +256,13 @@ pub fn validate(
                 "[2, +inf) (one particle per head leaves the specimen free to turn)",
             ));
         }
+        if cfg.head_contact == loading::HeadContact::Frictionless && cfg.seat_contacts < 3 {
+            return Err(RangeError::new(
+                "marshall.seat_contacts",
+                cfg.seat_contacts as f64,
+                "[3, +inf) with head_contact: frictionless (four normal contacts leave the specimen a mechanism; eight hold the default specimen from the start)",
+            ));
+        }
         if cfg.geometry == Geometry::Corotational {
             return Err(RangeError::choice(
                 "marshall.geometry",

@@ -31,7 +31,10 @@
 //! point of the trial position projected back onto the head surface
 //! (u_i ← u_i + g n) and moves with the head (no slip). A tied particle leaves
 //! the head when the head would pull it (reaction P·n > 0). The step is
-//! re-solved until no particle enters or leaves.
+//! re-solved until no particle enters or leaves. `head_contact:
+//! frictionless` ties only the normal component (the node is solved in its
+//! frame n, e_y, n × e_y; [`crate::solver::assemble_framed`]) and releases
+//! one particle per pass, the most pulled.
 //!
 //! The Marshall force is the vertical force the upper head applies,
 //! F = Σ over its tied nodes of the element forces' z components (compression > 0).
@@ -149,7 +152,10 @@ pub struct Problem<'a> {
     /// nodes of `heads` are bonded to the heads throughout (option `bands`).
     pub contact: Option<&'a RigidHeads>,
     /// Further dofs (3·node + axis) held at zero, e.g. lateral rollers of a
-    /// verification lattice; empty for the Marshall test.
+    /// verification lattice; for the Marshall test empty, or the axial pin of
+    /// frictionless heads ([`RigidHeads::axial_pin`]). On a node that a
+    /// frictionless head ties, only y (3·node + 1) may be held: its x and z
+    /// are solved in the contact's frame.
     pub extra_fixed: Vec<usize>,
     /// The linear solver (scenario `solver`).
     pub solver: SolverConfig,
@@ -726,7 +732,8 @@ fn prescribed(
 /// the head would pull (P·n > 1e-9 of the largest contact force, or of
 /// `force_floor` when every contact force is smaller: the round-off of a
 /// state in which the contacts carry nothing, e.g. frictionless heads that
-/// let the specimen move rigidly, is no pull) leaves; a
+/// let the specimen move rigidly, is no pull) leaves — frictionless heads:
+/// only the most pulled one per pass; a
 /// free candidate whose gap has closed (g < −`gap_tol`) is tied at its
 /// projection onto the head. Returns whether the tie set changed.
 #[allow(
@@ -834,6 +841,16 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         None => p.heads.clone(),
     };
     let slip = p.contact.map_or(HeadContact::NoSlip, |c| c.contact);
+    debug_assert!(
+        slip == HeadContact::NoSlip
+            || p.extra_fixed.iter().all(|&d| {
+                d % 3 == 1
+                    || !cands
+                        .iter()
+                        .any(|cs| cs.iter().any(|c| c.node as usize == d / 3))
+            }),
+        "a frictionless head's candidate may have only y held (Problem::extra_fixed)"
+    );
     let mut ties: Vec<Option<Tie>> = vec![None; n_nodes];
     for (head, ids) in [&initial.top, &initial.bottom].into_iter().enumerate() {
         for &i in ids {
@@ -912,7 +929,12 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             if p.contact.is_none() {
                 break (u_new, r);
             }
-            let floor = k_now.iter().fold(0.0_f64, |m, k| m.max(*k)) * du;
+            // Frictionless: a force-free state's round-off is no pull (no
+            // slip keeps its relative-only threshold).
+            let floor = match slip {
+                HeadContact::NoSlip => 0.0,
+                HeadContact::Frictionless => k_now.iter().fold(0.0_f64, |m, k| m.max(*k)) * du,
+            };
             if !update_ties(&cands, slip, &mut ties, &r, &u_new, &head_u, gap_tol, floor) {
                 break (u_new, r);
             }

@@ -76,6 +76,8 @@ pub struct ReportData {
     pub graded: Option<serde_json::Value>,
     /// docs/crosscheck-curve.json (the whole-curve cross-check), when present.
     pub crosscheck_curve: Option<serde_json::Value>,
+    /// docs/crosscheck-heads.json (frictionless rigid heads), when present.
+    pub crosscheck_heads: Option<serde_json::Value>,
 }
 
 /// What modulus the paper's network has, and what Table 4 implies
@@ -200,6 +202,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
     let crosscheck = optional_json(&docs, "crosscheck.json")?;
     let graded = optional_json(&docs, "graded.json")?;
     let crosscheck_curve = optional_json(&docs, "crosscheck-curve.json")?;
+    let crosscheck_heads = optional_json(&docs, "crosscheck-heads.json")?;
     Ok(ReportData {
         scenario: sc,
         outcomes,
@@ -216,6 +219,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         modulus,
         graded,
         crosscheck_curve,
+        crosscheck_heads,
     })
 }
 

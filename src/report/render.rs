@@ -59,6 +59,7 @@ pub fn markdown(d: &ReportData) -> String {
     errata(&mut md, d);
     crosscheck(&mut md, d);
     crosscheck_curve(&mut md, d);
+    crosscheck_heads(&mut md, d);
     modulus(&mut md, d);
     graded(&mut md, d);
     let _ = writeln!(md, "## Limitations");
@@ -504,6 +505,86 @@ fn graded(md: &mut String, d: &ReportData) {
             mpa("affine_pa"),
             mpa("uniaxial_pa"),
             f(&r["poisson_ratio"])
+        );
+    }
+}
+
+/// Frictionless rigid heads in the engines (issue 15), from docs/crosscheck-heads.json.
+fn crosscheck_heads(md: &mut String, d: &ReportData) {
+    let _ = writeln!(md);
+    let _ = writeln!(md, "### Frictionless rigid heads");
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Our rigid heads with normal contact only (`marshall.head_contact: frictionless`; small strain, exact unilateral \
+         contact) against penalty heads in the engines: LAMMPS a cylinder about the moving axis (its law in `fix addforce` \
+         variables; `fix wall/region` freezes its energy in this LAMMPS), YADE one frictionless facet per candidate, laid \
+         tangent to its moved cylinder at the particle. A 150-particle specimen (the paper's particles and element density, 50 × 30 mm, heads of \
+         25 mm, eight particles seated per head), the Table 2 element, six increments to 0.3 mm (YADE: three, to 0.05 mm, before any \
+         particle enters). LAMMPS runs at wall stiffnesses 10², 10³, 10⁴ × k, YADE at 10, 10², 10³ × k (its relaxation \
+         slows with the wall); the force is extrapolated to a rigid wall (Richardson on the two stiffest, error \
+         bounded by the same on the two softest), and the engine's F/u drift over the increments before any contact enters \
+         gives the small-strain difference g·u. Required at each increment: |F∞ − F| ≤ 2 (extrapolation + g·u) F, and the \
+         contact count on each head equal to ours at every wall. Both engines start each increment from our solution there \
+         (docs/crosscheck.md says why and what that leaves them to find). Results file `docs/crosscheck-heads.json`, written by \
+         `cargo bench --bench crosscheck -- --heads --write`; `tests/crosscheck_heads.rs` re-runs it in CI."
+    );
+    let _ = writeln!(md);
+    let Some(rows) = &d.crosscheck_heads else {
+        let _ = writeln!(
+            md,
+            "**Not run** — no results file `docs/crosscheck-heads.json`; no engine agreement of the heads is claimed."
+        );
+        return;
+    };
+    let _ = writeln!(
+        md,
+        "| engine | version | u (mm) | ours (N) | engine, rigid wall (N) | rel. difference | extrapolation | small strain | required | contacts ours | contacts engine |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for c in rows.as_array().map(Vec::as_slice).unwrap_or(&[]) {
+        for r in c["rows"].as_array().map(Vec::as_slice).unwrap_or(&[]) {
+            let g = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+            let pair = |k: &str| {
+                format!(
+                    "{} / {}",
+                    r[k][0].as_u64().unwrap_or(0),
+                    r[k][1].as_u64().unwrap_or(0)
+                )
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {:.6} | {:.6} | {:.2e} | {:.1e} | {:.1e} | {:.1e} | {} | {} |",
+                c["engine"].as_str().unwrap_or("?"),
+                c["version"].as_str().unwrap_or("?"),
+                num(g("u_mm")),
+                g("ours"),
+                g("extrapolated"),
+                g("rel_diff"),
+                g("extrapolation"),
+                g("small_strain"),
+                g("tolerance"),
+                pair("ours_contacts"),
+                pair("engine_contacts")
+            );
+        }
+    }
+    let _ = writeln!(md);
+    for c in rows.as_array().map(Vec::as_slice).unwrap_or(&[]) {
+        let _ = writeln!(
+            md,
+            "* {}: small-strain drift g = {:.1} per metre (fitted over {} increments), worst difference / required {:.2}, converged {}, contacts equal {}: **{}**.",
+            c["engine"].as_str().unwrap_or("?"),
+            c["drift_per_m"].as_f64().unwrap_or(f64::NAN),
+            c["drift_increments"],
+            c["worst_ratio"].as_f64().unwrap_or(f64::NAN),
+            c["converged"],
+            c["contacts_equal"],
+            if c["pass"].as_bool() == Some(true) {
+                "pass"
+            } else {
+                "NOT passed"
+            }
         );
     }
 }
