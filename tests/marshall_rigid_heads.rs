@@ -318,53 +318,7 @@ fn contact_conditions(half_angle_deg: f64, seat: usize) -> marshall::Outcome {
     sc.marshall.formulation = Formulation::Secant;
     let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).unwrap();
     let o = pipeline::simulate_on(&sc, built.clone()).unwrap();
-    let net = &built.network;
-    let rh = rigid_heads(&net.nodes, &net.radii, &default_geometry(&sc)).unwrap();
-    let k = asphalt_dem::contact::element_stiffness(&sc.contact_input())
-        .unwrap()
-        .k_total;
-    let u: Vec<f64> = o.curve.displacement.iter().flatten().copied().collect();
-    let mut r = vec![0.0; u.len()];
-    for e in &net.elements {
-        let (i, j) = (3 * e.i as usize, 3 * e.j as usize);
-        let f = k
-            * (0..3)
-                .map(|a| e.normal[a] * (u[j + a] - u[i + a]))
-                .sum::<f64>();
-        for a in 0..3 {
-            r[i + a] -= f * e.normal[a];
-            r[j + a] += f * e.normal[a];
-        }
-    }
-    let umax = 1e-3 * sc.marshall.max_displacement_mm;
-    let head_u = [[0.0, 0.0, -umax], [0.0; 3]];
-    let fmax = o.curve.f_top.last().unwrap().abs();
-    for (head, cs) in [&rh.top, &rh.bottom].into_iter().enumerate() {
-        for c in cs.iter() {
-            let i = 3 * c.node as usize;
-            let on = o.curve.head_nodes[head].contains(&c.node);
-            let gap = c.gap
-                - (0..3)
-                    .map(|a| c.normal[a] * (u[i + a] - head_u[head][a]))
-                    .sum::<f64>();
-            let pull: f64 = (0..3).map(|a| r[i + a] * c.normal[a]).sum();
-            if on {
-                assert!(gap.abs() < 1e-12 * umax, "node {} gap {gap}", c.node);
-                assert!(pull <= 1e-9 * fmax, "node {} pulled: {pull}", c.node);
-            } else {
-                assert!(
-                    gap >= -1e-12 * umax,
-                    "node {} inside the head: {gap}",
-                    c.node
-                );
-                assert!(
-                    pull.abs() < 1e-9 * fmax,
-                    "free node {} loaded: {pull}",
-                    c.node
-                );
-            }
-        }
-    }
+    assert_contact_conditions(&sc, &built.network, &o, false);
     let s = &o.summary;
     eprintln!(
         "rigid heads ±{half_angle_deg}°, {seat} seated, Table 2 modulus: F(3.8) = {:.4} kN, contacts at the end {:?}, mismatch {:.1e}",
@@ -386,44 +340,7 @@ fn frictionless_heads_on_the_default_specimen() {
     sc.marshall.formulation = Formulation::Secant;
     let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).unwrap();
     let o = pipeline::simulate_on(&sc, built.clone()).unwrap();
-    let net = &built.network;
-    let rh = rigid_heads(&net.nodes, &net.radii, &default_geometry(&sc)).unwrap();
-    let k = asphalt_dem::contact::element_stiffness(&sc.contact_input())
-        .unwrap()
-        .k_total;
-    let u: Vec<f64> = o.curve.displacement.iter().flatten().copied().collect();
-    let f: Vec<f64> = net.elements.iter().map(|e| k * e.elongation(&u)).collect();
-    let r = asphalt_dem::solver::element::resisting(&net.elements, &f, net.nodes.len());
-    let umax = 1e-3 * sc.marshall.max_displacement_mm;
-    let head_u = [[0.0, 0.0, -umax], [0.0; 3]];
-    let fmax = o.curve.f_top.last().unwrap().abs();
-    for (head, cs) in [&rh.top, &rh.bottom].into_iter().enumerate() {
-        for c in cs.iter() {
-            let i = 3 * c.node as usize;
-            let on = o.curve.head_nodes[head].contains(&c.node);
-            let gap = c.gap
-                - (0..3)
-                    .map(|a| c.normal[a] * (u[i + a] - head_u[head][a]))
-                    .sum::<f64>();
-            let pull: f64 = (0..3).map(|a| r[i + a] * c.normal[a]).sum();
-            let tangential: f64 = (0..3)
-                .map(|a| (r[i + a] - pull * c.normal[a]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            assert!(
-                tangential < 1e-9 * fmax,
-                "node {} sheared: {tangential}",
-                c.node
-            );
-            if on {
-                assert!(gap.abs() < 1e-12 * umax, "node {} gap {gap}", c.node);
-                assert!(pull <= 1e-9 * fmax, "node {} pulled: {pull}", c.node);
-            } else {
-                assert!(gap >= -1e-12 * umax, "node {} inside: {gap}", c.node);
-                assert!(pull.abs() < 1e-9 * fmax);
-            }
-        }
-    }
+    assert_contact_conditions(&sc, &built.network, &o, true);
     let s = &o.summary;
     let first = o.curve.contacts[1];
     eprintln!(
@@ -443,6 +360,65 @@ fn frictionless_heads_on_the_default_specimen() {
         assert!(rel(*b, *a) < 1e-9, "iterative {b} vs direct {a}");
     }
     assert_eq!(o.curve.contacts, it.curve.contacts);
+}
+
+/// The final state of a rigid-heads run satisfies the contact conditions:
+/// a particle on a head has gap 0 and is not pulled, a free candidate is
+/// outside its head and unloaded; `frictionless`: no particle in contact
+/// carries a tangential load either.
+fn assert_contact_conditions(
+    sc: &Scenario,
+    net: &Network,
+    o: &marshall::Outcome,
+    frictionless: bool,
+) {
+    let rh = rigid_heads(&net.nodes, &net.radii, &default_geometry(sc)).unwrap();
+    let k = asphalt_dem::contact::element_stiffness(&sc.contact_input())
+        .unwrap()
+        .k_total;
+    let u: Vec<f64> = o.curve.displacement.iter().flatten().copied().collect();
+    let f: Vec<f64> = net.elements.iter().map(|e| k * e.elongation(&u)).collect();
+    let r = asphalt_dem::solver::element::resisting(&net.elements, &f, net.nodes.len());
+    let umax = 1e-3 * sc.marshall.max_displacement_mm;
+    let head_u = [[0.0, 0.0, -umax], [0.0; 3]];
+    let fmax = o.curve.f_top.last().unwrap().abs();
+    for (head, cs) in [&rh.top, &rh.bottom].into_iter().enumerate() {
+        for c in cs.iter() {
+            let i = 3 * c.node as usize;
+            let on = o.curve.head_nodes[head].contains(&c.node);
+            let gap = c.gap
+                - (0..3)
+                    .map(|a| c.normal[a] * (u[i + a] - head_u[head][a]))
+                    .sum::<f64>();
+            let pull: f64 = (0..3).map(|a| r[i + a] * c.normal[a]).sum();
+            if frictionless {
+                let tangential: f64 = (0..3)
+                    .map(|a| (r[i + a] - pull * c.normal[a]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(
+                    tangential < 1e-9 * fmax,
+                    "node {} sheared: {tangential}",
+                    c.node
+                );
+            }
+            if on {
+                assert!(gap.abs() < 1e-12 * umax, "node {} gap {gap}", c.node);
+                assert!(pull <= 1e-9 * fmax, "node {} pulled: {pull}", c.node);
+            } else {
+                assert!(
+                    gap >= -1e-12 * umax,
+                    "node {} inside the head: {gap}",
+                    c.node
+                );
+                assert!(
+                    pull.abs() < 1e-9 * fmax,
+                    "free node {} loaded: {pull}",
+                    c.node
+                );
+            }
+        }
+    }
 }
 
 #[test]
