@@ -27,6 +27,7 @@ pub mod calibrate;
 pub mod contact;
 pub mod crosscheck;
 pub mod decks;
+pub mod failure;
 pub mod io;
 pub mod marshall;
 pub mod material;

@@ -342,7 +342,7 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
         ),
         (
             "specimen.vtk".to_owned(),
-            io::vtk::network_vtk(&s.name, &built.network, None).into_bytes(),
+            io::vtk::network_vtk(&s.name, &built.network, None, None).into_bytes(),
         ),
     ];
     if let Some(r) = &report {
@@ -396,8 +396,9 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
 
 fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
     let s = load(sc)?;
-    let (set, names) = pipeline::output::set_names(seeds.is_some());
-    prepare_out(out, &with_provenance(names, set))?;
+    let (set, names) = pipeline::output::set_names(seeds.is_some(), s.failure.enabled());
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    prepare_out(out, &with_provenance(&names, set))?;
     let files = match seeds {
         Some(n) => {
             // A progress bar on a terminal only (indicatif draws nothing otherwise).

@@ -39,6 +39,10 @@ pub struct Scenario {
     /// [`crate::solver::linear`]).
     #[serde(default)]
     pub solver: crate::solver::SolverConfig,
+    /// Element failure (an extension, issue 14; absent: `law: none`, the
+    /// paper's linear model). Written out only when switched on.
+    #[serde(default, skip_serializing_if = "crate::failure::FailureConfig::is_off")]
+    pub failure: crate::failure::FailureConfig,
     /// Mix volumetrics (extension, issue 13): with `specimen.volume_fraction:
     /// mix` they give the polydisperse packing's volume fraction.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -397,6 +401,11 @@ impl Scenario {
         crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?;
         self.validate_marshall_modulus()?;
         self.solver.validate()?;
+        crate::marshall::validate_failure(
+            &self.marshall,
+            &self.failure,
+            self.specimen.diameter_mm,
+        )?;
         Ok(())
     }
 
@@ -491,6 +500,9 @@ impl Scenario {
             network: self.network.clone(),
             relaxation: self.relaxation(),
             solver: self.solver,
+            failure: self.failure.clone(),
+            specimen_height_mm: self.specimen.height_mm,
+            seed: self.specimen.seed,
         }
     }
 

@@ -82,6 +82,7 @@ fn single_inclined_bar() {
         max_u: 1e-3,
         steps: 10,
         contact: None,
+        failure: None,
         extra_fixed: vec![],
         solver: Default::default(),
     };
@@ -114,6 +115,7 @@ fn cubic_lattice_columns_in_series() {
             max_u: 3.8e-3,
             steps: 19,
             contact: None,
+            failure: None,
             extra_fixed: rollers.clone(),
             solver: Default::default(),
         };
@@ -153,6 +155,7 @@ fn viscoelastic_lattice_matches_the_closed_form_ramp_response() {
         max_u: 3.8e-3,
         steps: 400,
         contact: None,
+        failure: None,
         extra_fixed: rollers,
         solver: Default::default(),
     };
@@ -201,6 +204,7 @@ fn two_element_chain_and_secant_form() {
         max_u: 3e-3,
         steps: 300,
         contact: None,
+        failure: None,
         extra_fixed: rollers.clone(),
         solver: Default::default(),
     };

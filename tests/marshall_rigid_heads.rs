@@ -123,6 +123,7 @@ fn delayed_contact_of_a_second_column() {
             max_u,
             steps,
             contact: Some(&contact),
+            failure: None,
             extra_fixed: rollers.clone(),
             solver: Default::default(),
         };
@@ -210,6 +211,7 @@ fn frictionless_head_on_an_inclined_contact() {
                 steps,
                 contact: Some(&contact),
                 // Nodes 0 and 2 held; node 1's y (no element resists it).
+                failure: None,
                 extra_fixed: vec![0, 1, 2, 6, 7, 8, 4],
                 solver: asphalt_dem::solver::SolverConfig {
                     kind,

@@ -186,3 +186,84 @@ pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
     }
     Ok(out)
 }
+
+/// The crack pattern: every element projected on the x–z plane (the
+/// specimen's loaded face, the heads moving along z), intact ones thin grey,
+/// damaged ones orange, broken ones (ω ≥ `broken_at`) thick red, inside the
+/// circle of diameter `diameter` (m). 600 × 640 px, hand-written SVG.
+pub fn crack_map(
+    title: &str,
+    nodes: &[[f64; 3]],
+    pairs: &[(u32, u32)],
+    omega: &[f64],
+    broken_at: f64,
+    diameter: f64,
+) -> String {
+    use std::fmt::Write;
+    let (w, h, pad) = (600.0, 640.0, 40.0);
+    let scale = (w - 2.0 * pad) / diameter;
+    let (cx, cy) = (0.5 * w, 0.5 * (h + 40.0));
+    let px = |p: &[f64; 3]| (cx + scale * p[0], cy - scale * p[2]);
+    let mut s = String::new();
+    let safe: String = title
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || " .,:;()-+=/%".contains(*c))
+        .take(120)
+        .collect();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="24" font-family="sans-serif" font-size="15" text-anchor="middle">{safe}</text>"#,
+        0.5 * w
+    );
+    let _ = writeln!(
+        s,
+        r#"<circle cx="{cx:.2}" cy="{cy:.2}" r="{:.2}" fill="none" stroke="black" stroke-width="1"/>"#,
+        0.5 * diameter * scale
+    );
+    let (mut damaged, mut broken) = (0, 0);
+    // Intact first, then damaged, then broken on top.
+    for layer in 0..3 {
+        for (&(i, j), &om) in pairs.iter().zip(omega) {
+            let class = if om >= broken_at {
+                2
+            } else if om > 0.0 {
+                1
+            } else {
+                0
+            };
+            if class != layer {
+                continue;
+            }
+            let (a, b) = (px(&nodes[i as usize]), px(&nodes[j as usize]));
+            let (color, width) = match class {
+                0 => ("#c8c8c8", 0.4),
+                1 => {
+                    damaged += 1;
+                    ("#ff9f1c", 1.2)
+                }
+                _ => {
+                    broken += 1;
+                    ("#d62728", 2.2)
+                }
+            };
+            let _ = writeln!(
+                s,
+                r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{color}" stroke-width="{width}"/>"#,
+                a.0, a.1, b.0, b.1
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" font-family="sans-serif" font-size="13" text-anchor="middle">x–z projection; red: broken ({broken}), orange: damaged ({damaged}), grey: intact</text>"#,
+        0.5 * w,
+        h - 12.0
+    );
+    s.push_str("</svg>\n");
+    s
+}

@@ -6,8 +6,14 @@
 
 use crate::network::Network;
 
-/// The VTK text of `net`; `displacement` (3 per node, m) adds a vector field.
-pub fn network_vtk(title: &str, net: &Network, displacement: Option<&[[f64; 3]]>) -> String {
+/// The VTK text of `net`; `displacement` (3 per node, m) adds a vector
+/// field, `damage` (one per element) the elements' damage ω.
+pub fn network_vtk(
+    title: &str,
+    net: &Network,
+    displacement: Option<&[[f64; 3]]>,
+    damage: Option<&[f64]>,
+) -> String {
     use std::fmt::Write;
     let f = super::f17;
     let mut s = String::new();
@@ -58,6 +64,13 @@ pub fn network_vtk(title: &str, net: &Network, displacement: Option<&[[f64; 3]]>
         let _ = writeln!(s, "LOOKUP_TABLE default");
         for e in &net.elements {
             let _ = writeln!(s, "{}", f(get(e)));
+        }
+    }
+    if let Some(w) = damage {
+        let _ = writeln!(s, "SCALARS damage double 1");
+        let _ = writeln!(s, "LOOKUP_TABLE default");
+        for v in w {
+            let _ = writeln!(s, "{}", f(*v));
         }
     }
     s

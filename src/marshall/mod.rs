@@ -172,6 +172,9 @@ pub enum MarshallError {
     /// The linear system failed.
     #[error(transparent)]
     Solve(#[from] crate::solver::SolveError),
+    /// The elements' failure data cannot be formed.
+    #[error(transparent)]
+    Failure(#[from] crate::failure::FailureError),
 }
 
 /// Most steps a curve may have: 2^32 (a u32 step index); what a run can
@@ -189,6 +192,7 @@ impl MarshallError {
             | MarshallError::Newton { .. }
             | MarshallError::NonFinite => true,
             MarshallError::Contact(c) => c.is_input(),
+            MarshallError::Failure(f) => f.is_input(),
             MarshallError::Network(n) => n.is_input(),
             // The network passed its rigidity check: a singular system now is the tool's failure.
             MarshallError::Solve(_) => false,
@@ -326,6 +330,27 @@ pub fn validate(
     Ok(())
 }
 
+/// Check the `failure` section with the test it runs in.
+///
+/// # Errors
+///
+/// `RangeError` naming the key and its allowed range.
+pub fn validate_failure(
+    cfg: &MarshallConfig,
+    failure: &crate::failure::FailureConfig,
+    specimen_diameter_mm: f64,
+) -> Result<(), crate::material::RangeError> {
+    failure.validate(cfg.max_displacement_mm, specimen_diameter_mm)?;
+    if failure.enabled() && cfg.geometry == Geometry::Corotational {
+        return Err(crate::material::RangeError::choice(
+            "failure.law",
+            "brittle/linear_softening",
+            "none with marshall.geometry: corotational (failure is on the small-strain path so far)",
+        ));
+    }
+    Ok(())
+}
+
 use crate::contact::ContactInput;
 use crate::network::{Built, NetworkConfig};
 use crate::solver::viscoelastic::Relaxation;
@@ -346,6 +371,12 @@ pub struct MarshallInput {
     pub relaxation: Relaxation,
     /// The linear solver (scenario `solver`).
     pub solver: crate::solver::SolverConfig,
+    /// Element failure (scenario `failure`; `law: none`: the paper's linear model).
+    pub failure: crate::failure::FailureConfig,
+    /// Cylinder height, mm (the element areas of `failure` and the stability's height correction).
+    pub specimen_height_mm: f64,
+    /// The specimen seed (the strength scatter's stream).
+    pub seed: u64,
 }
 
 /// A whole Marshall run.
@@ -441,6 +472,17 @@ pub fn simulate(
         }
     };
     let rel = &input.relaxation;
+    validate_failure(cfg, &input.failure, input.specimen_diameter_mm)?;
+    let failure = input.failure.enabled().then(|| {
+        let lengths: Vec<f64> = net.elements.iter().map(|e| e.length).collect();
+        let (r, h) = (radius, input.specimen_height_mm * 1e-3);
+        crate::failure::Failure::new(
+            input.failure.clone(),
+            &lengths,
+            std::f64::consts::PI * r * r * h,
+            input.seed,
+        )
+    });
     let problem = run::Problem {
         network: net,
         heads: &hd,
@@ -457,13 +499,17 @@ pub fn simulate(
             .into_iter()
             .collect(),
         solver: input.solver,
+        failure: failure.as_ref(),
     };
     let path = path.unwrap_or(match cfg.geometry {
         Geometry::SmallStrain => run::run,
         Geometry::Corotational => run::run_corotational,
     });
     let curve = path(&problem)?;
-    let summary = summary::summarize(&curve, cfg.stage2_window_mm);
+    let mut summary = summary::summarize(&curve, cfg.stage2_window_mm);
+    if let Some(fl) = &failure {
+        summary::add_failure(&mut summary, &curve, fl, input.specimen_height_mm);
+    }
     check_finite(&curve, &summary)?;
     let t_end = *curve.t.last().unwrap_or(&0.0);
     Ok(Outcome {

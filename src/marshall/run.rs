@@ -46,9 +46,11 @@
 
 use super::loading::{Candidate, HeadContact, Heads, RigidHeads};
 use super::{Formulation, MarshallError};
+use crate::failure::{Bond, Event, Failure, Trace};
 use crate::network::{Element, Network};
 use crate::solver::amg::rigid_body_modes;
 use crate::solver::element::resisting;
+use crate::solver::lowrank::{Change, LowRank};
 use crate::solver::viscoelastic::{History, Relaxation};
 use crate::solver::{
     Dofs, Frame, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble,
@@ -82,6 +84,8 @@ pub struct Curve {
     /// initial length, or the hereditary κ E_incr and L0 − a_n/E_incr.
     /// Empty on every other path (engine decks of the whole curve read it).
     pub springs: Vec<Vec<[f64; 2]>>,
+    /// With failure ([`Problem::failure`]): the damage along the curve.
+    pub failure: Option<Trace>,
 }
 
 impl Curve {
@@ -98,6 +102,7 @@ impl Curve {
             timing: [0.0; 3],
             solver: SolveStats::default(),
             springs: Vec::new(),
+            failure: None,
         }
     }
 
@@ -159,6 +164,9 @@ pub struct Problem<'a> {
     pub extra_fixed: Vec<usize>,
     /// The linear solver (scenario `solver`).
     pub solver: SolverConfig,
+    /// Element failure (scenario `failure`, an extension); `None`: the
+    /// elements stay linear (the paper's model, every path unchanged).
+    pub failure: Option<&'a Failure>,
 }
 
 struct Setup {
@@ -222,7 +230,7 @@ fn reference(p: &Problem) -> Result<(f64, Vec<f64>), MarshallError> {
 ///
 /// `MarshallError` when the heads find no nodes or cannot seat, the contact set does not settle, a solve fails, or the curve is not finite.
 pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
-    if p.contact.is_some() {
+    if p.contact.is_some() || p.failure.is_some() {
         return run_stepping(p);
     }
     let s = setup(p);
@@ -359,6 +367,15 @@ struct System {
     last: Option<Vec<f64>>,
     /// Statistics of replaced direct solvers.
     stats: SolveStats,
+    /// The stiffnesses the system stands for: `k` (factorised) plus the
+    /// low-rank corrections of `changed`.
+    k_eff: Vec<f64>,
+    /// Direct: elements whose stiffness changed since the factorisation.
+    changed: Vec<Changed>,
+    /// Their Woodbury columns.
+    low: LowRank,
+    /// Direct: the last base right-hand side and K₀⁻¹ of it.
+    y_cache: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl System {
@@ -444,45 +461,18 @@ fn solve_in_frames(
     let same_set = sys
         .as_ref()
         .is_some_and(|s| s.fixed == fixed && s.frames == frames);
-    if !(same_set && sys.as_ref().is_some_and(|s| s.k == k)) {
-        let t0 = clock();
-        let dofs = Dofs::new(fixed);
-        let (lower, coupling) = assemble_framed(&with_k(els, k), &dofs, frames);
-        timing[0] += t0.elapsed().as_secs_f64();
-        let t0 = clock();
-        let mut stats = sys.as_ref().map(System::stats).unwrap_or_default();
-        let solver = match (same_set, sys.take()) {
-            (
-                true,
-                Some(System {
-                    solver: Some(mut sv),
-                    stats: old,
-                    ..
-                }),
-            ) => {
-                stats = old;
-                sv.refactor(&lower)?;
-                Some(sv)
-            }
-            _ if dofs.n_free > 0 => {
-                Some(LinearSolver::new(dofs.n_free, &lower, &p.solver, || {
-                    framed_modes(&dofs, frames, &p.network.nodes)
-                })?)
-            }
-            _ => None,
-        };
-        timing[1] += t0.elapsed().as_secs_f64();
-        *sys = Some(System {
-            fixed: fixed.to_vec(),
-            frames: frames.to_vec(),
-            k: k.to_vec(),
-            dofs,
-            coupling,
-            solver,
-            tied: Vec::new(),
-            last: None,
-            stats,
+    let unchanged = same_set && sys.as_ref().is_some_and(|s| s.k_eff == k);
+    let low_rank = !unchanged
+        && same_set
+        && frames.iter().all(Option::is_none)
+        && sys.as_mut().is_some_and(|s| {
+            let t0 = clock();
+            let ok = s.set_low_rank(els, k).unwrap_or(false);
+            timing[1] += t0.elapsed().as_secs_f64();
+            ok
         });
+    if !unchanged && !low_rank {
+        refactor_direct(sys, p, k, fixed, frames, same_set, timing)?;
     }
     let Some(s) = sys.as_mut() else {
         return Ok(());
@@ -496,17 +486,210 @@ fn solve_in_frames(
     for &(q, d, v) in &s.coupling {
         rhs[q] -= v * x[d];
     }
+    // y = K₀⁻¹ rhs: the base part kept while it repeats (the events at one
+    // head displacement), the changed elements' part of K_fp x_p from their
+    // columns z = K₀⁻¹ g (rhs −= Δk g_f (g_p · x_p)).
     let t0 = clock();
-    let xf = match s.solver.as_mut() {
-        Some(sv) => sv.solve(&rhs, None)?,
-        None => Vec::new(),
+    let known = s
+        .y_cache
+        .as_ref()
+        .and_then(|(r0, y0)| s.low.in_span(&rhs, r0, y0));
+    let mut xf = match (s.solver.as_mut(), known) {
+        (None, _) => Vec::new(),
+        (Some(_), Some(y)) => y,
+        (Some(sv), None) => {
+            let y0 = sv.solve(&rhs, None)?;
+            s.y_cache = Some((rhs, y0.clone()));
+            y0
+        }
     };
     timing[2] += t0.elapsed().as_secs_f64();
+    let cols = s.low.columns();
+    for (c, z) in s
+        .changed
+        .iter()
+        .filter(|c| !c.change.g.is_empty())
+        .zip(cols)
+    {
+        let gp: f64 = c.fixed.iter().map(|&(d, v)| v * x[d]).sum();
+        if gp != 0.0 {
+            for (xi, zi) in xf.iter_mut().zip(z) {
+                *xi -= c.change.dk * gp * zi;
+            }
+        }
+    }
+    let xf = if s.changed.is_empty() {
+        xf
+    } else {
+        match s.low.correct(xf) {
+            Some(xc) if s.residual_ok(els, k, b, &xc, x) => xc,
+            // The correction lost accuracy: factorise the changed matrix.
+            _ => {
+                refactor_direct(sys, p, k, fixed, frames, true, timing)?;
+                return solve_in_frames(sys, p, k, fixed, frames, b, x, timing);
+            }
+        }
+    };
     for (d, eq) in s.dofs.eq.iter().enumerate() {
         if let Some(q) = eq {
             x[d] = xf[*q];
         }
     }
+    Ok(())
+}
+
+/// Most changed elements a direct factorisation carries as low-rank
+/// corrections before it is refactorised ([`crate::solver::lowrank`]).
+const MAX_LOW_RANK: usize = 48;
+
+/// An element whose stiffness differs from the factorised one.
+struct Changed {
+    change: Change,
+    /// Its entries at prescribed dofs (full dof number, value).
+    fixed: Vec<(usize, f64)>,
+}
+
+impl System {
+    /// Carry the stiffnesses `k` as low-rank corrections of the factorised
+    /// ones when few differ (direct solver only); false when it cannot.
+    fn set_low_rank(&mut self, els: &[Element], k: &[f64]) -> Result<bool, SolveError> {
+        let Some(sv) = self.solver.as_mut() else {
+            return Ok(false);
+        };
+        if !self.tied.is_empty() || sv.stats().kind != "direct" {
+            return Ok(false);
+        }
+        #[allow(clippy::float_cmp, reason = "which stiffnesses changed at all")]
+        let diff: Vec<usize> = (0..els.len()).filter(|&e| k[e] != self.k[e]).collect();
+        if diff.len() > MAX_LOW_RANK {
+            return Ok(false);
+        }
+        let mut changed = Vec::with_capacity(diff.len());
+        for e in diff {
+            let el = &els[e];
+            let (mut g, mut fixed) = (Vec::new(), Vec::new());
+            for (node, sign) in [(el.i, -1.0), (el.j, 1.0)] {
+                for a in 0..3 {
+                    let d = 3 * node as usize + a;
+                    let v = sign * el.normal[a];
+                    match self.dofs.eq[d] {
+                        Some(q) => g.push((q, v)),
+                        None => fixed.push((d, v)),
+                    }
+                }
+            }
+            changed.push(Changed {
+                change: Change {
+                    key: e,
+                    g,
+                    dk: k[e] - self.k[e],
+                },
+                fixed,
+            });
+        }
+        let n = self.dofs.n_free;
+        let free: Vec<Change> = changed
+            .iter()
+            .filter(|c| !c.change.g.is_empty())
+            .map(|c| c.change.clone())
+            .collect();
+        self.low.set(free, n, |g| sv.solve(g, None))?;
+        self.changed = changed;
+        self.k_eff = k.to_vec();
+        Ok(true)
+    }
+
+    /// The corrected solution satisfies K x = −b on the free dofs to 1e-11
+    /// of the element forces' scale (checked through the elements).
+    fn residual_ok(&self, els: &[Element], k: &[f64], b: &[f64], xf: &[f64], x: &[f64]) -> bool {
+        let mut full = x.to_vec();
+        for (d, eq) in self.dofs.eq.iter().enumerate() {
+            if let Some(q) = eq {
+                full[d] = xf[*q];
+            }
+        }
+        let f: Vec<f64> = els
+            .iter()
+            .zip(k)
+            .map(|(e, k)| k * e.elongation(&full))
+            .collect();
+        let scale = f.iter().map(|v| v * v).sum::<f64>().sqrt()
+            + self
+                .dofs
+                .eq
+                .iter()
+                .zip(b)
+                .filter(|(eq, _)| eq.is_some())
+                .map(|(_, v)| v * v)
+                .sum::<f64>()
+                .sqrt();
+        let r = resisting(els, &f, self.dofs.eq.len());
+        let res = self
+            .dofs
+            .eq
+            .iter()
+            .enumerate()
+            .filter(|(_, eq)| eq.is_some())
+            .map(|(d, _)| (r[d] + b[d]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        res <= 1e-11 * scale
+    }
+}
+
+/// Assemble and factorise the direct system of the current set (the
+/// symbolic analysis reused when the set is the same).
+fn refactor_direct(
+    sys: &mut Option<System>,
+    p: &Problem,
+    k: &[f64],
+    fixed: &[bool],
+    frames: &[Option<Frame>],
+    same_set: bool,
+    timing: &mut [f64; 3],
+) -> Result<(), SolveError> {
+    let clock = std::time::Instant::now;
+    let els = &p.network.elements;
+    let t0 = clock();
+    let dofs = Dofs::new(fixed);
+    let (lower, coupling) = assemble_framed(&with_k(els, k), &dofs, frames);
+    timing[0] += t0.elapsed().as_secs_f64();
+    let t0 = clock();
+    let mut stats = sys.as_ref().map(System::stats).unwrap_or_default();
+    let solver = match (same_set, sys.take()) {
+        (
+            true,
+            Some(System {
+                solver: Some(mut sv),
+                stats: old,
+                ..
+            }),
+        ) => {
+            stats = old;
+            sv.refactor(&lower)?;
+            Some(sv)
+        }
+        _ if dofs.n_free > 0 => Some(LinearSolver::new(dofs.n_free, &lower, &p.solver, || {
+            framed_modes(&dofs, frames, &p.network.nodes)
+        })?),
+        _ => None,
+    };
+    timing[1] += t0.elapsed().as_secs_f64();
+    *sys = Some(System {
+        fixed: fixed.to_vec(),
+        frames: frames.to_vec(),
+        k: k.to_vec(),
+        k_eff: k.to_vec(),
+        dofs,
+        coupling,
+        solver,
+        tied: Vec::new(),
+        last: None,
+        stats,
+        low: LowRank::new(),
+        changed: Vec::new(),
+        y_cache: None,
+    });
     Ok(())
 }
 
@@ -584,12 +767,16 @@ fn solve_iterative(
             fixed: fixed.to_vec(),
             frames: frames.to_vec(),
             k: k.to_vec(),
+            k_eff: k.to_vec(),
             dofs,
             coupling: all,
             solver,
             tied,
             last,
             stats,
+            low: LowRank::new(),
+            changed: Vec::new(),
+            y_cache: None,
         });
     }
     let Some(s) = sys.as_mut() else {
@@ -812,9 +999,221 @@ fn update_ties(
     changed
 }
 
+/// The state of the stepping loop that every solve of a step shares: the
+/// system, the tie set and the constants of the run.
+struct Stepper<'p, 'a> {
+    p: &'p Problem<'a>,
+    sys: Option<System>,
+    ties: Vec<Option<Tie>>,
+    cands: [&'p [Candidate]; 2],
+    slip: HeadContact,
+    gap_tol: f64,
+    du: f64,
+    kappa: Vec<f64>,
+    decay: crate::solver::viscoelastic::Decay,
+    timing: [f64; 3],
+}
+
+/// One solved state: displacements, element tensions, resisting forces.
+struct State {
+    u: Vec<f64>,
+    f: Vec<f64>,
+    r: Vec<f64>,
+}
+
+impl Stepper<'_, '_> {
+    /// Equilibrium with the upper head at `un` (the heads' active set
+    /// settled), element stiffnesses `k_now` scaled by the damage factors `s`
+    /// (f = s f_ve), from the accepted state `u` with histories `hist`.
+    fn solve(
+        &mut self,
+        un: f64,
+        k_now: &[f64],
+        s: &[f64],
+        u: &[f64],
+        hist: &[History],
+        step: usize,
+    ) -> Result<State, MarshallError> {
+        let p = self.p;
+        let els = &p.network.elements;
+        let n_nodes = p.network.nodes.len();
+        let damaged = |v: Vec<f64>| -> Vec<f64> {
+            if s.is_empty() {
+                v
+            } else {
+                v.iter().zip(s).map(|(a, b)| a * b).collect()
+            }
+        };
+        let k_eff = damaged(k_now.to_vec());
+        let head_u = [[0.0, 0.0, -un], [0.0; 3]];
+        // History part of the element forces (Δε = 0) as a resisting force.
+        let b = match p.formulation {
+            Formulation::Hereditary => {
+                let g: Vec<f64> = (0..els.len())
+                    .map(|k| self.kappa[k] * hist[k].peek(&p.relaxation, &self.decay, hist[k].eps))
+                    .collect();
+                resisting(els, &damaged(g), n_nodes)
+            }
+            Formulation::Secant => vec![0.0; 3 * n_nodes],
+        };
+        let mut passes = 0;
+        loop {
+            let (fixed, mut x) = prescribed(p, &self.ties, &head_u, u);
+            let frames: Vec<Option<Frame>> = match self.slip {
+                HeadContact::NoSlip => Vec::new(),
+                HeadContact::Frictionless => self
+                    .ties
+                    .iter()
+                    .map(|t| t.and_then(|t| t.frame()))
+                    .collect(),
+            };
+            solve_linear(
+                &mut self.sys,
+                p,
+                &k_eff,
+                &fixed,
+                &frames,
+                &b,
+                &mut x,
+                &mut self.timing,
+            )?;
+            let u_new: Vec<f64> = match p.formulation {
+                Formulation::Hereditary => u.iter().zip(&x).map(|(a, b)| a + b).collect(),
+                Formulation::Secant => x,
+            };
+            let f = damaged(element_forces(
+                p,
+                &self.kappa,
+                hist,
+                &self.decay,
+                k_now,
+                &u_new,
+            ));
+            let r = resisting(els, &f, n_nodes);
+            if p.contact.is_none() {
+                return Ok(State { u: u_new, f, r });
+            }
+            // Frictionless: a force-free state's round-off is no pull (no
+            // slip keeps its relative-only threshold).
+            let floor = match self.slip {
+                HeadContact::NoSlip => 0.0,
+                HeadContact::Frictionless => k_eff.iter().fold(0.0_f64, |m, k| m.max(*k)) * self.du,
+            };
+            if !update_ties(
+                &self.cands,
+                self.slip,
+                &mut self.ties,
+                &r,
+                &u_new,
+                &head_u,
+                self.gap_tol,
+                floor,
+            ) {
+                return Ok(State { u: u_new, f, r });
+            }
+            passes += 1;
+            if passes >= MAX_CONTACT_PASSES {
+                return Err(MarshallError::ContactCycling { step, passes });
+            }
+        }
+    }
+
+    /// Forces on the (upper, lower) head and their contact counts.
+    fn head_forces(&self, r: &[f64]) -> (f64, f64, [usize; 2]) {
+        let (mut ft, mut fb, mut count) = (0.0, 0.0, [0, 0]);
+        for (i, tie) in self.ties.iter().enumerate() {
+            if let Some(tie) = tie {
+                count[tie.head] += 1;
+                if tie.head == 0 {
+                    ft -= r[3 * i + 2];
+                } else {
+                    fb += r[3 * i + 2];
+                }
+            }
+        }
+        (ft, fb, count)
+    }
+}
+
+/// The damage state of a run with failure (module doc of [`crate::failure`]).
+struct Damage {
+    bonds: Vec<Bond>,
+    stage: Vec<u16>,
+    s: Vec<f64>,
+    /// Rate-independent elements: the events are found exactly (the step is cut).
+    exact: bool,
+    trace: Trace,
+}
+
+/// Tolerance of the strength check: an element is over its strength when
+/// f > (1 + 1e-9) f_i (round-off of a state at its strength is not).
+const OVER: f64 = 1.0 + 1e-9;
+
+impl Damage {
+    /// The most critical element over its strength (largest f/f_i > OVER).
+    fn critical(&self, f: &[f64]) -> Option<usize> {
+        let mut best = None;
+        let mut worst = OVER;
+        for (e, (&fe, b)) in f.iter().zip(&self.bonds).enumerate() {
+            if fe > 0.0 {
+                let ratio = fe / b.strength(self.stage[e]);
+                if ratio > worst {
+                    worst = ratio;
+                    best = Some(e);
+                }
+            }
+        }
+        best
+    }
+
+    /// Advance element `e` one tooth (an event).
+    fn damage(&mut self, e: usize, point: usize, head_u: f64, force: f64) {
+        self.stage[e] += 1;
+        self.s[e] = self.bonds[e].teeth.factor(self.stage[e]);
+        self.trace.events.push(Event {
+            point: point as u32,
+            element: e as u32,
+            tooth: self.stage[e],
+            head_u,
+            force,
+        });
+    }
+
+    fn broken(&self) -> (u32, u32) {
+        let mut broken = 0;
+        let mut damaged = 0;
+        for (e, &st) in self.stage.iter().enumerate() {
+            damaged += u32::from(st > 0);
+            broken += u32::from(st >= self.bonds[e].teeth.n);
+        }
+        (broken, damaged)
+    }
+}
+
+/// Elastic energy Σ f²/(2 k s) of a rate-independent state, J.
+fn stored(f: &[f64], k_now: &[f64], s: &[f64]) -> f64 {
+    f.iter()
+        .zip(k_now)
+        .zip(s)
+        .map(|((f, k), s)| 0.5 * f * f / (k * s))
+        .sum()
+}
+
 /// The general path: per step, the incremental (hereditary) or total
 /// (secant) equilibrium with the nodes tied to the heads prescribed; with
 /// rigid heads the tie set follows the unilateral contact (module doc).
+///
+/// With failure ([`Problem::failure`]): after each solve the most critical
+/// element over its current strength advances one tooth and the state is
+/// solved again at the same head displacement, one element per event, until
+/// none is over (the force drops at a fixed displacement, as under a
+/// displacement-controlled press). Rate-independent elements (no Prony
+/// term): the step is first cut where the critical element reaches its
+/// strength exactly (λ = (f_i − f₀)/(f − f₀), the response being linear
+/// between events: a sequentially linear analysis); time-dependent ones: the
+/// events are found at the step's end, so the peak converges with the step
+/// (docs/model.md). The curve goes on to `failure.max_displacement_mm` or
+/// until, past the peak, the force falls below `failure.stop_fraction` of it.
 ///
 /// # Errors
 ///
@@ -872,16 +1271,61 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
     let mut hist: Vec<History> = (0..els.len())
         .map(|_| History::new(p.relaxation.terms.len()))
         .collect();
-    let mut sys: Option<System> = None;
-    let gap_tol = 1e-9 * du;
-    let bar = long_run(p).then(|| crate::progress::bar(p.steps as u64, "load steps"));
-    for n in 1..=p.steps {
+    let mut damage = match p.failure {
+        None => None,
+        Some(fl) => {
+            let bonds = fl.bonds(&k_ref)?;
+            // Exact events: rate-independent elements and a fixed set of
+            // driven nodes (with rigid heads the contact set may change
+            // within a cut step, so the events are found at the steps' ends).
+            let exact = p.contact.is_none() && p.relaxation.terms.iter().all(|&(e, _)| e == 0.0);
+            let mut trace = Trace::default();
+            trace.broken.push(0);
+            trace.damaged.push(0);
+            if exact {
+                trace.dissipated.push(0.0);
+                trace.stored.push(0.0);
+            }
+            Some(Damage {
+                stage: vec![0; bonds.len()],
+                s: vec![1.0; bonds.len()],
+                bonds,
+                exact,
+                trace,
+            })
+        }
+    };
+    let last = match p.failure {
+        // The same step on to the failure's displacement limit.
+        #[allow(
+            clippy::cast_sign_loss,
+            reason = "a positive ratio of validated lengths, far below 2^52"
+        )]
+        Some(fl) => p
+            .steps
+            .max((fl.config.max_displacement_mm * 1e-3 / du - 1e-9).ceil() as usize),
+        None => p.steps,
+    };
+    let mut st = Stepper {
+        p,
+        sys: None,
+        ties,
+        cands,
+        slip,
+        gap_tol: 1e-9 * du,
+        du,
+        kappa,
+        decay,
+        timing: [0.0; 3],
+    };
+    let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
+    let mut peak = 0.0_f64;
+    for n in 1..=last {
         if let Some(b) = &bar {
             b.inc(1);
         }
         let t = n as f64 * dt;
         let un = n as f64 * du;
-        let head_u = [[0.0, 0.0, -un], [0.0; 3]];
         let k_now: Vec<f64> = match p.formulation {
             Formulation::Hereditary => k_incr.clone(),
             Formulation::Secant => {
@@ -891,90 +1335,209 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                     .collect::<Result<_, _>>()?
             }
         };
-        // History part of the element forces (Δε = 0) as a resisting force.
-        let b = match p.formulation {
-            Formulation::Hereditary => {
-                let g: Vec<f64> = (0..els.len())
-                    .map(|k| kappa[k] * hist[k].peek(&p.relaxation, &decay, hist[k].eps))
-                    .collect();
-                resisting(els, &g, n_nodes)
-            }
-            Formulation::Secant => vec![0.0; 3 * n_nodes],
-        };
-        let mut passes = 0;
-        let (u_new, r) = loop {
-            let (fixed, mut x) = prescribed(p, &ties, &head_u, &u);
-            let frames: Vec<Option<Frame>> = match slip {
-                HeadContact::NoSlip => Vec::new(),
-                HeadContact::Frictionless => {
-                    ties.iter().map(|t| t.and_then(|t| t.frame())).collect()
+        // The head displacement of the accepted state `u`.
+        let mut h0 = (n - 1) as f64 * du;
+        let no_damage: Vec<f64> = Vec::new();
+        loop {
+            let s = damage.as_ref().map_or(&no_damage, |d| &d.s);
+            let trial = st.solve(un, &k_now, s, &u, &hist, n)?;
+            let Some(dm) = damage.as_mut() else {
+                u = accept(p, &mut hist, &st, trial, &mut curve, t, un, &k_now, None);
+                break;
+            };
+            let Some(crit) = dm.critical(&trial.f) else {
+                u = accept(
+                    p,
+                    &mut hist,
+                    &st,
+                    trial,
+                    &mut curve,
+                    t,
+                    un,
+                    &k_now,
+                    Some(dm),
+                );
+                break;
+            };
+            let mut h = un;
+            let mut state = trial;
+            let mut e_star = crit;
+            if dm.exact {
+                // Cut the step where the first element reaches its strength.
+                let f0 = damaged_forces(p, &st, &hist, &k_now, &dm.s, &u);
+                let mut lam = 1.0_f64;
+                for (e, (&fe, &fs)) in state.f.iter().zip(&f0).enumerate() {
+                    let str = dm.bonds[e].strength(dm.stage[e]);
+                    if fe > OVER * str && fe > fs {
+                        let l = ((str - fs) / (fe - fs)).clamp(0.0, 1.0);
+                        if l < lam {
+                            lam = l;
+                            e_star = e;
+                        }
+                    }
                 }
-            };
-            solve_linear(
-                &mut sys,
-                p,
-                &k_now,
-                &fixed,
-                &frames,
-                &b,
-                &mut x,
-                &mut curve.timing,
-            )?;
-            let u_new: Vec<f64> = match p.formulation {
-                Formulation::Hereditary => u.iter().zip(&x).map(|(a, b)| a + b).collect(),
-                Formulation::Secant => x,
-            };
-            let f = element_forces(p, &kappa, &hist, &decay, &k_now, &u_new);
-            let r = resisting(els, &f, n_nodes);
-            if p.contact.is_none() {
-                break (u_new, r);
-            }
-            // Frictionless: a force-free state's round-off is no pull (no
-            // slip keeps its relative-only threshold).
-            let floor = match slip {
-                HeadContact::NoSlip => 0.0,
-                HeadContact::Frictionless => k_now.iter().fold(0.0_f64, |m, k| m.max(*k)) * du,
-            };
-            if !update_ties(&cands, slip, &mut ties, &r, &u_new, &head_u, gap_tol, floor) {
-                break (u_new, r);
-            }
-            passes += 1;
-            if passes >= MAX_CONTACT_PASSES {
-                return Err(MarshallError::ContactCycling { step: n, passes });
-            }
-        };
-        if p.formulation == Formulation::Hereditary {
-            for (k, e) in els.iter().enumerate() {
-                hist[k].step(&p.relaxation, &decay, e.elongation(&u_new));
-            }
-        }
-        u = u_new;
-        let (mut ft, mut fb, mut count) = (0.0, 0.0, [0, 0]);
-        for (i, tie) in ties.iter().enumerate() {
-            if let Some(tie) = tie {
-                count[tie.head] += 1;
-                if tie.head == 0 {
-                    ft -= r[3 * i + 2];
+                h = h0 + lam * (un - h0);
+                state = if lam > 1e-12 {
+                    st.solve(h, &k_now, &dm.s, &u, &hist, n)?
                 } else {
-                    fb += r[3 * i + 2];
+                    let r = resisting(els, &f0, n_nodes);
+                    State {
+                        u: u.clone(),
+                        f: f0,
+                        r,
+                    }
+                };
+                let th = t - dt + lam * dt;
+                if lam > 1e-12 {
+                    u = accept(
+                        p,
+                        &mut hist,
+                        &st,
+                        state,
+                        &mut curve,
+                        th,
+                        h,
+                        &k_now,
+                        Some(dm),
+                    );
+                    state = State {
+                        f: damaged_forces(p, &st, &hist, &k_now, &dm.s, &u),
+                        r: Vec::new(),
+                        u: u.clone(),
+                    };
                 }
+                h0 = h;
+            }
+            // Events at the fixed head displacement h: one element each,
+            // the most critical, until none is over its strength.
+            let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
+            let mut dissipated = 0.0;
+            let mut next = Some(e_star);
+            while let Some(e) = next {
+                dm.damage(e, curve.u.len(), h, state.f[e]);
+                state = st.solve(h, &k_now, &dm.s, &u, &hist, n)?;
+                if let Some(before) = energy {
+                    let after = stored(&state.f, &k_now, &dm.s);
+                    dissipated += before - after;
+                    energy = Some(after);
+                }
+                next = dm.critical(&state.f);
+            }
+            dm.trace.release += dissipated;
+            let th = if dm.exact {
+                t - dt + (h - (n - 1) as f64 * du) / du * dt
+            } else {
+                t
+            };
+            u = accept(
+                p,
+                &mut hist,
+                &st,
+                state,
+                &mut curve,
+                th,
+                h,
+                &k_now,
+                Some(dm),
+            );
+            if !dm.exact || h >= un {
+                break;
             }
         }
-        curve.push(t, un, ft, fb, count);
+        let f_now = *curve.f_top.last().unwrap_or(&0.0);
+        peak = peak.max(curve.f_top.iter().fold(0.0_f64, |m, f| m.max(*f)));
+        if let (Some(fl), Some(dm)) = (p.failure, damage.as_mut()) {
+            let stop = n >= p.steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
+            if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
+                dm.trace.frames.push(crate::failure::Snapshot {
+                    point: curve.u.len() - 1,
+                    displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+                    omega: dm.s.iter().map(|s| 1.0 - s).collect(),
+                });
+            }
+            if stop {
+                break;
+            }
+        }
     }
-    for (i, tie) in ties.iter().enumerate() {
+    for (i, tie) in st.ties.iter().enumerate() {
         if let Some(tie) = tie {
             curve.head_nodes[tie.head].push(i as u32);
         }
     }
-    if let Some(s) = &sys {
+    if let Some(s) = &st.sys {
         curve.solver = s.stats();
     }
+    curve.timing = st.timing;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    if let Some(mut dm) = damage {
+        dm.trace.omega = dm.s.iter().map(|s| 1.0 - s).collect();
+        dm.trace.stage = dm.stage;
+        curve.failure = Some(dm.trace);
+    }
     curve.set_displacement(&u);
     Ok(curve)
+}
+
+/// Element tensions of the accepted state `u` with the damage factors `s`.
+fn damaged_forces(
+    p: &Problem,
+    st: &Stepper,
+    hist: &[History],
+    k_now: &[f64],
+    s: &[f64],
+    u: &[f64],
+) -> Vec<f64> {
+    // The histories were advanced to `u`: peek at Δε = 0 is the force there.
+    element_forces(p, &st.kappa, hist, &st.decay, k_now, u)
+        .iter()
+        .zip(s)
+        .map(|(f, s)| f * s)
+        .collect()
+}
+
+/// Accept a solved state: advance the histories, push the curve point (and
+/// the failure trace), return the new accepted displacements.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the state, where it goes and the point's coordinates"
+)]
+fn accept(
+    p: &Problem,
+    hist: &mut [History],
+    st: &Stepper,
+    state: State,
+    curve: &mut Curve,
+    t: f64,
+    un: f64,
+    k_now: &[f64],
+    damage: Option<&mut Damage>,
+) -> Vec<f64> {
+    if p.formulation == Formulation::Hereditary {
+        for (k, e) in p.network.elements.iter().enumerate() {
+            hist[k].step(&p.relaxation, &st.decay, e.elongation(&state.u));
+        }
+    }
+    let r = if state.r.is_empty() {
+        resisting(&p.network.elements, &state.f, p.network.nodes.len())
+    } else {
+        state.r
+    };
+    let (ft, fb, count) = st.head_forces(&r);
+    curve.push(t, un, ft, fb, count);
+    if let Some(dm) = damage {
+        let (broken, damaged) = dm.broken();
+        dm.trace.broken.push(broken);
+        dm.trace.damaged.push(damaged);
+        if dm.exact {
+            // Rate-independent: k_now is the elements' (undamaged) stiffness.
+            dm.trace.stored.push(stored(&state.f, k_now, &dm.s));
+            dm.trace.dissipated.push(dm.trace.release);
+        }
+    }
+    state.u
 }
 
 /// Geometrically nonlinear run (bands): every element is a spring along its

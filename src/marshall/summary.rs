@@ -30,6 +30,172 @@ pub struct Summary {
     /// The linear solves of the run: solver kind, unknowns, iterations and
     /// final relative residual (iterative), setups.
     pub solver: crate::solver::SolveStats,
+    /// With `failure` on (an extension): stability, flow, quotient and the damage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<FailureSummary>,
+}
+
+/// Stage III of a run with failure (EN 12697-34, ASTM D6927 quantities).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailureSummary {
+    /// Largest force on the curve, kN.
+    pub peak_force_kn: f64,
+    /// Stability: the peak times the height correlation ratio, kN.
+    pub stability_kn: f64,
+    /// The stability correlation ratio for the specimen height (Asphalt
+    /// Institute MS-2 Table 5.1, after ASTM D1559; 1.00 at 63.5 mm), linear
+    /// between its rows; `null` outside 25.4–76.2 mm (the peak is then not corrected).
+    pub height_correlation_ratio: Option<f64>,
+    /// Flow: head displacement at the peak force, mm.
+    pub flow_mm: f64,
+    /// How flow is defined here.
+    pub flow_definition: &'static str,
+    /// Marshall quotient stability / flow, kN/mm.
+    pub quotient_kn_per_mm: f64,
+    /// Force at the end of the curve over the peak.
+    pub end_over_peak: f64,
+    /// Head displacement at the end of the curve, mm.
+    pub end_displacement_mm: f64,
+    /// Elements broken (last tooth passed) at the end.
+    pub broken_elements: u32,
+    /// Elements with ω > 0 at the end.
+    pub damaged_elements: u32,
+    /// Elements broken at the peak.
+    pub broken_at_peak: u32,
+    /// Events (one element advanced one tooth each).
+    pub events: usize,
+    /// The first (up to) 10 elements to break, in order.
+    pub first_broken: Vec<u32>,
+    /// External work ∫ F du along the curve, J.
+    pub external_work_j: f64,
+    /// Elastic energy at the end, J (rate-independent elements with bands; else `null`).
+    pub stored_j: Option<f64>,
+    /// Energy released by the events, J (same condition).
+    pub dissipated_j: Option<f64>,
+    /// |W − stored − dissipated| / W (same condition).
+    pub energy_balance: Option<f64>,
+    /// Σ G_f A_e over the broken elements, J (`linear_softening`): what the
+    /// saw-tooth law alone dissipates in them.
+    pub fracture_energy_of_broken_j: Option<f64>,
+}
+
+/// ASTM D1559 / MS-2 Table 5.1 stability correlation ratios: (approximate
+/// specimen thickness mm, ratio), 101.6 mm diameter.
+const CORRELATION: [(f64, f64); 33] = [
+    (25.4, 5.56),
+    (27.0, 5.00),
+    (28.6, 4.55),
+    (30.2, 4.17),
+    (31.8, 3.85),
+    (33.3, 3.57),
+    (34.9, 3.33),
+    (36.5, 3.03),
+    (38.1, 2.78),
+    (39.7, 2.50),
+    (41.3, 2.27),
+    (42.9, 2.08),
+    (44.4, 1.92),
+    (46.0, 1.79),
+    (47.6, 1.67),
+    (49.2, 1.56),
+    (50.8, 1.47),
+    (52.4, 1.39),
+    (54.0, 1.32),
+    (55.6, 1.25),
+    (57.2, 1.19),
+    (58.7, 1.14),
+    (60.3, 1.09),
+    (61.9, 1.04),
+    (63.5, 1.00),
+    (65.1, 0.96),
+    (66.7, 0.93),
+    (68.3, 0.89),
+    (69.8, 0.86),
+    (71.4, 0.83),
+    (73.0, 0.81),
+    (74.6, 0.78),
+    (76.2, 0.76),
+];
+
+/// The stability correlation ratio at height `h_mm` (linear between rows;
+/// `None` outside the table).
+pub fn correlation_ratio(h_mm: f64) -> Option<f64> {
+    CORRELATION.windows(2).find_map(|w| {
+        let ((h0, r0), (h1, r1)) = (w[0], w[1]);
+        (h_mm >= h0 && h_mm <= h1).then(|| r0 + (h_mm - h0) / (h1 - h0) * (r1 - r0))
+    })
+}
+
+/// External work ∫ F du along the curve (trapezoids; exact between events,
+/// where the response is linear), J.
+pub fn external_work(c: &Curve) -> f64 {
+    (1..c.u.len())
+        .map(|k| 0.5 * (c.f_top[k] + c.f_top[k - 1]) * (c.u[k] - c.u[k - 1]))
+        .sum()
+}
+
+/// Fill the stage-III values of a run with failure.
+pub fn add_failure(s: &mut Summary, c: &Curve, f: &crate::failure::Failure, height_mm: f64) {
+    let Some(tr) = &c.failure else { return };
+    let (k, &peak) = c
+        .f_top
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap_or((0, &0.0));
+    let ratio = correlation_ratio(height_mm);
+    let stability = 1e-3 * peak * ratio.unwrap_or(1.0);
+    let flow = c.u[k] * 1e3;
+    s.peak_force_kn = Some(peak * 1e-3);
+    s.flow_mm = Some(flow);
+    let mut first = Vec::new();
+    for ev in &tr.events {
+        if first.len() < 10 && ev.tooth == teeth_of(f) {
+            first.push(ev.element);
+        }
+    }
+    let w = external_work(c);
+    let (stored, dissipated) = (tr.stored.last().copied(), tr.dissipated.last().copied());
+    let balance = match (stored, dissipated) {
+        (Some(a), Some(b)) if w > 0.0 => Some((w - a - b).abs() / w),
+        _ => None,
+    };
+    let g_f = (f.config.law == crate::failure::Law::LinearSoftening).then(|| {
+        tr.stage
+            .iter()
+            .enumerate()
+            .filter(|&(_, &st)| st == teeth_of(f))
+            .map(|(e, _)| f.config.fracture_energy_j_per_m2 * f.area[e])
+            .sum()
+    });
+    s.failure = Some(FailureSummary {
+        peak_force_kn: peak * 1e-3,
+        stability_kn: stability,
+        height_correlation_ratio: ratio,
+        flow_mm: flow,
+        flow_definition: "head displacement at the peak force, from the start of loading (EN 12697-34 / ASTM D6927 flow without a tangent correction)",
+        quotient_kn_per_mm: stability / flow,
+        end_over_peak: c.f_top.last().copied().unwrap_or(0.0) / peak,
+        end_displacement_mm: c.u.last().copied().unwrap_or(0.0) * 1e3,
+        broken_elements: tr.broken.last().copied().unwrap_or(0),
+        damaged_elements: tr.damaged.last().copied().unwrap_or(0),
+        broken_at_peak: tr.broken.get(k).copied().unwrap_or(0),
+        events: tr.events.len(),
+        first_broken: first,
+        external_work_j: w,
+        stored_j: stored,
+        dissipated_j: dissipated,
+        energy_balance: balance,
+        fracture_energy_of_broken_j: g_f,
+    });
+}
+
+/// Teeth of the elements' law (its last tooth: broken).
+fn teeth_of(f: &crate::failure::Failure) -> u16 {
+    match f.config.law {
+        crate::failure::Law::LinearSoftening => f.config.teeth,
+        _ => 1,
+    }
 }
 
 /// Force (kN) at displacement `u_mm` by linear interpolation.
@@ -37,7 +203,13 @@ pub fn force_at(c: &Curve, u_mm: f64) -> Option<f64> {
     let u = u_mm * 1e-3;
     for k in 1..c.u.len() {
         if u <= c.u[k] * (1.0 + 1e-12) {
-            let w = ((u - c.u[k - 1]) / (c.u[k] - c.u[k - 1])).clamp(0.0, 1.0);
+            let span = c.u[k] - c.u[k - 1];
+            // A vertical drop (events at one displacement): the state after it.
+            let w = if span > 0.0 {
+                ((u - c.u[k - 1]) / span).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
             return Some(1e-3 * (c.f_top[k - 1] + w * (c.f_top[k] - c.f_top[k - 1])));
         }
     }
@@ -91,5 +263,6 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         steps: c.u.len() - 1,
         head_contacts: c.contacts.last().copied().unwrap_or_default(),
         solver: c.solver.clone(),
+        failure: None,
     }
 }

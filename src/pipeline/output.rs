@@ -59,27 +59,34 @@ pub fn ensemble_text(st: &[Stat]) -> String {
 /// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
 pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoError> {
     let c = &o.curve;
+    let tr = c.failure.as_ref();
     let rows: Vec<Vec<f64>> = (0..c.t.len())
         .map(|k| {
-            vec![
+            let mut row = vec![
                 c.t[k],
                 c.u[k] * 1e3,
                 c.f_top[k] * 1e-3,
                 c.contacts[k][0] as f64,
                 c.contacts[k][1] as f64,
-            ]
+            ];
+            if let Some(tr) = tr {
+                row.push(f64::from(tr.broken[k]));
+                row.push(f64::from(tr.damaged[k]));
+            }
+            row
         })
         .collect();
-    let csv = io::csv::table(
-        &[
-            "t_s",
-            "displacement_mm",
-            "force_kn",
-            "top_head_nodes",
-            "bottom_head_nodes",
-        ],
-        &rows,
-    );
+    let mut header = vec![
+        "t_s",
+        "displacement_mm",
+        "force_kn",
+        "top_head_nodes",
+        "bottom_head_nodes",
+    ];
+    if tr.is_some() {
+        header.extend(["broken_elements", "damaged_elements"]);
+    }
+    let csv = io::csv::table(&header, &rows);
     let summary = serde_json::to_string_pretty(&o.summary).unwrap_or_default();
     let chart = io::svg::Chart {
         title: "Marshall test: force vs displacement (Fig 12 style)".into(),
@@ -94,13 +101,90 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
         marker_label: "physical test (paper, 9.5 kN at 3.8 mm)".into(),
     };
     let svg = io::svg::line_chart("curve.svg", &chart)?;
-    let vtk = io::vtk::network_vtk(&sc.name, &o.built.network, Some(&c.displacement));
-    Ok(vec![
+    let net = &o.built.network;
+    let vtk = io::vtk::network_vtk(
+        &sc.name,
+        net,
+        Some(&c.displacement),
+        tr.map(|t| t.omega.as_slice()),
+    );
+    let mut out = vec![
         (FILE_NAMES[0].into(), csv.into_bytes()),
         (FILE_NAMES[1].into(), summary.into_bytes()),
         (FILE_NAMES[2].into(), svg.into_bytes()),
         (FILE_NAMES[3].into(), vtk.into_bytes()),
-    ])
+    ];
+    if let Some(tr) = tr {
+        out.extend(failure_files(sc, o, tr));
+    }
+    Ok(out)
+}
+
+/// With failure: the crack pattern (crack.svg), the damage series
+/// (damage_NNN.vtk, a legacy-VTK file series ParaView opens as one
+/// time series) and its index (damage_frames.csv).
+fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<(String, Vec<u8>)> {
+    let net = &o.built.network;
+    let c = &o.curve;
+    let pairs: Vec<(u32, u32)> = net.elements.iter().map(|e| (e.i, e.j)).collect();
+    // Broken: past the last tooth (the residual factor is tiny).
+    let broken_at = 1.0 - 1e-3;
+    let svg = io::svg::crack_map(
+        &format!(
+            "crack pattern at {} mm ({})",
+            crate::numfmt::fmt_num(c.u.last().copied().unwrap_or(0.0) * 1e3),
+            match sc.failure.law {
+                crate::failure::Law::Brittle => "brittle",
+                _ => "linear softening",
+            }
+        ),
+        &net.nodes,
+        &pairs,
+        &tr.omega,
+        broken_at,
+        sc.specimen.diameter_mm * 1e-3,
+    );
+    let mut files = vec![("crack.svg".to_owned(), svg.into_bytes())];
+    let mut rows = Vec::new();
+    for (f, snap) in tr.frames.iter().enumerate() {
+        let k = snap.point;
+        let vtk = io::vtk::network_vtk(
+            &format!("{} frame {f}", sc.name),
+            net,
+            Some(&snap.displacement),
+            Some(&snap.omega),
+        );
+        files.push((frame_name(f), vtk.into_bytes()));
+        rows.push(vec![
+            f as f64,
+            k as f64,
+            c.t[k],
+            c.u[k] * 1e3,
+            c.f_top[k] * 1e-3,
+            f64::from(tr.broken[k]),
+        ]);
+    }
+    files.push((
+        "damage_frames.csv".to_owned(),
+        io::csv::table(
+            &[
+                "frame",
+                "curve_point",
+                "t_s",
+                "displacement_mm",
+                "force_kn",
+                "broken_elements",
+            ],
+            &rows,
+        )
+        .into_bytes(),
+    ));
+    files
+}
+
+/// File name of damage frame `f`.
+fn frame_name(f: usize) -> String {
+    format!("damage_{f:03}.vtk")
 }
 
 /// The files of one Marshall run, in the order [`files`] returns them.
@@ -108,10 +192,16 @@ pub const FILE_NAMES: [&str; 4] = ["curve.csv", "summary.json", "curve.svg", "di
 
 /// The output set (its command name for [`crate::io::write_set`]) and its file
 /// names: one run, or `--seeds` (the ensemble).
-pub fn set_names(ensemble: bool) -> (&'static str, &'static [&'static str]) {
+pub fn set_names(ensemble: bool, failure: bool) -> (&'static str, Vec<String>) {
     if ensemble {
-        ("marshall-ensemble", &["ensemble.json"])
+        ("marshall-ensemble", vec!["ensemble.json".to_owned()])
     } else {
-        ("marshall", &FILE_NAMES)
+        let mut names: Vec<String> = FILE_NAMES.iter().map(|s| (*s).to_owned()).collect();
+        if failure {
+            // Every name the set may hold (at most FRAMES + 1 frames).
+            names.extend(["crack.svg".to_owned(), "damage_frames.csv".to_owned()]);
+            names.extend((0..=crate::failure::FRAMES + 1).map(frame_name));
+        }
+        ("marshall", names)
     }
 }

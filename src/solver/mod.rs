@@ -18,6 +18,7 @@ pub mod corotational;
 pub mod element;
 pub mod linear;
 pub mod lobpcg;
+pub mod lowrank;
 pub mod ordering;
 pub mod par;
 pub mod pcg;

@@ -18,6 +18,8 @@ pub enum Stream {
     Sizes = 3,
     /// Trial positions of the polydisperse packing.
     Placement = 4,
+    /// Strength scatter of the connection elements (`failure`, issue 14).
+    Strength = 5,
 }
 
 /// A seeded stream.

@@ -1,0 +1,294 @@
+//! Element failure (issue 14, an extension beyond the paper) against closed forms.
+//!
+//! ```text
+//!   chain (series)         bundle (parallel)          one bar
+//!     ● held                ●  ●  ●  ●  held plate     ● held
+//!     |                     |  |  |  |                 |   f_t, G_f A
+//!     ●  rollers            |  |  |  |                 ●  driven down
+//!     |                     ●  ●  ●  ●  driven plate
+//!     ● driven down (the "top" head: it moves −z as in the Marshall test)
+//! ```
+//!
+//! * brittle chain: the peak is the weakest element's strength (1e-9) and
+//!   only it breaks;
+//! * Daniels' fibre bundle (Daniels 1945, Proc. R. Soc. A 183:405): N equal
+//!   bars of strengths s₍₁₎ ≤ … ≤ s₍N₎ between rigid plates under
+//!   displacement control carry at most max_i s₍i₎ (N − i + 1) (1e-9), and
+//!   break in the order of their strengths;
+//! * a softening bar dissipates G_f A (1e-9: the saw-tooth is built to), its
+//!   peak is f_t; the same bar cut into 2, 4, 8 elements (one 1 % weaker)
+//!   localises in the weak one and dissipates G_f A within the stated
+//!   tolerance (the events' extra release, which vanishes with more teeth);
+//! * the energy balance W = stored + dissipated along the whole curve (1e-9).
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node ids of a few hundred nodes as u32"
+)]
+use asphalt_dem::failure::{Failure, FailureConfig, Law};
+use asphalt_dem::marshall::Formulation;
+use asphalt_dem::marshall::loading::Heads;
+use asphalt_dem::marshall::run::{Curve, Problem, run_stepping};
+use asphalt_dem::network::{Element, Network};
+use asphalt_dem::solver::viscoelastic::Relaxation;
+
+fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+fn config(law: Law, teeth: u16) -> FailureConfig {
+    FailureConfig {
+        law,
+        tensile_strength_pa: 1e6,
+        fracture_energy_j_per_m2: 200.0,
+        teeth,
+        residual_fraction: 1e-9,
+        ..FailureConfig::default()
+    }
+}
+
+/// A vertical chain of `n` bars of length `len` hanging below its held end;
+/// lateral dofs of the inner nodes on rollers. The driven ("top") head moves
+/// down as in the Marshall test, so here it pulls the chain (tension).
+fn chain(n: usize, len: f64) -> (Network, Heads, Vec<usize>) {
+    let nodes: Vec<[f64; 3]> = (0..=n).map(|i| [0.0, 0.0, -(i as f64) * len]).collect();
+    let radii = vec![0.25 * len; n + 1];
+    let elements = (0..n)
+        .map(|i| Element::new(i as u32, i as u32 + 1, &nodes, &radii, 1.0))
+        .collect();
+    let rollers = (1..n).flat_map(|i| [3 * i, 3 * i + 1]).collect();
+    let heads = Heads {
+        top: vec![n as u32],
+        bottom: vec![0],
+    };
+    (
+        Network {
+            nodes,
+            radii,
+            elements,
+        },
+        heads,
+        rollers,
+    )
+}
+
+/// `n` parallel vertical bars hanging from a held row of nodes, their lower
+/// ends driven down together (a rigid plate pulling them).
+fn bundle(n: usize, len: f64) -> (Network, Heads) {
+    let mut nodes = Vec::new();
+    for i in 0..n {
+        nodes.push([i as f64, 0.0, 0.0]);
+        nodes.push([i as f64, 0.0, -len]);
+    }
+    let radii = vec![0.25 * len; 2 * n];
+    let elements = (0..n)
+        .map(|i| Element::new(2 * i as u32, 2 * i as u32 + 1, &nodes, &radii, 1.0))
+        .collect();
+    let heads = Heads {
+        top: (0..n).map(|i| 2 * i as u32 + 1).collect(),
+        bottom: (0..n).map(|i| 2 * i as u32).collect(),
+    };
+    (
+        Network {
+            nodes,
+            radii,
+            elements,
+        },
+        heads,
+    )
+}
+
+/// Run to `max_u` (m) in `steps` steps with stiffness `k[e]` (N/m),
+/// rate-independent elements.
+fn run_case(
+    net: &Network,
+    heads: &Heads,
+    rollers: Vec<usize>,
+    k: &[f64],
+    failure: &Failure,
+    max_u: f64,
+    steps: usize,
+) -> Curve {
+    let k_of = |e: usize, eb: f64| Ok(eb * k[e]);
+    let p = Problem {
+        network: net,
+        heads,
+        k_of_eb: &k_of,
+        relaxation: Relaxation {
+            e_inf: 1.0,
+            terms: vec![],
+        },
+        formulation: Formulation::Hereditary,
+        rate: 1e-3,
+        max_u,
+        steps,
+        contact: None,
+        failure: Some(failure),
+        extra_fixed: rollers,
+        solver: Default::default(),
+    };
+    run_stepping(&p).unwrap()
+}
+
+/// A deterministic sequence in (0, 1) (a fixed LCG: the test's own numbers).
+fn uniform(n: usize) -> Vec<f64> {
+    let mut s: u64 = 2014;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        })
+        .collect()
+}
+
+fn peak(c: &Curve) -> (usize, f64) {
+    c.f_top
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap()
+}
+
+#[test]
+fn brittle_chain_peaks_at_its_weakest_element() {
+    // 8 bars, k = 1e4 N/m, A = 1e-5 m², σ_t = 1 MPa: f_t = 10 N × w.
+    let w = [1.3, 0.9, 1.7, 0.95, 1.1, 0.91, 1.25, 1.05];
+    let (net, heads, rollers) = chain(8, 5e-3);
+    let k = vec![1e4; 8];
+    let failure = Failure {
+        config: config(Law::Brittle, 1),
+        area: vec![1e-5; 8],
+        scatter: w.to_vec(),
+    };
+    // The weakest (0.9, element 1) breaks at u = 8 × 9 N / 1e4 N/m = 7.2 mm.
+    let c = run_case(&net, &heads, rollers, &k, &failure, 10e-3, 7);
+    let (kp, fp) = peak(&c);
+    assert!(rel(fp, 9.0) < 1e-9, "peak {fp} N");
+    assert!(rel(c.u[kp], 7.2e-3) < 1e-9, "at {} m", c.u[kp]);
+    let tr = c.failure.as_ref().unwrap();
+    assert_eq!(tr.events.len(), 1, "one element breaks: {:?}", tr.events);
+    assert_eq!(tr.events[0].element, 1);
+    // After the break the chain carries the residual only.
+    assert!(*c.f_top.last().unwrap() < 1e-6 * fp);
+}
+
+#[test]
+fn daniels_bundle_peak_and_breaking_order() {
+    let n = 200;
+    let s = uniform(n);
+    let (net, heads) = bundle(n, 5e-3);
+    let k = vec![1e4; n];
+    let failure = Failure {
+        config: config(Law::Brittle, 1),
+        area: vec![1e-5; n],
+        scatter: s.clone(),
+    };
+    // Strength f_i = 10 N × s_i; under displacement control the bundle
+    // carries k δ per intact bar; the peak is max_i f₍i₎ (N − i + 1).
+    let mut sorted: Vec<(f64, usize)> = s.iter().map(|&v| 10.0 * v).zip(0..n).collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let exact = sorted
+        .iter()
+        .enumerate()
+        .map(|(i, (f, _))| f * (n - i) as f64)
+        .fold(0.0, f64::max);
+    let c = run_case(&net, &heads, vec![], &k, &failure, 1.2e-3, 12);
+    let (_, fp) = peak(&c);
+    assert!(rel(fp, exact) < 1e-9, "peak {fp} vs Daniels {exact}");
+    let order: Vec<u32> = c
+        .failure
+        .as_ref()
+        .unwrap()
+        .events
+        .iter()
+        .map(|e| e.element)
+        .collect();
+    let expected: Vec<u32> = sorted.iter().map(|&(_, e)| e as u32).collect();
+    assert_eq!(order, expected, "bars break weakest first");
+}
+
+#[test]
+fn softening_bar_dissipates_g_f_a() {
+    // One bar, k = 1e4 N/m, A = 1e-5 m², f_t = 10 N (δ₀ = 1 mm),
+    // G_f = 200 J/m²: G_f A = 2e-3 J, δ_f = 2 G_f A / f_t = 0.4 mm … times 1:
+    // x_f = δ_f/δ₀ must exceed 1, so G_f = 2000 J/m²: δ_f = 4 mm.
+    let (net, heads, rollers) = chain(1, 5e-3);
+    for teeth in [2, 10, 40] {
+        let mut cfg = config(Law::LinearSoftening, teeth);
+        cfg.fracture_energy_j_per_m2 = 2000.0;
+        let failure = Failure {
+            config: cfg,
+            area: vec![1e-5],
+            scatter: vec![1.0],
+        };
+        let c = run_case(&net, &heads, rollers.clone(), &[1e4], &failure, 6e-3, 30);
+        let tr = c.failure.as_ref().unwrap();
+        let (_, fp) = peak(&c);
+        assert!(rel(fp, 10.0) < 1e-9, "{teeth}: peak {fp}");
+        assert_eq!(
+            tr.events.len(),
+            usize::from(teeth),
+            "{teeth}: every tooth once"
+        );
+        let d = *tr.dissipated.last().unwrap();
+        assert!(rel(d, 2000.0 * 1e-5) < 1e-9, "{teeth}: dissipated {d} J");
+        let w = asphalt_dem::marshall::summary::external_work(&c);
+        let stored = *tr.stored.last().unwrap();
+        assert!(
+            rel(w, d + stored) < 1e-9,
+            "{teeth}: W {w} vs {}",
+            d + stored
+        );
+    }
+}
+
+#[test]
+fn softening_energy_does_not_depend_on_the_resolution() {
+    // A 10 mm bar of EA/L = 1e4 N/m cut into n elements (k_e = n 1e4 N/m,
+    // each A = 1e-5 m²), the middle one 1 % weaker: it alone softens, and
+    // the energy released is G_f A whatever n, up to the saw-tooth's
+    // discretisation: at each tooth the rest of the chain gives back elastic
+    // energy during the drop at a fixed displacement, so the release exceeds
+    // G_f A by an amount that falls like 1/teeth. Measured excess (n = 2, 4, 8):
+    // 10 teeth 6.2 / 11.2 / 14.7 %, 20 teeth 3.3 / 6.3 / 8.7 %, 80 teeth
+    // 0.86 / 1.7 / 2.5 %. Asserted: exact for n = 1 (1e-9), never below G_f A,
+    // ≤ 3 % at 80 teeth, and the excess at 80 teeth ≤ 0.35 of that at 20 (1/N: 0.25).
+    let g_fa = 2000.0 * 1e-5;
+    let mut excess = std::collections::BTreeMap::new();
+    for teeth in [20u16, 80] {
+        for n in [1usize, 2, 4, 8] {
+            let (net, heads, rollers) = chain(n, 10e-3 / n as f64);
+            let k = vec![n as f64 * 1e4; n];
+            let mut w = vec![1.0; n];
+            w[n / 2] = 0.99;
+            let mut cfg = config(Law::LinearSoftening, teeth);
+            cfg.fracture_energy_j_per_m2 = 2000.0;
+            let failure = Failure {
+                config: cfg,
+                area: vec![1e-5; n],
+                scatter: w,
+            };
+            let c = run_case(&net, &heads, rollers, &k, &failure, 6e-3, 30);
+            let tr = c.failure.as_ref().unwrap();
+            assert!(
+                tr.events.iter().all(|e| e.element as usize == n / 2),
+                "n = {n}: only the weak element softens"
+            );
+            assert_eq!(tr.events.len(), usize::from(teeth), "n = {n}: it breaks");
+            let d = *tr.dissipated.last().unwrap();
+            if n == 1 {
+                assert!(rel(d, g_fa) < 1e-9, "{teeth} teeth, one element: {d}");
+            } else {
+                assert!(d > g_fa, "{teeth} teeth, n = {n}: {d} below G_f A");
+            }
+            excess.insert((teeth, n), d / g_fa - 1.0);
+        }
+    }
+    for n in [2, 4, 8] {
+        let (e20, e80) = (excess[&(20, n)], excess[&(80, n)]);
+        assert!(e80 <= 0.03, "n = {n}: excess {e80} at 80 teeth");
+        assert!(e80 <= 0.35 * e20, "n = {n}: {e80} vs {e20} at 20 teeth");
+    }
+}

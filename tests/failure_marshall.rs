@@ -1,0 +1,187 @@
+//! The Marshall test with element failure (issue 14, an extension beyond
+//! the paper): a peak, a drop after it, stability, flow and quotient; the
+//! linear curve untouched when failure is off; the energy balance on the
+//! specimen; the events' independence of the load step for rate-independent
+//! elements and the peak's convergence with it for the viscoelastic ones.
+//!
+//! Parameters: the canonical scenario (1012 particles, 4812 elements, bands,
+//! Prony at 60 °C) with `failure.law` brittle or linear_softening at the
+//! section's defaults (σ_t = 0.5 MPa, G_f = 300 J/m², 10 teeth); the
+//! rate-independent cases take `marshall.modulus: table2`.
+use asphalt_dem::marshall::Outcome;
+use asphalt_dem::pipeline::simulate;
+use asphalt_dem::scenario::Scenario;
+
+fn run(sets: &[&str]) -> Outcome {
+    let sets: Vec<String> = sets.iter().map(|s| (*s).to_owned()).collect();
+    simulate(&Scenario::load(None, &sets).unwrap()).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+#[test]
+fn failure_gives_a_peak_a_drop_and_the_marshall_values() {
+    let linear = run(&[]);
+    for law in ["brittle", "linear_softening"] {
+        let o = run(&[&format!("failure.law={law}")]);
+        let f = o.summary.failure.as_ref().expect("failure summary");
+        assert!(f.peak_force_kn > 0.0 && f.flow_mm > 0.0, "{law}: {f:?}");
+        assert_eq!(f.height_correlation_ratio, Some(1.0), "63.5 mm: ratio 1.00");
+        assert!(rel(f.stability_kn, f.peak_force_kn) < 1e-15);
+        assert!(rel(f.quotient_kn_per_mm, f.stability_kn / f.flow_mm) < 1e-15);
+        assert!(f.quotient_kn_per_mm.is_finite());
+        // The curve drops after the peak below the stop fraction (0.3).
+        assert!(f.end_over_peak < 0.3, "{law}: end/peak {}", f.end_over_peak);
+        assert!(f.broken_elements > 0 && f.events >= f.broken_elements as usize);
+        assert_eq!(o.summary.peak_force_kn, Some(f.peak_force_kn));
+        assert_eq!(o.summary.flow_mm, Some(f.flow_mm));
+        assert_eq!(f.first_broken.len(), 10);
+        // Before the first event the curve is the linear one (the stepping
+        // path against the fast path: 1e-12).
+        let first = o.curve.failure.as_ref().unwrap().events[0].point as usize;
+        assert!(first > 1, "{law}: the first event at point {first}");
+        for k in 1..first {
+            assert!(
+                rel(o.curve.f_top[k], linear.curve.f_top[k]) < 1e-12,
+                "{law}, point {k}: {} vs {}",
+                o.curve.f_top[k],
+                linear.curve.f_top[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn failure_off_leaves_the_linear_curve() {
+    let linear = run(&[]);
+    let off = run(&["failure.law=none", "failure.tensile_strength_pa=1e3"]);
+    assert_eq!(off.curve.f_top, linear.curve.f_top);
+    assert_eq!(off.curve.u, linear.curve.u);
+    assert!(off.summary.failure.is_none() && off.curve.failure.is_none());
+    assert_eq!(off.summary, linear.summary);
+}
+
+#[test]
+fn energy_balance_on_the_specimen() {
+    // Rate-independent elements: W = ∫ F du (trapezoids, exact between
+    // events) equals the elastic energy Σ f²/(2 k s) plus the energy the
+    // events released (1e-9); at the end the stored energy equals ½ F u
+    // (Clapeyron with the bands' prescribed dofs; 1e-9).
+    for law in ["brittle", "linear_softening"] {
+        let o = run(&[&format!("failure.law={law}"), "marshall.modulus=table2"]);
+        let f = o.summary.failure.as_ref().unwrap();
+        let balance = f.energy_balance.expect("rate-independent: a balance");
+        assert!(balance < 1e-9, "{law}: |W − U − D|/W = {balance}");
+        let (u, force) = (*o.curve.u.last().unwrap(), *o.curve.f_top.last().unwrap());
+        let stored = f.stored_j.unwrap();
+        assert!(
+            rel(stored, 0.5 * force * u) < 1e-9,
+            "{law}: stored {stored} vs ½ F u {}",
+            0.5 * force * u
+        );
+        assert!(f.dissipated_j.unwrap() > 0.0);
+        if law == "linear_softening" {
+            // The events release at least what the broken elements' own
+            // laws dissipate (G_f A each), more by the drops' give-back.
+            assert!(f.dissipated_j.unwrap() >= f.fracture_energy_of_broken_j.unwrap());
+        }
+    }
+}
+
+#[test]
+fn rate_independent_events_do_not_depend_on_the_step() {
+    // Each event is found exactly (the step is cut there): the same peak,
+    // flow, events and breaking order at 95, 190 and 380 steps.
+    let runs: Vec<Outcome> = [95, 190, 380]
+        .iter()
+        .map(|n| {
+            run(&[
+                "failure.law=brittle",
+                "marshall.modulus=table2",
+                &format!("marshall.steps={n}"),
+            ])
+        })
+        .collect();
+    let f0 = runs[0].summary.failure.as_ref().unwrap();
+    for o in &runs[1..] {
+        let f = o.summary.failure.as_ref().unwrap();
+        assert!(
+            rel(f.peak_force_kn, f0.peak_force_kn) < 1e-9,
+            "{} vs {}",
+            f.peak_force_kn,
+            f0.peak_force_kn
+        );
+        assert!(rel(f.flow_mm, f0.flow_mm) < 1e-9);
+        assert_eq!(f.first_broken, f0.first_broken);
+        assert_eq!(f.broken_at_peak, f0.broken_at_peak);
+    }
+}
+
+#[test]
+fn viscoelastic_peak_converges_with_the_step() {
+    // Time-dependent elements: the events are found at the steps' ends, so
+    // the peak converges as the step shrinks. Measured (brittle, canonical):
+    // 95 / 190 / 380 / 760 steps to 3.8 mm: 1.10016 / 1.12538 / 1.13977 /
+    // 1.13977 kN. Asserted: the differences do not grow and the last is below 1e-3.
+    let peaks: Vec<f64> = [95, 190, 380, 760]
+        .iter()
+        .map(|n| {
+            run(&["failure.law=brittle", &format!("marshall.steps={n}")])
+                .summary
+                .failure
+                .unwrap()
+                .peak_force_kn
+        })
+        .collect();
+    let d: Vec<f64> = peaks.windows(2).map(|w| rel(w[1], w[0])).collect();
+    assert!(d[1] <= d[0] && d[2] <= d[1], "peaks {peaks:?}");
+    assert!(d[2] < 1e-3, "peaks {peaks:?}");
+}
+
+#[test]
+fn low_rank_direct_and_iterative_solves_agree() {
+    // The direct solver carries the damaged elements as low-rank corrections
+    // of one factorisation (solver::lowrank); the iterative one re-solves the
+    // changed matrix each event. A 200-particle specimen (50 × 30 mm, 950
+    // elements) to 2 mm: the same events in the same order and the peak to
+    // 1e-9 (measured brittle: 6.7e-16).
+    for law in ["brittle", "linear_softening"] {
+        let small = |kind: &str| {
+            run(&[
+                &format!("failure.law={law}"),
+                "specimen.particles=200",
+                "specimen.diameter_mm=50",
+                "specimen.height_mm=30",
+                "network.target_elements=950",
+                "marshall.band_mm=5",
+                "marshall.max_displacement_mm=2",
+                "marshall.steps=100",
+                "marshall.stage2_window_mm=[0.5,1.5]",
+                &format!("solver.kind={kind}"),
+            ])
+        };
+        let (d, i) = (small("direct"), small("iterative"));
+        let (fd, fi) = (
+            d.summary.failure.as_ref().unwrap(),
+            i.summary.failure.as_ref().unwrap(),
+        );
+        assert!(rel(fi.peak_force_kn, fd.peak_force_kn) < 1e-9, "{law}");
+        let order = |o: &Outcome| -> Vec<(u32, u16)> {
+            o.curve
+                .failure
+                .as_ref()
+                .unwrap()
+                .events
+                .iter()
+                .map(|e| (e.element, e.tooth))
+                .collect()
+        };
+        assert_eq!(order(&d), order(&i), "{law}: the events");
+        assert!(
+            d.summary.solver.setups < fd.events / 4,
+            "{law}: low rank used"
+        );
+    }
+}
