@@ -29,6 +29,7 @@ pub mod crosscheck;
 pub mod decks;
 pub mod failure;
 pub mod io;
+pub mod its;
 pub mod marshall;
 pub mod material;
 pub mod network;

@@ -109,6 +109,16 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         seeds: Option<u32>,
     },
+    /// Virtual indirect tensile test (EN 12697-23; extension, needs `failure.law`):
+    /// the Marshall outputs with loading strips, the `its` section's rate and
+    /// temperature, and `its` in summary.json (ITS = 2P/(pi D h)).
+    Its {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Output directory.
+        #[arg(long, default_value = "out-its")]
+        out: PathBuf,
+    },
     /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m).
     Deck {
         /// The engine.
@@ -423,6 +433,30 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
     write_outputs(out, set, &files)
 }
 
+fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+    let s = load(sc)?;
+    let (_, names) = pipeline::output::set_names(false, true);
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    prepare_out(out, &with_provenance(&names, "its"))?;
+    let (run, o) = pipeline::simulate_its(&s)?;
+    if let Some(i) = &o.summary.its {
+        out!(
+            "indirect tensile strength ITS = 2P/(pi D h) = {:.4} MPa (P = {:.4} kN at {:.3} mm; {} degC, {} mm/min, strips {} mm, {}/{} nodes)\n",
+            i.its_mpa,
+            i.peak_force_kn,
+            i.displacement_at_peak_mm,
+            i.temperature_c,
+            i.rate_mm_per_min,
+            i.strip_width_mm,
+            i.strip_nodes[0],
+            i.strip_nodes[1]
+        );
+    }
+    let mut files = pipeline::output::files(&run, &o)?;
+    files.push(provenance("its", Some(&s))?);
+    write_outputs(out, "its", &files)
+}
+
 fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let s = load(sc)?;
     let (command, names) = match engine {
@@ -653,6 +687,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         } => calibrate_table2(&sc, all_readings, json),
         Command::Specimen { sc, out, modulus } => specimen(&sc, &out, modulus),
         Command::Marshall { sc, out, seeds } => marshall_run(&sc, &out, seeds),
+        Command::Its { sc, out } => its_run(&sc, &out),
         Command::Deck { engine, sc, out } => deck(engine, &sc, &out),
         Command::Crosscheck {
             engine,

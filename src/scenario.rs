@@ -43,6 +43,10 @@ pub struct Scenario {
     /// paper's linear model). Written out only when switched on.
     #[serde(default, skip_serializing_if = "crate::failure::FailureConfig::is_off")]
     pub failure: crate::failure::FailureConfig,
+    /// The indirect tensile test's protocol (an extension, issue 14; used by
+    /// the `its` command). Written out only when it differs from the defaults.
+    #[serde(default, skip_serializing_if = "crate::its::ItsConfig::is_default")]
+    pub its: crate::its::ItsConfig,
     /// Mix volumetrics (extension, issue 13): with `specimen.volume_fraction:
     /// mix` they give the polydisperse packing's volume fraction.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -406,6 +410,10 @@ impl Scenario {
             &self.failure,
             self.specimen.diameter_mm,
         )?;
+        self.its.validate(self.specimen.diameter_mm)?;
+        self.matrix
+            .wlf
+            .validate_temperature("its.temperature_c", self.its.temperature_c)?;
         Ok(())
     }
 

@@ -43,12 +43,29 @@ pub fn heads(
     band: f64,
     band_mm: f64,
 ) -> Result<Heads, MarshallError> {
+    strips(nodes, radius, band, band_mm, f64::INFINITY)
+}
+
+/// [`heads`] limited to |x| ≤ `half_width` (m): the loading strips of the
+/// indirect tensile test (EN 12697-23), flat and `2 half_width` wide, bonded
+/// to the nodes of the band under them.
+///
+/// # Errors
+///
+/// `MarshallError::NoNodes` when a strip finds no node.
+pub fn strips(
+    nodes: &[[f64; 3]],
+    radius: f64,
+    band: f64,
+    band_mm: f64,
+    half_width: f64,
+) -> Result<Heads, MarshallError> {
     let top: Vec<u32> = (0..nodes.len())
-        .filter(|&i| nodes[i][2] >= radius - band)
+        .filter(|&i| nodes[i][2] >= radius - band && nodes[i][0].abs() <= half_width)
         .map(|i| i as u32)
         .collect();
     let bottom: Vec<u32> = (0..nodes.len())
-        .filter(|&i| nodes[i][2] <= -radius + band)
+        .filter(|&i| nodes[i][2] <= -radius + band && nodes[i][0].abs() <= half_width)
         .map(|i| i as u32)
         .collect();
     if top.is_empty() {

@@ -31,6 +31,9 @@ pub enum Boundary {
     /// ±`head_half_angle_deg`) in unilateral contact with the boundary
     /// particles; a particle in contact moves with its head (no slip).
     RigidHeads,
+    /// Flat loading strips `strip_width_mm` wide (the indirect tensile test,
+    /// EN 12697-23): the nodes of the bands within |x| ≤ width/2 (extension).
+    Strips,
 }
 
 /// Where the matrix modulus of the connection elements comes from.
@@ -79,6 +82,9 @@ pub struct MarshallConfig {
     pub boundary: Boundary,
     /// Depth of the loaded band below the top (and above the bottom) generatrix, mm.
     pub band_mm: f64,
+    /// Width of the loading strips, mm (`strips`; EN 12697-23: 12.7 for a 100 mm specimen).
+    #[serde(default = "default_strip_width")]
+    pub strip_width_mm: f64,
     /// Inner radius of the rigid heads, mm (EN 12697-34 / ASTM D6927: 50.8; `rigid_heads`).
     pub head_radius_mm: f64,
     /// Half of the angle each rigid head's arc subtends, degrees (`rigid_heads`).
@@ -104,6 +110,10 @@ pub struct MarshallConfig {
     pub stage2_window_mm: [f64; 2],
     /// The physical test point of §6 (displacement mm, force kN) shown on the plot.
     pub physical_point: [f64; 2],
+}
+
+fn default_strip_width() -> f64 {
+    12.7
 }
 
 /// Why a Marshall run failed.
@@ -229,6 +239,22 @@ pub fn validate(
         return Err(RangeError::new("marshall.steps", 0.0, "[1, +inf)"));
     }
     require_positive("marshall.band_mm", cfg.band_mm)?;
+    if cfg.boundary == Boundary::Strips {
+        require_in(
+            "marshall.strip_width_mm",
+            cfg.strip_width_mm,
+            1e-3,
+            specimen_diameter_mm,
+            "(0, specimen diameter] mm (EN 12697-23: 12.7 for 100 mm)",
+        )?;
+        if cfg.geometry == Geometry::Corotational {
+            return Err(RangeError::choice(
+                "marshall.geometry",
+                "corotational",
+                "small_strain with boundary strips",
+            ));
+        }
+    }
     if cfg.steps > MAX_STEPS {
         return Err(RangeError::new(
             "marshall.steps",
@@ -409,7 +435,7 @@ pub fn simulate(
     validate(cfg, input.specimen_diameter_mm)?;
     let radius = 0.5e-3 * input.specimen_diameter_mm;
     let rigid = match cfg.boundary {
-        Boundary::Bands => None,
+        Boundary::Bands | Boundary::Strips => None,
         Boundary::RigidHeads => Some(loading::rigid_heads(
             &built.network.nodes,
             &built.network.radii,
@@ -421,12 +447,17 @@ pub fn simulate(
             },
         )?),
     };
+    let half_width = match cfg.boundary {
+        Boundary::Strips => 0.5e-3 * cfg.strip_width_mm,
+        _ => f64::INFINITY,
+    };
     let hd = match &rigid {
-        None => loading::heads(
+        None => loading::strips(
             &built.network.nodes,
             radius,
             cfg.band_mm * 1e-3,
             cfg.band_mm,
+            half_width,
         )?,
         Some(r) => r.seated(),
     };

@@ -33,6 +33,9 @@ pub struct Summary {
     /// With `failure` on (an extension): stability, flow, quotient and the damage.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<FailureSummary>,
+    /// The indirect tensile test's result (`its` command only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub its: Option<crate::its::ItsSummary>,
 }
 
 /// Stage III of a run with failure (EN 12697-34, ASTM D6927 quantities).
@@ -54,6 +57,10 @@ pub struct FailureSummary {
     pub quotient_kn_per_mm: f64,
     /// Force at the end of the curve over the peak.
     pub end_over_peak: f64,
+    /// Whether the force fell below `failure.stop_fraction` of the peak after
+    /// it; false: the curve reached `failure.max_displacement_mm` first and
+    /// the "peak" is only the largest force seen (a lower bound).
+    pub post_peak_drop: bool,
     /// Head displacement at the end of the curve, mm.
     pub end_displacement_mm: f64,
     /// Elements broken (last tooth passed) at the end.
@@ -176,6 +183,8 @@ pub fn add_failure(s: &mut Summary, c: &Curve, f: &crate::failure::Failure, heig
         flow_definition: "head displacement at the peak force, from the start of loading (EN 12697-34 / ASTM D6927 flow without a tangent correction)",
         quotient_kn_per_mm: stability / flow,
         end_over_peak: c.f_top.last().copied().unwrap_or(0.0) / peak,
+        post_peak_drop: k + 1 < c.u.len()
+            && c.f_top.last().copied().unwrap_or(0.0) < f.config.stop_fraction.max(1e-12) * peak,
         end_displacement_mm: c.u.last().copied().unwrap_or(0.0) * 1e3,
         broken_elements: tr.broken.last().copied().unwrap_or(0),
         damaged_elements: tr.damaged.last().copied().unwrap_or(0),
@@ -264,5 +273,6 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         head_contacts: c.contacts.last().copied().unwrap_or_default(),
         solver: c.solver.clone(),
         failure: None,
+        its: None,
     }
 }

@@ -235,6 +235,44 @@ pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
     Ok(marshall::simulate(&sc.marshall_input(), built, None)?)
 }
 
+/// The indirect tensile test (EN 12697-23, [`crate::its`]) of the scenario:
+/// its strips, rate and temperature on the scenario's specimen, network and
+/// failure law. Returns the scenario as run (the `marshall` section with the
+/// strips, `matrix.temperature_c` the test's) and its outcome with
+/// `summary.its` filled.
+///
+/// # Errors
+///
+/// `PipelineError` when failure is off (a linear model has no peak) or the run fails.
+pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError> {
+    if !sc.failure.enabled() {
+        return Err(MarshallError::from(crate::material::RangeError::choice(
+            "failure.law",
+            "none",
+            "brittle or linear_softening for the its command (a linear model has no peak)",
+        ))
+        .into());
+    }
+    let mut s = sc.clone();
+    s.marshall = sc.its.loading(&sc.marshall);
+    s.matrix.temperature_c = sc.its.temperature_c;
+    let mut o = simulate(&s)?;
+    let (peak, at) = match &o.summary.failure {
+        Some(f) => (f.peak_force_kn, f.flow_mm),
+        None => (0.0, 0.0),
+    };
+    o.summary.its = Some(crate::its::ItsSummary {
+        its_mpa: crate::its::strength_mpa(peak * 1e3, s.specimen.diameter_mm, s.specimen.height_mm),
+        peak_force_kn: peak,
+        displacement_at_peak_mm: at,
+        temperature_c: s.its.temperature_c,
+        rate_mm_per_min: s.its.rate_mm_per_min,
+        strip_width_mm: s.its.strip_width_mm,
+        strip_nodes: [o.heads.top.len(), o.heads.bottom.len()],
+    });
+    Ok((s, o))
+}
+
 /// Most iterations of [`calibrate_modulus_factor`].
 pub const CALIBRATION_ITERATIONS: usize = 50;
 

@@ -30,7 +30,27 @@ pub fn summary_text(o: &Outcome) -> String {
             .map(|f| format!("{f:.4} kN at {:.3} mm", s.flow_mm.unwrap_or(f64::NAN)))
             .unwrap_or_else(|| "none (no maximum on the curve: the model has no stage III)".into()),
         s.head_force_mismatch
-    )
+    ) + &match &s.failure {
+        Some(f) => format!(
+            "stability = {:.4} kN (height ratio {}), flow = {:.3} mm, Marshall quotient = {:.4} kN/mm; broken elements {} ({} at the peak), {} events{}\n",
+            f.stability_kn,
+            f.height_correlation_ratio.map_or_else(
+                || "none: outside 25.4-76.2 mm".to_owned(),
+                |r| format!("{r:.3}")
+            ),
+            f.flow_mm,
+            f.quotient_kn_per_mm,
+            f.broken_elements,
+            f.broken_at_peak,
+            f.events,
+            if f.post_peak_drop {
+                ""
+            } else {
+                "; NO post-peak drop before failure.max_displacement_mm: the peak is a lower bound"
+            }
+        ),
+        None => String::new(),
+    }
 }
 
 /// Text table of an ensemble.
