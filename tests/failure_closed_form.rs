@@ -42,6 +42,8 @@ fn config(law: Law, teeth: u16) -> FailureConfig {
         fracture_energy_j_per_m2: 200.0,
         teeth,
         residual_fraction: 1e-9,
+        // Bars only: no particle surfaces to meet.
+        stone_contact: false,
         ..FailureConfig::default()
     }
 }
@@ -161,6 +163,8 @@ fn brittle_chain_peaks_at_its_weakest_element() {
         config: config(Law::Brittle, 1),
         area: vec![1e-5; 8],
         scatter: w.to_vec(),
+        stone_modulus: 0.0,
+        films: 0.0,
     };
     // The weakest (0.9, element 1) breaks at u = 8 × 9 N / 1e4 N/m = 7.2 mm.
     let c = run_case(&net, &heads, rollers, &k, &failure, 10e-3, 7);
@@ -184,6 +188,8 @@ fn daniels_bundle_peak_and_breaking_order() {
         config: config(Law::Brittle, 1),
         area: vec![1e-5; n],
         scatter: s.clone(),
+        stone_modulus: 0.0,
+        films: 0.0,
     };
     // Strength f_i = 10 N × s_i; under displacement control the bundle
     // carries k δ per intact bar; the peak is max_i f₍i₎ (N − i + 1).
@@ -222,6 +228,8 @@ fn softening_bar_dissipates_g_f_a() {
             config: cfg,
             area: vec![1e-5],
             scatter: vec![1.0],
+            stone_modulus: 0.0,
+            films: 0.0,
         };
         let c = run_case(&net, &heads, rollers.clone(), &[1e4], &failure, 6e-3, 30);
         let tr = c.failure.as_ref().unwrap();
@@ -269,6 +277,8 @@ fn softening_energy_does_not_depend_on_the_resolution() {
                 config: cfg,
                 area: vec![1e-5; n],
                 scatter: w,
+                stone_modulus: 0.0,
+                films: 0.0,
             };
             let c = run_case(&net, &heads, rollers, &k, &failure, 6e-3, 30);
             let tr = c.failure.as_ref().unwrap();
@@ -291,4 +301,48 @@ fn softening_energy_does_not_depend_on_the_resolution() {
         assert!(e80 <= 0.03, "n = {n}: excess {e80} at 80 teeth");
         assert!(e80 <= 0.35 * e20, "n = {n}: {e80} vs {e20} at 20 teeth");
     }
+}
+
+#[test]
+fn stone_contact_engages_when_the_gap_closes() {
+    // Two particles (r = 1 mm) 2.1 mm apart (gap 0.1 mm) joined by a bond of
+    // k_b = 1e4 N/m, the upper one pushed down: F = k_b u until the surfaces
+    // meet at u = 0.1 mm, then F = k_b u + k_s (u − 0.1 mm) with the linear
+    // stone contact k_s = E π r² / (2 r) (E = 30 GPa). Compression never
+    // damages the bond. 1e-9 at every step (0.01 mm steps).
+    let nodes = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 2.1e-3]];
+    let radii = vec![1e-3, 1e-3];
+    let net = Network {
+        elements: vec![Element::new(0, 1, &nodes, &radii, 1.0)],
+        nodes,
+        radii,
+    };
+    let heads = Heads {
+        top: vec![1],
+        bottom: vec![0],
+    };
+    let mut cfg = config(Law::Brittle, 1);
+    cfg.stone_contact = true;
+    let e = 3e10;
+    let failure = Failure {
+        config: cfg,
+        area: vec![1e-5],
+        scatter: vec![1.0],
+        stone_modulus: e,
+        films: 0.0,
+    };
+    let c = run_case(&net, &heads, vec![], &[1e4], &failure, 0.2e-3, 20);
+    let k_s = e * std::f64::consts::PI * 1e-3 / 2.0;
+    for (u, f) in c.u.iter().zip(&c.f_top).skip(1) {
+        let exact = 1e4 * u
+            + if *u > 0.1e-3 * (1.0 + 1e-9) {
+                k_s * (u - 0.1e-3)
+            } else {
+                0.0
+            };
+        assert!(rel(*f, exact) < 1e-9, "u = {u}: {f} vs {exact}");
+    }
+    let tr = c.failure.as_ref().unwrap();
+    assert!(tr.events.is_empty(), "compression breaks nothing");
+    assert_eq!(*tr.stones.last().unwrap(), 1);
 }

@@ -26,6 +26,9 @@ fn failure_gives_a_peak_a_drop_and_the_marshall_values() {
     let linear = run(&[]);
     for law in ["brittle", "linear_softening"] {
         let o = run(&[&format!("failure.law={law}")]);
+        // Without the stone contacts the curve before the first event is the
+        // linear one (the stepping path against the fast path: 1e-12).
+        let bare = run(&[&format!("failure.law={law}"), "failure.stone_contact=false"]);
         let f = o.summary.failure.as_ref().expect("failure summary");
         assert!(f.peak_force_kn > 0.0 && f.flow_mm > 0.0, "{law}: {f:?}");
         assert_eq!(f.height_correlation_ratio, Some(1.0), "63.5 mm: ratio 1.00");
@@ -38,18 +41,37 @@ fn failure_gives_a_peak_a_drop_and_the_marshall_values() {
         assert_eq!(o.summary.peak_force_kn, Some(f.peak_force_kn));
         assert_eq!(o.summary.flow_mm, Some(f.flow_mm));
         assert_eq!(f.first_broken.len(), 10);
-        // Before the first event the curve is the linear one (the stepping
-        // path against the fast path: 1e-12).
-        let first = o.curve.failure.as_ref().unwrap().events[0].point as usize;
+        let first = bare.curve.failure.as_ref().unwrap().events[0].point as usize;
         assert!(first > 1, "{law}: the first event at point {first}");
         for k in 1..first {
             assert!(
-                rel(o.curve.f_top[k], linear.curve.f_top[k]) < 1e-12,
+                rel(bare.curve.f_top[k], linear.curve.f_top[k]) < 1e-12,
                 "{law}, point {k}: {} vs {}",
-                o.curve.f_top[k],
+                bare.curve.f_top[k],
                 linear.curve.f_top[k]
             );
         }
+        // With them (the default), particles that meet push on each other:
+        // engaged contacts, overlaps of the order of force / k_s only (< 1 µm
+        // here); without them particles pass through each other by
+        // millimetres once their bonds have failed (measured 6.0 / 2.6 mm).
+        assert!(f.stone_contacts[1] > 0, "{law}: no stone contact engaged");
+        assert!(
+            f.max_stone_overlap_mm < 1e-3,
+            "{law}: overlap {} mm",
+            f.max_stone_overlap_mm
+        );
+        assert!(
+            f.overlap_at_end_mm < 1e-3,
+            "{law}: overlap {} mm",
+            f.overlap_at_end_mm
+        );
+        let fb = bare.summary.failure.as_ref().unwrap();
+        assert!(
+            fb.overlap_at_end_mm > 1.0,
+            "{law}: bare overlap {} mm",
+            fb.overlap_at_end_mm
+        );
     }
 }
 
@@ -70,7 +92,11 @@ fn energy_balance_on_the_specimen() {
     // events released (1e-9); at the end the stored energy equals ½ F u
     // (Clapeyron with the bands' prescribed dofs; 1e-9).
     for law in ["brittle", "linear_softening"] {
-        let o = run(&[&format!("failure.law={law}"), "marshall.modulus=table2"]);
+        let o = run(&[
+            &format!("failure.law={law}"),
+            "marshall.modulus=table2",
+            "failure.stone_contact=false",
+        ]);
         let f = o.summary.failure.as_ref().unwrap();
         let balance = f.energy_balance.expect("rate-independent: a balance");
         assert!(balance < 1e-9, "{law}: |W − U − D|/W = {balance}");
@@ -100,6 +126,7 @@ fn rate_independent_events_do_not_depend_on_the_step() {
             run(&[
                 "failure.law=brittle",
                 "marshall.modulus=table2",
+                "failure.stone_contact=false",
                 &format!("marshall.steps={n}"),
             ])
         })
@@ -122,17 +149,24 @@ fn rate_independent_events_do_not_depend_on_the_step() {
 #[test]
 fn viscoelastic_peak_converges_with_the_step() {
     // Time-dependent elements: the events are found at the steps' ends, so
-    // the peak converges as the step shrinks. Measured (brittle, canonical):
-    // 95 / 190 / 380 / 760 steps to 3.8 mm: 1.10016 / 1.12538 / 1.13977 /
-    // 1.13977 kN. Asserted: the differences do not grow and the last is below 1e-3.
+    // the peak converges as the step shrinks. Measured (brittle, canonical,
+    // no stone contact): 95 / 190 / 380 / 760 steps to 3.8 mm: 1.10016 /
+    // 1.12538 / 1.13977 / 1.13977 kN. Asserted: the differences do not grow
+    // and the last is below 1e-3. (With the stone contacts the peak moves
+    // with the step too: 1.1061 / 1.1261 / 1.1387 kN at 190 / 380 / 760 —
+    // docs/limitations.md.)
     let peaks: Vec<f64> = [95, 190, 380, 760]
         .iter()
         .map(|n| {
-            run(&["failure.law=brittle", &format!("marshall.steps={n}")])
-                .summary
-                .failure
-                .unwrap()
-                .peak_force_kn
+            run(&[
+                "failure.law=brittle",
+                "failure.stone_contact=false",
+                &format!("marshall.steps={n}"),
+            ])
+            .summary
+            .failure
+            .unwrap()
+            .peak_force_kn
         })
         .collect();
     let d: Vec<f64> = peaks.windows(2).map(|w| rel(w[1], w[0])).collect();
@@ -159,6 +193,9 @@ fn low_rank_direct_and_iterative_solves_agree() {
                 "marshall.max_displacement_mm=2",
                 "marshall.steps=100",
                 "marshall.stage2_window_mm=[0.5,1.5]",
+                // The solver comparison without the stone contacts (with them
+                // this specimen jams to 7 mm in softening: docs/limitations.md).
+                "failure.stone_contact=false",
                 &format!("solver.kind={kind}"),
             ])
         };
@@ -184,4 +221,36 @@ fn low_rank_direct_and_iterative_solves_agree() {
             "{law}: low rank used"
         );
     }
+}
+
+#[test]
+fn a_run_without_failure_removes_the_damage_files_of_one_with_it() {
+    // The marshall set's size varies with failure; the files of the previous
+    // set that the new one does not hold are removed after its commit.
+    let dir = std::env::temp_dir().join(format!("asphalt-dem-fail-set-{}", std::process::id()));
+    let bin = asphalt_dem_bin();
+    let go = |sets: &[&str]| {
+        let mut c = std::process::Command::new(&bin);
+        c.args(["marshall", "--out", dir.to_str().unwrap()]);
+        for s in sets {
+            c.args(["--set", s]);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    go(&["failure.law=brittle", "failure.stone_contact=false"]);
+    assert!(dir.join("crack.svg").exists() && dir.join("damage_000.vtk").exists());
+    go(&[]);
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+        .filter(|n| n.starts_with("damage") || n == "crack.svg")
+        .collect();
+    assert!(left.is_empty(), "stale files: {left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The tool's binary (built by cargo for the integration tests).
+fn asphalt_dem_bin() -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_BIN_EXE_asphalt-dem"))
 }

@@ -41,6 +41,18 @@ pub enum Law {
     LinearSoftening,
 }
 
+/// Why no saw-tooth fits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Softening {
+    /// δ_f ≤ δ₀ (or fewer than two teeth).
+    SnapBack,
+    /// x_f beyond `max_x_f`, the most these teeth and residual can dissipate.
+    TooTough {
+        /// The largest x_f that fits.
+        max_x_f: f64,
+    },
+}
+
 /// The saw-tooth of one element, in units of its own f_t and δ₀ = f_t/k₀:
 /// tooth i has secant factor s_i and strength y_i f_t.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,21 +77,34 @@ impl Teeth {
 
     /// Linear softening with `n` teeth whose dissipated energy, in units of
     /// f_t δ₀, is x_f/2 (x_f = δ_f/δ₀ = 2 G_f A k₀ / f_t², > 1).
-    /// `None` when x_f ≤ 1 (the element would snap back: brittle at best)
-    /// or n < 2 (one tooth cannot dissipate more than the brittle triangle).
-    pub fn softening(n: u16, x_f: f64, residual: f64) -> Option<Self> {
-        if !(x_f.is_finite() && x_f > 1.0 && x_f < 1e12) || n < 2 {
-            return None;
+    ///
+    /// # Errors
+    ///
+    /// [`Softening::SnapBack`] when x_f ≤ 1 (the element would snap back:
+    /// brittle at best) or n < 2 (one tooth cannot dissipate more than the
+    /// brittle triangle); [`Softening::TooTough`] when no saw-tooth of `n`
+    /// teeth whose last secant stays above `residual` dissipates that much
+    /// (more teeth or a smaller residual would).
+    pub fn softening(n: u16, x_f: f64, residual: f64) -> Result<Self, Softening> {
+        if !(x_f.is_finite() && x_f > 1.0) || n < 2 {
+            return Err(Softening::SnapBack);
         }
         let target = 0.5 * x_f;
         let d = |x_end: f64| Self { n, x_end, residual }.dissipation();
-        // D grows with x_end; D(1) ≈ ½ (1 − s), D(x) ~ x/2 for large x.
-        let (mut lo, mut hi) = (1.0, 2.0 * x_f + 2.0);
+        // The last secant s_{n−1} = 1/(n x_{n−1}) must stay above the
+        // residual (else the last event would stiffen the element):
+        // x_end < 1 + (1/(n r) − 1) n/(n − 1). Below that bound D grows with x_end.
+        let nf = f64::from(n);
+        let cap = 1.0 + (1.0 / (nf * residual) - 1.0) * nf / (nf - 1.0);
+        let hi_max = 1.0 + (cap - 1.0) * (1.0 - 1e-9);
+        let (mut lo, mut hi) = (1.0, (2.0 * x_f + 2.0).min(hi_max));
         while d(hi) < target {
-            hi *= 2.0;
-            if hi > 1e15 {
-                return None;
+            if hi >= hi_max {
+                return Err(Softening::TooTough {
+                    max_x_f: 2.0 * d(hi_max),
+                });
             }
+            hi = (2.0 * hi).min(hi_max);
         }
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
@@ -92,7 +117,7 @@ impl Teeth {
                 break;
             }
         }
-        Some(Self {
+        Ok(Self {
             n,
             x_end: 0.5 * (lo + hi),
             residual,
@@ -168,7 +193,18 @@ mod tests {
                 }
             }
         }
-        assert!(Teeth::softening(10, 1.0, 0.0).is_none());
-        assert!(Teeth::softening(1, 4.0, 0.0).is_none());
+        assert_eq!(Teeth::softening(10, 1.0, 0.0), Err(Softening::SnapBack));
+        assert_eq!(Teeth::softening(1, 4.0, 0.0), Err(Softening::SnapBack));
+        // Tough elements: every tooth stays above the residual, or an error.
+        for (x_f, r) in [(100.0, 1e-3), (1e5, 1e-6), (20.0, 1e-2)] {
+            match Teeth::softening(10, x_f, r) {
+                Ok(t) => {
+                    assert!(t.factor(9) > r, "{x_f} {r}");
+                    assert!((t.dissipation() - 0.5 * x_f).abs() < 1e-9 * x_f);
+                }
+                Err(Softening::TooTough { max_x_f }) => assert!(max_x_f < x_f),
+                Err(e) => panic!("{e:?}"),
+            }
+        }
     }
 }

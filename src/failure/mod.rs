@@ -33,8 +33,9 @@
 //! exactly for rate-independent elements and approximately otherwise.
 
 pub mod law;
+pub mod stone;
 
-pub use law::{Law, Teeth};
+pub use law::{Law, Softening, Teeth};
 use serde::{Deserialize, Serialize};
 
 /// Scenario section `failure` (every key has a default).
@@ -57,6 +58,11 @@ pub struct FailureConfig {
     pub max_displacement_mm: f64,
     /// … or until, after the peak, the force falls below this fraction of it.
     pub stop_fraction: f64,
+    /// Stone-on-stone contact between particles whose surfaces meet
+    /// ([`stone`]); on by default with failure.
+    pub stone_contact: bool,
+    /// Candidate pairs of the stone contact: initial gap (minus films) up to this, mm.
+    pub contact_margin_mm: f64,
     /// Where the strength parameters come from.
     pub provenance: String,
 }
@@ -72,6 +78,8 @@ impl Default for FailureConfig {
             residual_fraction: 1e-6,
             max_displacement_mm: 10.0,
             stop_fraction: 0.3,
+            stone_contact: true,
+            contact_margin_mm: 0.5,
             provenance: "assumed (docs/model.md, Failure): not from the paper, not fitted"
                 .to_owned(),
         }
@@ -156,6 +164,13 @@ impl FailureConfig {
             ));
         }
         require_in(
+            "failure.contact_margin_mm",
+            self.contact_margin_mm,
+            0.0,
+            0.5 * specimen_diameter_mm,
+            "[0, specimen radius] mm",
+        )?;
+        require_in(
             "failure.stop_fraction",
             self.stop_fraction,
             0.0,
@@ -171,7 +186,9 @@ impl FailureConfig {
 pub enum FailureError {
     /// An element whose softening envelope would snap back (δ_f ≤ δ₀).
     #[error(
-        "failure.fracture_energy_j_per_m2 = {given}: element {element} would snap back (its ultimate elongation 2 G_f A / f_t is below f_t / k); allowed range: >= {needed} J/m^2 with these strengths and stiffnesses (or law: brittle)"
+        "failure.fracture_energy_j_per_m2 = {}: element {element} would snap back (its ultimate elongation 2 G_f A / f_t is below f_t / k); allowed range: >= {} J/m^2 with these strengths and stiffnesses (or law: brittle)",
+        crate::numfmt::fmt_num(*given),
+        crate::numfmt::fmt_num(*needed)
     )]
     SnapBack {
         /// The given G_f.
@@ -180,6 +197,22 @@ pub enum FailureError {
         needed: f64,
         /// The first offending element.
         element: usize,
+    },
+    /// An element whose G_f no saw-tooth of these teeth can dissipate.
+    #[error(
+        "failure.fracture_energy_j_per_m2 = {}: element {element} needs more energy than {teeth} teeth whose last secant stays above failure.residual_fraction can dissipate; allowed range: <= {} J/m^2 with these settings (or more failure.teeth, a smaller failure.residual_fraction)",
+        crate::numfmt::fmt_num(*given),
+        crate::numfmt::fmt_num(*most)
+    )]
+    TooTough {
+        /// The given G_f.
+        given: f64,
+        /// The largest G_f every element accepts.
+        most: f64,
+        /// The first offending element.
+        element: usize,
+        /// Teeth.
+        teeth: u16,
     },
 }
 
@@ -199,6 +232,10 @@ pub struct Failure {
     pub area: Vec<f64>,
     /// Strength factor w_e of each element (mean 1; all 1 without scatter).
     pub scatter: Vec<f64>,
+    /// Particle Young's modulus for the stone contacts, Pa.
+    pub stone_modulus: f64,
+    /// Thickness of the films between two particles (2δ), m.
+    pub films: f64,
 }
 
 /// One element's law: tensile strength f_t (N) and its teeth.
@@ -234,21 +271,32 @@ pub fn scatter(n: usize, m: f64, seed: u64) -> Vec<f64> {
     let mean = libm::tgamma(1.0 + 1.0 / m);
     (0..n)
         .map(|_| {
-            // Inverse CDF on (0, 1]: never ln 0.
-            let u = 1.0 - r.unit();
+            // Inverse CDF on the open (0, 1): never ln 0, never w = 0.
+            let u = 1.0 - r.unit() - 0.5 / 9_007_199_254_740_992.0;
             libm::pow(-libm::log(u), 1.0 / m) / mean
         })
         .collect()
 }
 
 impl Failure {
-    /// The specimen's failure data: areas over volume `volume` (m³), scatter from `seed`.
-    pub fn new(config: FailureConfig, lengths: &[f64], volume: f64, seed: u64) -> Self {
+    /// The specimen's failure data: areas over volume `volume` (m³), scatter
+    /// from `seed`, stone contacts of particle modulus `stone_modulus` (Pa)
+    /// through films `films` (m) thick.
+    pub fn new(
+        config: FailureConfig,
+        lengths: &[f64],
+        volume: f64,
+        seed: u64,
+        stone_modulus: f64,
+        films: f64,
+    ) -> Self {
         let scatter = scatter(lengths.len(), config.strength_weibull_modulus, seed);
         Self {
             area: areas(lengths, volume),
             scatter,
             config,
+            stone_modulus,
+            films,
         }
     }
 
@@ -260,7 +308,8 @@ impl Failure {
     pub fn bonds(&self, k0: &[f64]) -> Result<Vec<Bond>, FailureError> {
         let c = &self.config;
         let mut needed: f64 = 0.0;
-        let mut first = None;
+        let mut most = f64::INFINITY;
+        let (mut snap, mut tough) = (None, None);
         let mut out = Vec::with_capacity(k0.len());
         for (e, &k) in k0.iter().enumerate() {
             let f_t = c.tensile_strength_pa * self.area[e] * self.scatter[e];
@@ -268,14 +317,19 @@ impl Failure {
                 Law::None | Law::Brittle => Teeth::brittle(c.residual_fraction),
                 Law::LinearSoftening => {
                     // x_f = δ_f/δ₀ = (2 G_f A / f_t) / (f_t / k).
-                    let x_f = 2.0 * c.fracture_energy_j_per_m2 * self.area[e] * k / (f_t * f_t);
+                    let unit = f_t * f_t / (2.0 * self.area[e] * k);
+                    let x_f = c.fracture_energy_j_per_m2 / unit;
                     match Teeth::softening(c.teeth, x_f, c.residual_fraction) {
-                        Some(t) => t,
-                        None => {
+                        Ok(t) => t,
+                        Err(Softening::SnapBack) => {
                             // G_f at which x_f = 1 (with a margin of 1e-9).
-                            needed =
-                                needed.max(f_t * f_t / (2.0 * self.area[e] * k) * (1.0 + 1e-9));
-                            first.get_or_insert(e);
+                            needed = needed.max(unit * (1.0 + 1e-9));
+                            snap.get_or_insert(e);
+                            Teeth::brittle(c.residual_fraction)
+                        }
+                        Err(Softening::TooTough { max_x_f }) => {
+                            most = most.min(max_x_f * unit * (1.0 - 1e-9));
+                            tough.get_or_insert(e);
                             Teeth::brittle(c.residual_fraction)
                         }
                     }
@@ -283,13 +337,19 @@ impl Failure {
             };
             out.push(Bond { f_t, teeth });
         }
-        match first {
-            Some(element) => Err(FailureError::SnapBack {
+        match (snap, tough) {
+            (Some(element), _) => Err(FailureError::SnapBack {
                 given: c.fracture_energy_j_per_m2,
                 needed,
                 element,
             }),
-            None => Ok(out),
+            (None, Some(element)) => Err(FailureError::TooTough {
+                given: c.fracture_energy_j_per_m2,
+                most,
+                element,
+                teeth: c.teeth,
+            }),
+            (None, None) => Ok(out),
         }
     }
 }
@@ -316,6 +376,12 @@ pub struct Trace {
     pub broken: Vec<u32>,
     /// Elements with ω > 0 at each point.
     pub damaged: Vec<u32>,
+    /// Active stone-on-stone contacts at each point.
+    pub stones: Vec<u32>,
+    /// Most overlap of a stone-contact candidate over the curve (−g), m.
+    pub max_overlap: f64,
+    /// Most overlap of any two particles at the end of the curve, m.
+    pub overlap_at_end: f64,
     /// Every event in order.
     pub events: Vec<Event>,
     /// Final tooth of each element.
@@ -329,6 +395,8 @@ pub struct Trace {
     pub stored: Vec<f64>,
     /// Running total of the released energy, J.
     pub release: f64,
+    /// Why the curve ended early, if it did (past `marshall.max_displacement_mm`).
+    pub ended: Option<String>,
     /// Snapshots for the ParaView series (at most [`FRAMES`] + 1, evenly
     /// spaced in steps, the last one the end of the curve).
     pub frames: Vec<Snapshot>,

@@ -41,6 +41,11 @@ struct Record {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pid: Option<u32>,
     files: Vec<Entry>,
+    /// Journal only: files of the previous set of this command that the new
+    /// one does not hold; removed after the renames (a set whose size varies,
+    /// e.g. `marshall` with and without failure, leaves no stale file).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    obsolete: Vec<String>,
 }
 
 /// FNV-1a, 64 bit.
@@ -238,10 +243,22 @@ fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), IoError> {
             Err(err) => return Err(werr(&target, err)),
         }
     }
+    for name in &j.obsolete {
+        let path = dir.join(name);
+        if valid_name(name) && path.is_file() {
+            step("remove obsolete", &path);
+            match std::fs::remove_file(&path) {
+                Ok(()) => {}
+                Err(err) if err.kind() == std::io::ErrorKind::NotFound => {}
+                Err(err) => return Err(werr(&path, err)),
+            }
+        }
+    }
     sync_dir(dir)?;
     let manifest = Record {
         format: FORMAT,
         command: j.command.clone(),
+        obsolete: Vec::new(),
         pid: None,
         files: j
             .files
@@ -463,12 +480,24 @@ pub fn write_set(
             return Err(e);
         }
     }
+    // Files of the previous set that this one drops.
+    let previous = dir.join(manifest_name(command));
+    let obsolete: Vec<String> = match previous.exists().then(|| read_record(&previous)) {
+        Some(Ok(old)) if old.command == command => old
+            .files
+            .into_iter()
+            .map(|e| e.name)
+            .filter(|n| !files.iter().any(|(m, _)| m == n))
+            .collect(),
+        _ => Vec::new(),
+    };
     // (2) the journal: the commit point.
     let journal = Record {
         format: FORMAT,
         command: command.to_owned(),
         pid: Some(pid),
         files: entries,
+        obsolete,
     };
     let text =
         serde_json::to_string_pretty(&journal).map_err(|e| set_err(dir, e.to_string()))? + "\n";

@@ -189,14 +189,13 @@ pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
 
 /// The crack pattern: every element projected on the x–z plane (the
 /// specimen's loaded face, the heads moving along z), intact ones thin grey,
-/// damaged ones orange, broken ones (ω ≥ `broken_at`) thick red, inside the
-/// circle of diameter `diameter` (m). 600 × 640 px, hand-written SVG.
+/// damaged ones (`state` 1) orange, broken ones (`state` 2) thick red,
+/// inside the circle of diameter `diameter` (m). 600 × 640 px, hand-written SVG.
 pub fn crack_map(
     title: &str,
     nodes: &[[f64; 3]],
     pairs: &[(u32, u32)],
-    omega: &[f64],
-    broken_at: f64,
+    state: &[u8],
     diameter: f64,
 ) -> String {
     use std::fmt::Write;
@@ -228,14 +227,7 @@ pub fn crack_map(
     let (mut damaged, mut broken) = (0, 0);
     // Intact first, then damaged, then broken on top.
     for layer in 0..3 {
-        for (&(i, j), &om) in pairs.iter().zip(omega) {
-            let class = if om >= broken_at {
-                2
-            } else if om > 0.0 {
-                1
-            } else {
-                0
-            };
+        for (&(i, j), &class) in pairs.iter().zip(state) {
             if class != layer {
                 continue;
             }

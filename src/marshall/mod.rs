@@ -147,7 +147,7 @@ pub enum MarshallError {
     },
     /// The unilateral contact did not settle.
     #[error(
-        "marshall.boundary = rigid_heads: the contact set did not settle in step {step} after {passes} passes; allowed range: more marshall.steps (smaller steps)"
+        "marshall.steps: the unilateral contact set (the rigid heads' ties or the stone-on-stone contacts of failure) did not settle in step {step} after {passes} passes; allowed range: more marshall.steps (smaller steps)"
     )]
     ContactCycling {
         /// Step.
@@ -367,6 +367,13 @@ pub fn validate_failure(
     specimen_diameter_mm: f64,
 ) -> Result<(), crate::material::RangeError> {
     failure.validate(cfg.max_displacement_mm, specimen_diameter_mm)?;
+    if failure.enabled() && cfg.boundary == Boundary::RigidHeads {
+        return Err(crate::material::RangeError::choice(
+            "failure.law",
+            "brittle/linear_softening",
+            "none with marshall.boundary: rigid_heads (the heads' active set cycles once a head's particles lose their bonds; failure runs with bands or strips so far)",
+        ));
+    }
     if failure.enabled() && cfg.geometry == Geometry::Corotational {
         return Err(crate::material::RangeError::choice(
             "failure.law",
@@ -512,6 +519,8 @@ pub fn simulate(
             &lengths,
             std::f64::consts::PI * r * r * h,
             input.seed,
+            input.contact.particle.youngs_modulus_pa,
+            2.0 * input.contact.delta_m,
         )
     });
     let problem = run::Problem {
@@ -539,7 +548,13 @@ pub fn simulate(
     let curve = path(&problem)?;
     let mut summary = summary::summarize(&curve, cfg.stage2_window_mm);
     if let Some(fl) = &failure {
-        summary::add_failure(&mut summary, &curve, fl, input.specimen_height_mm);
+        summary::add_failure(
+            &mut summary,
+            &curve,
+            fl,
+            input.specimen_diameter_mm,
+            input.specimen_height_mm,
+        );
     }
     check_finite(&curve, &summary)?;
     let t_end = *curve.t.last().unwrap_or(&0.0);

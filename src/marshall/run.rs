@@ -46,6 +46,7 @@
 
 use super::loading::{Candidate, HeadContact, Heads, RigidHeads};
 use super::{Formulation, MarshallError};
+use crate::failure::stone::Stone;
 use crate::failure::{Bond, Event, Failure, Trace};
 use crate::network::{Element, Network};
 use crate::solver::amg::rigid_body_modes;
@@ -1003,7 +1004,19 @@ fn update_ties(
 /// system, the tie set and the constants of the run.
 struct Stepper<'p, 'a> {
     p: &'p Problem<'a>,
+    /// With stone contacts: the network the linear solves see, `p`'s with
+    /// the candidate contacts appended to its elements (stiffness 0 while
+    /// inactive).
+    net: Option<Network>,
+    /// Candidate stone-on-stone contacts ([`crate::failure::stone`]) and
+    /// which are active.
+    stones: Vec<Stone>,
+    active: Vec<bool>,
     sys: Option<System>,
+    /// Statistics of the systems a stone search replaced.
+    replaced: SolveStats,
+    /// The state of the last stone search (all zeros: the candidates' own).
+    stone_ref: Vec<f64>,
     ties: Vec<Option<Tie>>,
     cands: [&'p [Candidate]; 2],
     slip: HeadContact,
@@ -1022,6 +1035,102 @@ struct State {
 }
 
 impl Stepper<'_, '_> {
+    /// Stone contacts of the specimen (module doc of [`crate::failure::stone`]).
+    fn set_stones(&mut self, stones: Vec<Stone>) {
+        self.active = vec![false; stones.len()];
+        self.stones = stones;
+        self.net = (!self.stones.is_empty()).then(|| {
+            let n = self.p.network;
+            Network {
+                nodes: n.nodes.clone(),
+                radii: n.radii.clone(),
+                elements: n.elements.clone(),
+            }
+        });
+        if let Some(net) = &mut self.net {
+            net.elements.extend(self.stones.iter().map(Stone::element));
+        }
+    }
+
+    /// Keep the candidates complete: every pair outside them has a gap above
+    /// the margin m at the state `stone_ref` of the last search, so while no
+    /// node has moved m/2 from it none can have met. Beyond that, search the
+    /// current positions again (pairs within m plus a tenth of the smallest
+    /// radius) and add every pair whose small-strain gap g₀ − s + n·(u_j − u_i)
+    /// is at most m — active if it is closed (< 0). True when a closed pair
+    /// was added (the state must be solved again); any addition sets the
+    /// system up anew.
+    fn refresh_stones(&mut self, fl: &Failure, u: &[f64]) -> bool {
+        if !fl.config.stone_contact {
+            return false;
+        }
+        let m = fl.config.contact_margin_mm * 1e-3;
+        let moved = u
+            .chunks(3)
+            .zip(self.stone_ref.chunks(3))
+            .map(|(a, b)| {
+                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            })
+            .fold(0.0_f64, f64::max);
+        if 2.0 * moved < m {
+            return false;
+        }
+        let net = self.p.network;
+        let slack = 0.1 * net.radii.iter().fold(f64::INFINITY, |a, r| a.min(*r));
+        let near = crate::failure::stone::pairs_within(
+            &net.nodes,
+            &net.radii,
+            Some(u),
+            fl.films,
+            m + slack,
+        );
+        let (mut added, mut closed) = (false, false);
+        for (i, j, ..) in near {
+            if self
+                .stones
+                .binary_search_by_key(&(i, j), |c| (c.i, c.j))
+                .is_ok()
+            {
+                continue;
+            }
+            let c = crate::failure::stone::stone(
+                &net.nodes,
+                &net.radii,
+                i,
+                j,
+                fl.films,
+                fl.stone_modulus,
+            );
+            let g = c.gap_at(u);
+            if g > m {
+                continue;
+            }
+            let at = self.stones.partition_point(|o| (o.i, o.j) < (i, j));
+            self.stones.insert(at, c);
+            self.active.insert(at, g < -self.gap_tol);
+            added = true;
+            closed |= g < -self.gap_tol;
+        }
+        self.stone_ref = u.to_vec();
+        if added {
+            let n = net.elements.len();
+            let els = &mut self
+                .net
+                .get_or_insert_with(|| Network {
+                    nodes: net.nodes.clone(),
+                    radii: net.radii.clone(),
+                    elements: net.elements.clone(),
+                })
+                .elements;
+            els.truncate(n);
+            els.extend(self.stones.iter().map(Stone::element));
+            if let Some(old) = self.sys.take() {
+                self.replaced.merge(&old.stats());
+            }
+        }
+        closed
+    }
+
     /// Equilibrium with the upper head at `un` (the heads' active set
     /// settled), element stiffnesses `k_now` scaled by the damage factors `s`
     /// (f = s f_ve), from the accepted state `u` with histories `hist`.
@@ -1044,7 +1153,7 @@ impl Stepper<'_, '_> {
                 v.iter().zip(s).map(|(a, b)| a * b).collect()
             }
         };
-        let k_eff = damaged(k_now.to_vec());
+        let mut k_eff = damaged(k_now.to_vec());
         let head_u = [[0.0, 0.0, -un], [0.0; 3]];
         // History part of the element forces (Δε = 0) as a resisting force.
         let b = match p.formulation {
@@ -1056,8 +1165,34 @@ impl Stepper<'_, '_> {
             }
             Formulation::Secant => vec![0.0; 3 * n_nodes],
         };
+        let n_bonds = k_eff.len();
         let mut passes = 0;
+        // Stone contacts released in this solve stay released in it (an
+        // active set that re-engages a pair it has just released can cycle);
+        // a pair left overlapping so is found in the next solve.
+        let mut released = vec![false; self.stones.len()];
         loop {
+            if released.len() != self.stones.len() {
+                // A search inserted candidates: the indices moved.
+                released = vec![false; self.stones.len()];
+            }
+            // Active stone contacts: stiffness k_s and the force at the state
+            // the solve starts from (hereditary: increments from `u`;
+            // secant: totals, so the force at u = 0).
+            let mut bs = b.clone();
+            if !self.stones.is_empty() {
+                k_eff.truncate(n_bonds);
+                for (c, &on) in self.stones.iter().zip(&self.active) {
+                    k_eff.push(if on { c.k } else { 0.0 });
+                    if on {
+                        let g = match p.formulation {
+                            Formulation::Hereditary => c.gap_at(u),
+                            Formulation::Secant => c.gap,
+                        };
+                        add_pair_force(&mut bs, c, c.k * g);
+                    }
+                }
+            }
             let (fixed, mut x) = prescribed(p, &self.ties, &head_u, u);
             let frames: Vec<Option<Frame>> = match self.slip {
                 HeadContact::NoSlip => Vec::new(),
@@ -1067,13 +1202,34 @@ impl Stepper<'_, '_> {
                     .map(|t| t.and_then(|t| t.frame()))
                     .collect(),
             };
+            let with_stones;
+            let ps: &Problem = match &self.net {
+                None => p,
+                Some(net) => {
+                    with_stones = Problem {
+                        network: net,
+                        heads: p.heads,
+                        k_of_eb: p.k_of_eb,
+                        relaxation: p.relaxation.clone(),
+                        formulation: p.formulation,
+                        rate: p.rate,
+                        max_u: p.max_u,
+                        steps: p.steps,
+                        contact: p.contact,
+                        extra_fixed: p.extra_fixed.clone(),
+                        solver: p.solver,
+                        failure: p.failure,
+                    };
+                    &with_stones
+                }
+            };
             solve_linear(
                 &mut self.sys,
-                p,
+                ps,
                 &k_eff,
                 &fixed,
                 &frames,
-                &b,
+                &bs,
                 &mut x,
                 &mut self.timing,
             )?;
@@ -1089,8 +1245,36 @@ impl Stepper<'_, '_> {
                 k_now,
                 &u_new,
             ));
-            let r = resisting(els, &f, n_nodes);
-            if p.contact.is_none() {
+            let mut r = resisting(els, &f, n_nodes);
+            // Every closed pair engages, every pulled one leaves; a pair that
+            // left stays released for the rest of this solve, so the passes
+            // end (each pair changes at most twice).
+            let mut stones_changed = false;
+            for (m, (c, on)) in self.stones.iter().zip(self.active.iter_mut()).enumerate() {
+                let g = c.gap_at(&u_new);
+                if *on {
+                    add_pair_force(&mut r, c, c.k * g);
+                    if g > self.gap_tol {
+                        *on = false;
+                        released[m] = true;
+                        stones_changed = true;
+                    }
+                } else if g < -self.gap_tol && !released[m] {
+                    *on = true;
+                    stones_changed = true;
+                }
+            }
+            // Pairs outside the candidates that have met join them (active).
+            if let Some(fl) = p.failure {
+                if self.refresh_stones(fl, &u_new) {
+                    passes += 1;
+                    if passes >= MAX_CONTACT_PASSES + 2 * self.stones.len() {
+                        return Err(MarshallError::ContactCycling { step, passes });
+                    }
+                    continue;
+                }
+            }
+            if p.contact.is_none() && !stones_changed {
                 return Ok(State { u: u_new, f, r });
             }
             // Frictionless: a force-free state's round-off is no pull (no
@@ -1099,20 +1283,23 @@ impl Stepper<'_, '_> {
                 HeadContact::NoSlip => 0.0,
                 HeadContact::Frictionless => k_eff.iter().fold(0.0_f64, |m, k| m.max(*k)) * self.du,
             };
-            if !update_ties(
-                &self.cands,
-                self.slip,
-                &mut self.ties,
-                &r,
-                &u_new,
-                &head_u,
-                self.gap_tol,
-                floor,
-            ) {
+            let ties_changed = p.contact.is_some()
+                && update_ties(
+                    &self.cands,
+                    self.slip,
+                    &mut self.ties,
+                    &r,
+                    &u_new,
+                    &head_u,
+                    self.gap_tol,
+                    floor,
+                );
+            if !ties_changed && !stones_changed {
                 return Ok(State { u: u_new, f, r });
             }
             passes += 1;
-            if passes >= MAX_CONTACT_PASSES {
+            // Each stone contact engages and leaves at most once per solve.
+            if passes >= MAX_CONTACT_PASSES + 2 * self.stones.len() {
                 return Err(MarshallError::ContactCycling { step, passes });
             }
         }
@@ -1132,6 +1319,14 @@ impl Stepper<'_, '_> {
             }
         }
         (ft, fb, count)
+    }
+}
+
+/// Add the force `f` (tension > 0) of the pair `c` to the resisting vector `r`.
+fn add_pair_force(r: &mut [f64], c: &Stone, f: f64) {
+    for a in 0..3 {
+        r[3 * c.i as usize + a] -= f * c.normal[a];
+        r[3 * c.j as usize + a] += f * c.normal[a];
     }
 }
 
@@ -1278,10 +1473,13 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // Exact events: rate-independent elements and a fixed set of
             // driven nodes (with rigid heads the contact set may change
             // within a cut step, so the events are found at the steps' ends).
-            let exact = p.contact.is_none() && p.relaxation.terms.iter().all(|&(e, _)| e == 0.0);
+            let exact = p.contact.is_none()
+                && !fl.config.stone_contact
+                && p.relaxation.terms.iter().all(|&(e, _)| e == 0.0);
             let mut trace = Trace::default();
             trace.broken.push(0);
             trace.damaged.push(0);
+            trace.stones.push(0);
             if exact {
                 trace.dissipated.push(0.0);
                 trace.stored.push(0.0);
@@ -1303,12 +1501,29 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         )]
         Some(fl) => p
             .steps
-            .max((fl.config.max_displacement_mm * 1e-3 / du - 1e-9).ceil() as usize),
+            // The last whole step at or below the limit.
+            .max((fl.config.max_displacement_mm * 1e-3 / du + 1e-9).floor() as usize),
         None => p.steps,
+    };
+    // Stone-on-stone contacts: candidates appended to the solves' elements.
+    let stones: Vec<Stone> = match p.failure {
+        Some(fl) if fl.config.stone_contact => crate::failure::stone::candidates(
+            &p.network.nodes,
+            &p.network.radii,
+            fl.films,
+            fl.config.contact_margin_mm * 1e-3,
+            fl.stone_modulus,
+        ),
+        _ => Vec::new(),
     };
     let mut st = Stepper {
         p,
+        net: None,
+        active: Vec::new(),
+        stones: Vec::new(),
         sys: None,
+        replaced: SolveStats::default(),
+        stone_ref: vec![0.0; 3 * n_nodes],
         ties,
         cands,
         slip,
@@ -1318,9 +1533,31 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         decay,
         timing: [0.0; 3],
     };
+    st.set_stones(stones);
     let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
     let mut peak = 0.0_f64;
-    for n in 1..=last {
+    // Past marshall.max_displacement_mm with failure, a step whose contact
+    // set cannot settle (the specimen has come apart: particles without
+    // bonds, held by normal contacts only) ends the curve at the last
+    // accepted state instead of failing the run.
+    let mut ended: Option<String> = None;
+    macro_rules! solve_or_end {
+        ($e:expr, $n:expr, $end:lifetime) => {
+            match $e {
+                Ok(state) => state,
+                Err(MarshallError::ContactCycling { step, passes })
+                    if $n > p.steps && p.failure.is_some() =>
+                {
+                    ended = Some(format!(
+                        "the contact set did not settle in step {step} after {passes} passes (the specimen has come apart)"
+                    ));
+                    break $end;
+                }
+                Err(e) => return Err(e),
+            }
+        };
+    }
+    'steps: for n in 1..=last {
         if let Some(b) = &bar {
             b.inc(1);
         }
@@ -1340,7 +1577,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         let no_damage: Vec<f64> = Vec::new();
         loop {
             let s = damage.as_ref().map_or(&no_damage, |d| &d.s);
-            let trial = st.solve(un, &k_now, s, &u, &hist, n)?;
+            let trial = solve_or_end!(st.solve(un, &k_now, s, &u, &hist, n), n, 'steps);
             let Some(dm) = damage.as_mut() else {
                 u = accept(p, &mut hist, &st, trial, &mut curve, t, un, &k_now, None);
                 break;
@@ -1378,7 +1615,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 }
                 h = h0 + lam * (un - h0);
                 state = if lam > 1e-12 {
-                    st.solve(h, &k_now, &dm.s, &u, &hist, n)?
+                    solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps)
                 } else {
                     let r = resisting(els, &f0, n_nodes);
                     State {
@@ -1387,7 +1624,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                         r,
                     }
                 };
-                let th = t - dt + lam * dt;
+                // Time at the cut: the head moves at the constant rate.
+                let th = t - dt + (h - (n - 1) as f64 * du) / du * dt;
                 if lam > 1e-12 {
                     u = accept(
                         p,
@@ -1415,7 +1653,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut next = Some(e_star);
             while let Some(e) = next {
                 dm.damage(e, curve.u.len(), h, state.f[e]);
-                state = st.solve(h, &k_now, &dm.s, &u, &hist, n)?;
+                state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
                     let after = stored(&state.f, &k_now, &dm.s);
                     dissipated += before - after;
@@ -1447,6 +1685,12 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         let f_now = *curve.f_top.last().unwrap_or(&0.0);
         peak = peak.max(curve.f_top.iter().fold(0.0_f64, |m, f| m.max(*f)));
         if let (Some(fl), Some(dm)) = (p.failure, damage.as_mut()) {
+            if fl.config.stone_contact {
+                // Overlap of any candidate, engaged or left released.
+                for c in &st.stones {
+                    dm.trace.max_overlap = dm.trace.max_overlap.max(-c.gap_at(&u));
+                }
+            }
             let stop = n >= p.steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
             if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
                 dm.trace.frames.push(crate::failure::Snapshot {
@@ -1465,14 +1709,23 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             curve.head_nodes[tie.head].push(i as u32);
         }
     }
+    curve.solver = st.replaced.clone();
     if let Some(s) = &st.sys {
-        curve.solver = s.stats();
+        curve.solver.merge(&s.stats());
     }
     curve.timing = st.timing;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if let Some(mut dm) = damage {
+    if let (Some(mut dm), Some(fl)) = (damage, p.failure) {
+        dm.trace.ended = ended;
+        dm.trace.overlap_at_end = crate::failure::stone::largest_overlap(
+            &p.network.nodes,
+            &p.network.radii,
+            &u,
+            fl.films,
+            fl.stone_modulus,
+        );
         dm.trace.omega = dm.s.iter().map(|s| 1.0 - s).collect();
         dm.trace.stage = dm.stage;
         curve.failure = Some(dm.trace);
@@ -1531,6 +1784,9 @@ fn accept(
         let (broken, damaged) = dm.broken();
         dm.trace.broken.push(broken);
         dm.trace.damaged.push(damaged);
+        dm.trace
+            .stones
+            .push(st.active.iter().filter(|a| **a).count() as u32);
         if dm.exact {
             // Rate-independent: k_now is the elements' (undamaged) stiffness.
             dm.trace.stored.push(stored(&state.f, k_now, &dm.s));

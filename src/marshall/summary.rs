@@ -47,7 +47,8 @@ pub struct FailureSummary {
     pub stability_kn: f64,
     /// The stability correlation ratio for the specimen height (Asphalt
     /// Institute MS-2 Table 5.1, after ASTM D1559; 1.00 at 63.5 mm), linear
-    /// between its rows; `null` outside 25.4–76.2 mm (the peak is then not corrected).
+    /// between its rows; `null` outside 25.4–76.2 mm or for a diameter other
+    /// than the table's 101.6 mm (± 1 mm) (the peak is then not corrected).
     pub height_correlation_ratio: Option<f64>,
     /// Flow: head displacement at the peak force, mm.
     pub flow_mm: f64,
@@ -63,6 +64,9 @@ pub struct FailureSummary {
     pub post_peak_drop: bool,
     /// Head displacement at the end of the curve, mm.
     pub end_displacement_mm: f64,
+    /// Why the curve ended: the post-peak drop, the displacement limit, or
+    /// a step that could not settle (the specimen has come apart).
+    pub end_reason: String,
     /// Elements broken (last tooth passed) at the end.
     pub broken_elements: u32,
     /// Elements with ω > 0 at the end.
@@ -73,6 +77,16 @@ pub struct FailureSummary {
     pub events: usize,
     /// The first (up to) 10 elements to break, in order.
     pub first_broken: Vec<u32>,
+    /// Active stone-on-stone contacts at the end and at most along the curve.
+    pub stone_contacts: [u32; 2],
+    /// Largest overlap of a stone-contact candidate over the curve, mm (0
+    /// without stone contacts).
+    pub max_stone_overlap_mm: f64,
+    /// Largest overlap of two particles at the end of the curve (small-strain
+    /// gap g₀ − s + n·(u_j − u_i) < 0), mm: with stone contacts of the order
+    /// of force / k_s; without them particles pass through each other once
+    /// their bonds have failed, and this says by how much.
+    pub overlap_at_end_mm: f64,
     /// External work ∫ F du along the curve, J.
     pub external_work_j: f64,
     /// Elastic energy at the end, J (rate-independent elements with bands; else `null`).
@@ -141,8 +155,15 @@ pub fn external_work(c: &Curve) -> f64 {
         .sum()
 }
 
-/// Fill the stage-III values of a run with failure.
-pub fn add_failure(s: &mut Summary, c: &Curve, f: &crate::failure::Failure, height_mm: f64) {
+/// Fill the stage-III values of a run with failure (specimen `diameter_mm`
+/// × `height_mm`; the height correction only for the table's 101.6 mm).
+pub fn add_failure(
+    s: &mut Summary,
+    c: &Curve,
+    f: &crate::failure::Failure,
+    diameter_mm: f64,
+    height_mm: f64,
+) {
     let Some(tr) = &c.failure else { return };
     let (k, &peak) = c
         .f_top
@@ -150,7 +171,9 @@ pub fn add_failure(s: &mut Summary, c: &Curve, f: &crate::failure::Failure, heig
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(b.1))
         .unwrap_or((0, &0.0));
-    let ratio = correlation_ratio(height_mm);
+    let ratio = ((diameter_mm - 101.6).abs() <= 1.0)
+        .then(|| correlation_ratio(height_mm))
+        .flatten();
     let stability = 1e-3 * peak * ratio.unwrap_or(1.0);
     let flow = c.u[k] * 1e3;
     s.peak_force_kn = Some(peak * 1e-3);
@@ -183,14 +206,33 @@ pub fn add_failure(s: &mut Summary, c: &Curve, f: &crate::failure::Failure, heig
         flow_definition: "head displacement at the peak force, from the start of loading (EN 12697-34 / ASTM D6927 flow without a tangent correction)",
         quotient_kn_per_mm: stability / flow,
         end_over_peak: c.f_top.last().copied().unwrap_or(0.0) / peak,
+        // stop_fraction 0 (run to the limit): any fall after the peak.
         post_peak_drop: k + 1 < c.u.len()
-            && c.f_top.last().copied().unwrap_or(0.0) < f.config.stop_fraction.max(1e-12) * peak,
+            && c.f_top.last().copied().unwrap_or(0.0)
+                < if f.config.stop_fraction > 0.0 {
+                    f.config.stop_fraction
+                } else {
+                    1.0 - 1e-9
+                } * peak,
         end_displacement_mm: c.u.last().copied().unwrap_or(0.0) * 1e3,
+        end_reason: tr.ended.clone().unwrap_or_else(|| {
+            if c.f_top.last().copied().unwrap_or(0.0) < f.config.stop_fraction * peak {
+                "the force fell below failure.stop_fraction of the peak".to_owned()
+            } else {
+                "failure.max_displacement_mm".to_owned()
+            }
+        }),
         broken_elements: tr.broken.last().copied().unwrap_or(0),
         damaged_elements: tr.damaged.last().copied().unwrap_or(0),
         broken_at_peak: tr.broken.get(k).copied().unwrap_or(0),
         events: tr.events.len(),
         first_broken: first,
+        stone_contacts: [
+            tr.stones.last().copied().unwrap_or(0),
+            tr.stones.iter().copied().max().unwrap_or(0),
+        ],
+        max_stone_overlap_mm: tr.max_overlap * 1e3,
+        overlap_at_end_mm: tr.overlap_at_end * 1e3,
         external_work_j: w,
         stored_j: stored,
         dissipated_j: dissipated,
@@ -213,7 +255,8 @@ pub fn force_at(c: &Curve, u_mm: f64) -> Option<f64> {
     for k in 1..c.u.len() {
         if u <= c.u[k] * (1.0 + 1e-12) {
             let span = c.u[k] - c.u[k - 1];
-            // A vertical drop (events at one displacement): the state after it.
+            // Only at k = 1 (a later zero span matched the point before it):
+            // the force at a vertical drop is the one before the drop.
             let w = if span > 0.0 {
                 ((u - c.u[k - 1]) / span).clamp(0.0, 1.0)
             } else {

@@ -32,10 +32,10 @@ pub fn summary_text(o: &Outcome) -> String {
         s.head_force_mismatch
     ) + &match &s.failure {
         Some(f) => format!(
-            "stability = {:.4} kN (height ratio {}), flow = {:.3} mm, Marshall quotient = {:.4} kN/mm; broken elements {} ({} at the peak), {} events{}\n",
+            "stability = {:.4} kN (height ratio {}), flow = {:.3} mm, Marshall quotient = {:.4} kN/mm; broken elements {} ({} at the peak), {} events; the curve ended at {:.3} mm: {}; largest particle overlap at the end {:.4} mm{}\n",
             f.stability_kn,
             f.height_correlation_ratio.map_or_else(
-                || "none: outside 25.4-76.2 mm".to_owned(),
+                || "none: the table is for 101.6 mm x 25.4-76.2 mm specimens".to_owned(),
                 |r| format!("{r:.3}")
             ),
             f.flow_mm,
@@ -43,6 +43,9 @@ pub fn summary_text(o: &Outcome) -> String {
             f.broken_elements,
             f.broken_at_peak,
             f.events,
+            f.end_displacement_mm,
+            f.end_reason,
+            f.overlap_at_end_mm,
             if f.post_peak_drop {
                 ""
             } else {
@@ -92,6 +95,7 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
             if let Some(tr) = tr {
                 row.push(f64::from(tr.broken[k]));
                 row.push(f64::from(tr.damaged[k]));
+                row.push(f64::from(tr.stones[k]));
             }
             row
         })
@@ -104,7 +108,7 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
         "bottom_head_nodes",
     ];
     if tr.is_some() {
-        header.extend(["broken_elements", "damaged_elements"]);
+        header.extend(["broken_elements", "damaged_elements", "stone_contacts"]);
     }
     let csv = io::csv::table(&header, &rows);
     let summary = serde_json::to_string_pretty(&o.summary).unwrap_or_default();
@@ -147,8 +151,16 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
     let net = &o.built.network;
     let c = &o.curve;
     let pairs: Vec<(u32, u32)> = net.elements.iter().map(|e| (e.i, e.j)).collect();
-    // Broken: past the last tooth (the residual factor is tiny).
-    let broken_at = 1.0 - 1e-3;
+    // 0 intact, 1 damaged, 2 broken (past the last tooth).
+    let teeth = match sc.failure.law {
+        crate::failure::Law::LinearSoftening => sc.failure.teeth,
+        _ => 1,
+    };
+    let state: Vec<u8> = tr
+        .stage
+        .iter()
+        .map(|&st| u8::from(st > 0) + u8::from(st >= teeth))
+        .collect();
     let svg = io::svg::crack_map(
         &format!(
             "crack pattern at {} mm ({})",
@@ -160,8 +172,7 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
         ),
         &net.nodes,
         &pairs,
-        &tr.omega,
-        broken_at,
+        &state,
         sc.specimen.diameter_mm * 1e-3,
     );
     let mut files = vec![("crack.svg".to_owned(), svg.into_bytes())];

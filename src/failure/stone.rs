@@ -1,0 +1,167 @@
+//! Stone-on-stone contact (extension beyond the paper, issue 14): when the
+//! surfaces of two particles meet — their gap minus the films between them
+//! closes — a unilateral contact engages between them, bonded or not.
+//!
+//! **Law: linear**, the stiffness of the PFC linear contact model's
+//! deformability method (Itasca PFC, "linear model": k_n = A E*/L) with the
+//! particle modulus: k_s = E_p π r_min² / (R_i + R_j), r_min the smaller
+//! radius (≈ 1.7e8 N/m between two 7.1 mm granite particles, 2300 × the
+//! Table 2 element). Small strain: the normal is the initial centre line n,
+//! the gap g = g₀ − s + n·(u_j − u_i) (s = the films' thickness), the force
+//! f = k_s g when the contact is active (compression: f < 0) and 0 otherwise.
+//! A contact engages when g < 0 and leaves when it would pull (f > 0).
+//!
+//! **Search**: candidates are the pairs whose initial gap minus the films is
+//! at most `failure.contact_margin_mm`, found with a uniform cell list
+//! (O(N), [`crate::specimen::cells`]); after every solve the same search on
+//! the current positions adds any other pair that has closed (active) and
+//! the state is solved again, so the margin changes only the work, not the
+//! result (beyond round-off).
+
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "particle ids are u32: specimens are validated below 2^31 particles"
+)]
+
+use crate::specimen::cells::Cells;
+
+/// One candidate contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stone {
+    /// First particle.
+    pub i: u32,
+    /// Second particle.
+    pub j: u32,
+    /// Unit normal from i to j (initial centre line).
+    pub normal: [f64; 3],
+    /// Initial centre distance, m.
+    pub length: f64,
+    /// Initial gap minus the films, m (the closure at which it engages).
+    pub gap: f64,
+    /// Contact stiffness k_s, N/m.
+    pub k: f64,
+}
+
+impl Stone {
+    /// As a connection element (the solver assembles it with k = k_s while
+    /// active, 0 otherwise).
+    pub fn element(&self) -> crate::solver::element::Element {
+        crate::solver::element::Element {
+            i: self.i,
+            j: self.j,
+            normal: self.normal,
+            length: self.length,
+            gap: self.gap,
+            k_n: self.k,
+        }
+    }
+
+    /// Gap under the displacements `u` (3 per node), m: g₀ − s + n·(u_j − u_i).
+    pub fn gap_at(&self, u: &[f64]) -> f64 {
+        let (i, j) = (3 * self.i as usize, 3 * self.j as usize);
+        self.gap
+            + (0..3)
+                .map(|a| self.normal[a] * (u[j + a] - u[i + a]))
+                .sum::<f64>()
+    }
+}
+
+/// Pairs (i < j) whose gap minus `films` is at most `margin` at the positions
+/// `nodes` (+ `u`, 3 per node, when given).
+pub fn pairs_within(
+    nodes: &[[f64; 3]],
+    radii: &[f64],
+    u: Option<&[f64]>,
+    films: f64,
+    margin: f64,
+) -> Vec<(u32, u32, f64, [f64; 3], f64)> {
+    let pos: Vec<[f64; 3]> = nodes
+        .iter()
+        .enumerate()
+        .map(|(k, p)| match u {
+            Some(u) => [p[0] + u[3 * k], p[1] + u[3 * k + 1], p[2] + u[3 * k + 2]],
+            None => *p,
+        })
+        .collect();
+    if pos.is_empty() {
+        return Vec::new();
+    }
+    let r_max = radii.iter().fold(0.0_f64, |m, r| m.max(*r));
+    let h = (2.0 * r_max + films + margin).max(f64::MIN_POSITIVE);
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in &pos {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let mut cells = Cells::new(lo, hi, h);
+    for (k, p) in pos.iter().enumerate() {
+        cells.insert(k as u32, *p);
+    }
+    let mut out = Vec::new();
+    for (k, p) in pos.iter().enumerate() {
+        cells.any_near(*p, |m, q| {
+            if (m as usize) > k {
+                let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                let gap = len - radii[k] - radii[m as usize] - films;
+                if gap <= margin && len > 0.0 {
+                    out.push((k as u32, m, len, [d[0] / len, d[1] / len, d[2] / len], gap));
+                }
+            }
+            false
+        });
+    }
+    out.sort_by_key(|t| (t.0, t.1));
+    out
+}
+
+/// The contact between particles `i` < `j` (initial geometry).
+pub fn stone(nodes: &[[f64; 3]], radii: &[f64], i: u32, j: u32, films: f64, modulus: f64) -> Stone {
+    let (p, q) = (nodes[i as usize], nodes[j as usize]);
+    let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+    let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let (ri, rj) = (radii[i as usize], radii[j as usize]);
+    let r = ri.min(rj);
+    Stone {
+        i,
+        j,
+        normal: [d[0] / length, d[1] / length, d[2] / length],
+        length,
+        gap: length - ri - rj - films,
+        k: modulus * std::f64::consts::PI * r * r / (ri + rj),
+    }
+}
+
+/// The candidate contacts of a specimen: pairs within `margin` (m) of
+/// touching through `films` (m), with the linear stiffness of `modulus` (Pa).
+pub fn candidates(
+    nodes: &[[f64; 3]],
+    radii: &[f64],
+    films: f64,
+    margin: f64,
+    modulus: f64,
+) -> Vec<Stone> {
+    pairs_within(nodes, radii, None, films, margin)
+        .into_iter()
+        .map(|(i, j, ..)| stone(nodes, radii, i, j, films, modulus))
+        .collect()
+}
+
+/// Largest overlap (−g, m; 0 if none) of any two particles at the
+/// displacements `u`, by the small-strain gap of the pairs a search of the
+/// current positions finds within a tenth of the smallest radius.
+pub fn largest_overlap(
+    nodes: &[[f64; 3]],
+    radii: &[f64],
+    u: &[f64],
+    films: f64,
+    modulus: f64,
+) -> f64 {
+    let slack = 0.1 * radii.iter().fold(f64::INFINITY, |a, r| a.min(*r));
+    pairs_within(nodes, radii, Some(u), films, slack)
+        .into_iter()
+        .map(|(i, j, ..)| -stone(nodes, radii, i, j, films, modulus).gap_at(u))
+        .fold(0.0, f64::max)
+}
