@@ -68,6 +68,8 @@ pub fn ensemble(
     let mut f38 = Vec::new();
     let mut slope = Vec::new();
     let mut angle = Vec::new();
+    // With failure: stability, flow, quotient, elements broken.
+    let mut stage3: [Vec<f64>; 4] = Default::default();
     for k in 0..n {
         let mut s = sc.clone();
         s.specimen.seed = sc.specimen.seed.wrapping_add(k as u64);
@@ -77,6 +79,16 @@ pub fn ensemble(
         }
         slope.push(o.summary.stage2_slope_kn_per_mm);
         angle.push(o.summary.tangent_angle_deg);
+        if let Some(f) = &o.summary.failure {
+            for (v, x) in stage3.iter_mut().zip([
+                f.stability_kn,
+                f.flow_mm,
+                f.quotient_kn_per_mm,
+                f64::from(f.broken_elements),
+            ]) {
+                v.push(x);
+            }
+        }
         progress(k + 1);
     }
     let mut out = Vec::new();
@@ -86,5 +98,12 @@ pub fn ensemble(
     }
     out.push(stat("stage2_slope_kn_per_mm", slope));
     out.push(stat("tangent_angle_deg", angle));
+    if stage3[0].len() == n {
+        let [a, b, c, d] = stage3;
+        out.push(stat("stability_kn", a));
+        out.push(stat("flow_mm", b));
+        out.push(stat("quotient_kn_per_mm", c));
+        out.push(stat("broken_elements", d));
+    }
     Ok(out)
 }

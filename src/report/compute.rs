@@ -78,6 +78,71 @@ pub struct ReportData {
     pub crosscheck_curve: Option<serde_json::Value>,
     /// docs/crosscheck-heads.json (frictionless rigid heads), when present.
     pub crosscheck_heads: Option<serde_json::Value>,
+    /// Stage III and the indirect tensile test (extension, issue 14).
+    pub failure: FailureSection,
+}
+
+/// Failure runs of the canonical specimen with the `failure` defaults
+/// (extension, issue 14).
+#[derive(Debug, Clone)]
+pub struct FailureSection {
+    /// Brittle, seed ensemble: stability, flow, quotient, broken elements.
+    pub ensemble: Vec<Stat>,
+    /// Brittle, linear softening (canonical seed).
+    pub marshall: Vec<FailureRun>,
+    /// The indirect tensile test (brittle): summary and points.
+    pub its: (Summary, Vec<(f64, f64)>),
+    /// crack.svg of the brittle Marshall run.
+    pub crack_svg: String,
+}
+
+/// One failure run: label, summary, (mm, kN) points.
+pub type FailureRun = (&'static str, Summary, Vec<(f64, f64)>);
+
+/// The failure runs the report shows.
+fn failure_section(
+    sc: &Scenario,
+    built: &crate::network::Built,
+) -> Result<FailureSection, ReportError> {
+    let with = |law: crate::failure::Law| {
+        let mut s = sc.clone();
+        s.failure.law = law;
+        s
+    };
+    let brittle = with(crate::failure::Law::Brittle);
+    let ensemble = crate::pipeline::ensemble::ensemble(&brittle, ENSEMBLE_SEEDS, |_| {})?
+        .into_iter()
+        .filter(|s| {
+            [
+                "stability_kn",
+                "flow_mm",
+                "quotient_kn_per_mm",
+                "broken_elements",
+            ]
+            .contains(&s.name)
+        })
+        .collect();
+    let mut marshall = Vec::new();
+    let mut crack_svg = String::new();
+    let softening = with(crate::failure::Law::LinearSoftening);
+    for (label, s) in [("brittle", &brittle), ("linear softening", &softening)] {
+        let o = crate::pipeline::simulate_on(s, built.clone())?;
+        if crack_svg.is_empty() {
+            crack_svg = crate::pipeline::output::files(s, &o)?
+                .into_iter()
+                .find(|(n, _)| n == "crack.svg")
+                .map(|(_, b)| String::from_utf8_lossy(&b).into_owned())
+                .unwrap_or_default();
+        }
+        marshall.push((label, o.summary.clone(), o.curve.points_mm_kn()));
+    }
+    let (_, o) = crate::pipeline::simulate_its(&brittle)?;
+    Ok(FailureSection {
+        ensemble,
+        marshall,
+        its: (o.summary.clone(), o.curve.points_mm_kn()),
+        crack_svg,
+    })
 }
 
 /// What modulus the paper's network has, and what Table 4 implies
@@ -203,6 +268,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
     let graded = optional_json(&docs, "graded.json")?;
     let crosscheck_curve = optional_json(&docs, "crosscheck-curve.json")?;
     let crosscheck_heads = optional_json(&docs, "crosscheck-heads.json")?;
+    let failure = failure_section(&sc, &built)?;
     Ok(ReportData {
         scenario: sc,
         outcomes,
@@ -220,6 +286,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         graded,
         crosscheck_curve,
         crosscheck_heads,
+        failure,
     })
 }
 

@@ -45,13 +45,41 @@ pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
             "crosscheck_curve",
             crosscheck_curve(d),
         ),
+        ("failure_curves.svg", "failure", failure_curves(d)),
     ];
-    charts
+    let mut files: Vec<(String, Vec<u8>)> = charts
         .into_iter()
         .map(|(file, name, chart)| {
             Ok((file.to_owned(), svg::line_chart(name, &chart)?.into_bytes()))
         })
-        .collect()
+        .collect::<Result<_, ReportError>>()?;
+    files.push((
+        "crack_pattern.svg".to_owned(),
+        d.failure.crack_svg.clone().into_bytes(),
+    ));
+    Ok(files)
+}
+
+/// Stage III (extension, issue 14): the failure curves and the ITS curve.
+fn failure_curves(d: &ReportData) -> svg::Chart {
+    let mut series: Vec<svg::Series> = d
+        .failure
+        .marshall
+        .iter()
+        .map(|(label, _, pts)| svg::Series {
+            name: format!("Marshall, {label}"),
+            points: pts.clone(),
+        })
+        .collect();
+    series.push(svg::Series {
+        name: "indirect tensile test, brittle".into(),
+        points: d.failure.its.1.clone(),
+    });
+    force_chart(
+        "Stage III with element failure (extension; assumed strengths)",
+        series,
+        &d.scenario,
+    )
 }
 
 /// Fig 12 equivalent: the calibrated model at four film thicknesses.

@@ -63,6 +63,8 @@ pub const FILE_NAMES: &[&str] = &[
     "boundary_options.svg",
     "graded_curve.svg",
     "crosscheck_curve.svg",
+    "failure_curves.svg",
+    "crack_pattern.svg",
 ];
 
 /// Build the report files (name, bytes) for the cases in `cases_dir`.

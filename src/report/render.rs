@@ -62,11 +62,12 @@ pub fn markdown(d: &ReportData) -> String {
     crosscheck_heads(&mut md, d);
     modulus(&mut md, d);
     graded(&mut md, d);
+    failure(&mut md, d);
     let _ = writeln!(md, "## Limitations");
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "No tangential interaction between particles, no plasticity or stage III, rigid heads without slip and in small strain only: [docs/limitations.md](../limitations.md)."
+        "No tangential interaction between particles, no plasticity; stage III only as the declared failure extension; rigid heads without slip and in small strain only: [docs/limitations.md](../limitations.md)."
     );
     md
 }
@@ -637,4 +638,110 @@ fn crosscheck_curve(md: &mut String, d: &ReportData) {
             }
         );
     }
+}
+
+/// Extension (issue 14): stage III of the canonical specimen and the
+/// indirect tensile test, with the failure defaults (declared assumptions).
+fn failure(md: &mut String, d: &ReportData) {
+    let fs = &d.failure;
+    let c = &d.scenario.failure;
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "## Beyond the paper: stage III and the indirect tensile test"
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Extension (issue 14), information, no paper verdict: the canonical specimen with element failure switched on \
+         (`failure.law`; docs/model.md \"Failure\"). The strength parameters are declared assumptions, not measured and \
+         not fitted: σ_t = {} Pa on the elements' Voronoi-consistent areas, G_f = {} J/m² (linear softening, {} teeth), \
+         no strength scatter, stone-on-stone contacts on. Figures: [failure_curves.svg](failure_curves.svg), \
+         [crack_pattern.svg](crack_pattern.svg).",
+        num(c.tensile_strength_pa),
+        num(c.fracture_energy_j_per_m2),
+        c.teeth
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "| run | peak (kN) | stability (kN) | flow (mm) | quotient (kN/mm) | broken elements (at the peak) | curve ends at (mm) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    for (label, s, _) in &fs.marshall {
+        if let Some(f) = &s.failure {
+            let _ = writeln!(
+                md,
+                "| Marshall, {label} | {} | {} | {} | {} | {} ({}) | {} |",
+                num(f.peak_force_kn),
+                num(f.stability_kn),
+                num(f.flow_mm),
+                num(f.quotient_kn_per_mm),
+                f.broken_elements,
+                f.broken_at_peak,
+                num(f.end_displacement_mm)
+            );
+        }
+    }
+    let its = &fs.its.0;
+    if let (Some(i), Some(f)) = (&its.its, &its.failure) {
+        let _ = writeln!(
+            md,
+            "| indirect tensile test (EN 12697-23), brittle, {} °C, {} mm strips | {} | — | {} (at the peak) | — | {} ({}) | {} |",
+            crate::numfmt::fmt_num(i.temperature_c),
+            crate::numfmt::fmt_num(i.strip_width_mm),
+            num(i.peak_force_kn),
+            num(i.displacement_at_peak_mm),
+            f.broken_elements,
+            f.broken_at_peak,
+            num(f.end_displacement_mm)
+        );
+        let _ = writeln!(md);
+        let _ = writeln!(
+            md,
+            "Indirect tensile strength ITS = 2P/(π D h) = **{} MPa** (brittle).",
+            num(i.its_mpa)
+        );
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "Brittle, {} seeds (specimen seeds {}–{}): mean ± sd (95 % interval of the mean).",
+        fs.ensemble.first().map_or(0, |s| s.values.len()),
+        d.scenario.specimen.seed,
+        d.scenario.specimen.seed + fs.ensemble.first().map_or(1, |s| s.values.len() as u64) - 1
+    );
+    let _ = writeln!(md);
+    let _ = writeln!(md, "| value | mean | sd | 95 % interval |");
+    let _ = writeln!(md, "|---|---|---|---|");
+    for s in &fs.ensemble {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | [{}, {}] |",
+            s.name,
+            num(s.mean),
+            num(s.sd),
+            num(s.ci95_low),
+            num(s.ci95_high)
+        );
+    }
+    let _ = writeln!(md);
+    let physical = d.scenario.marshall.physical_point;
+    let stability = fs
+        .ensemble
+        .iter()
+        .find(|s| s.name == "stability_kn")
+        .map_or(f64::NAN, |s| s.mean);
+    let _ = writeln!(
+        md,
+        "For comparison, the only published value for this mix at hand is the paper's own physical Marshall test (§6): \
+         {} kN at {} mm — a force at the standard's flow limit, not a stability. With the assumed strengths the \
+         virtual stability (brittle, seed mean) is {} of it: these strengths are not the bridges' real ones, and σ_t \
+         would have to be fitted (a declared calibration) before any stability is claimed. The broken elements lie \
+         along the loaded diameter (crack_pattern.svg), as in a real splitting failure.",
+        crate::numfmt::fmt_num(physical[1]),
+        crate::numfmt::fmt_num(physical[0]),
+        crate::numfmt::fmt_num((stability / physical[1] * 100.0).round() / 100.0)
+    );
+    let _ = writeln!(md);
 }
