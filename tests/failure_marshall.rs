@@ -26,9 +26,9 @@ fn failure_gives_a_peak_a_drop_and_the_marshall_values() {
     let linear = run(&[]);
     for law in ["brittle", "linear_softening"] {
         let o = run(&[&format!("failure.law={law}")]);
-        // Without the stone contacts the curve before the first event is the
-        // linear one (the stepping path against the fast path: 1e-12).
-        let bare = run(&[&format!("failure.law={law}"), "failure.stone_contact=false"]);
+        // The curve before the first event is the linear one (the stepping
+        // path against the fast path: 1e-12).
+        let bare = &o;
         let f = o.summary.failure.as_ref().expect("failure summary");
         assert!(f.peak_force_kn > 0.0 && f.flow_mm > 0.0, "{law}: {f:?}");
         assert_eq!(f.height_correlation_ratio, Some(1.0), "63.5 mm: ratio 1.00");
@@ -51,27 +51,15 @@ fn failure_gives_a_peak_a_drop_and_the_marshall_values() {
                 linear.curve.f_top[k]
             );
         }
-        // With them (the default), particles that meet push on each other:
-        // engaged contacts, overlaps of the order of force / k_s only (< 1 µm
-        // here); without them particles pass through each other by
-        // millimetres once their bonds have failed (measured 6.0 / 2.6 mm).
-        assert!(f.stone_contacts[1] > 0, "{law}: no stone contact engaged");
+        // Without stone contacts (the default) particles pass through each
+        // other once their bonds have failed; the summary says by how much
+        // (measured: 22.8 mm brittle, 10.7 mm softening, small-strain gaps).
         assert!(
-            f.max_stone_overlap_mm < 1e-3,
-            "{law}: overlap {} mm",
-            f.max_stone_overlap_mm
-        );
-        assert!(
-            f.overlap_at_end_mm < 1e-3,
+            f.overlap_at_end_mm > 1.0,
             "{law}: overlap {} mm",
             f.overlap_at_end_mm
         );
-        let fb = bare.summary.failure.as_ref().unwrap();
-        assert!(
-            fb.overlap_at_end_mm > 1.0,
-            "{law}: bare overlap {} mm",
-            fb.overlap_at_end_mm
-        );
+        assert_eq!(f.stone_contacts, [0, 0]);
     }
 }
 
@@ -247,6 +235,23 @@ fn a_run_without_failure_removes_the_damage_files_of_one_with_it() {
         .filter(|n| n.starts_with("damage") || n == "crack.svg")
         .collect();
     assert!(left.is_empty(), "stale files: {left:?}");
+    // Never a file another command's set in the folder lists: `its` writes
+    // crack.svg too, and a marshall run without failure leaves it.
+    let mut c = std::process::Command::new(&bin);
+    c.args([
+        "its",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "failure.law=brittle",
+    ]);
+    assert!(c.output().unwrap().status.success());
+    go(&["failure.law=brittle", "failure.stone_contact=false"]);
+    go(&[]);
+    assert!(
+        dir.join("crack.svg").exists(),
+        "the its set's crack.svg was removed"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -59,7 +59,7 @@ pub struct FailureConfig {
     /// … or until, after the peak, the force falls below this fraction of it.
     pub stop_fraction: f64,
     /// Stone-on-stone contact between particles whose surfaces meet
-    /// ([`stone`]); on by default with failure.
+    /// ([`stone`]); off by default: an experimental option (docs/limitations.md).
     pub stone_contact: bool,
     /// Candidate pairs of the stone contact: initial gap (minus films) up to this, mm.
     pub contact_margin_mm: f64,
@@ -78,7 +78,7 @@ impl Default for FailureConfig {
             residual_fraction: 1e-6,
             max_displacement_mm: 10.0,
             stop_fraction: 0.3,
-            stone_contact: true,
+            stone_contact: false,
             contact_margin_mm: 0.5,
             provenance: "assumed (docs/model.md, Failure): not from the paper, not fitted"
                 .to_owned(),
@@ -126,6 +126,17 @@ impl FailureConfig {
                 1e7,
                 "[1e-6, 1e7] J/m^2",
             )?;
+            if self.residual_fraction * f64::from(self.teeth) >= 1.0 {
+                return Err(RangeError::new(
+                    "failure.teeth",
+                    f64::from(self.teeth),
+                    format!(
+                        "[2, {}) with failure.residual_fraction = {} (the last tooth's secant, about 1/teeth, must stay above the residual)",
+                        crate::numfmt::fmt_num((1.0 / self.residual_fraction).ceil()),
+                        crate::numfmt::fmt_num(self.residual_fraction)
+                    ),
+                ));
+            }
             if !(2..=1000).contains(&self.teeth) {
                 return Err(RangeError::new(
                     "failure.teeth",

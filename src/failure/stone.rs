@@ -149,9 +149,35 @@ pub fn candidates(
         .collect()
 }
 
+/// Every pair (i < j) whose small-strain gap g₀ − s + n·(u_j − u_i) under
+/// `u` is at most `margin`, exactly: g ≥ g₀ − s − |u_i| − |u_j|, so a search
+/// of the initial positions with each radius grown by |u_i| + margin/2
+/// finds them all; the gap then decides.
+pub fn closable(
+    nodes: &[[f64; 3]],
+    radii: &[f64],
+    u: &[f64],
+    films: f64,
+    margin: f64,
+    modulus: f64,
+) -> Vec<Stone> {
+    let grown: Vec<f64> = radii
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            r + 0.5 * (films + margin)
+                + (u[3 * k].powi(2) + u[3 * k + 1].powi(2) + u[3 * k + 2].powi(2)).sqrt()
+        })
+        .collect();
+    pairs_within(nodes, &grown, None, 0.0, 0.0)
+        .into_iter()
+        .map(|(i, j, ..)| stone(nodes, radii, i, j, films, modulus))
+        .filter(|c| c.gap_at(u) <= margin)
+        .collect()
+}
+
 /// Largest overlap (−g, m; 0 if none) of any two particles at the
-/// displacements `u`, by the small-strain gap of the pairs a search of the
-/// current positions finds within a tenth of the smallest radius.
+/// displacements `u` (small-strain gap, every pair: [`closable`]).
 pub fn largest_overlap(
     nodes: &[[f64; 3]],
     radii: &[f64],
@@ -159,9 +185,8 @@ pub fn largest_overlap(
     films: f64,
     modulus: f64,
 ) -> f64 {
-    let slack = 0.1 * radii.iter().fold(f64::INFINITY, |a, r| a.min(*r));
-    pairs_within(nodes, radii, Some(u), films, slack)
-        .into_iter()
-        .map(|(i, j, ..)| -stone(nodes, radii, i, j, films, modulus).gap_at(u))
+    closable(nodes, radii, u, films, 0.0, modulus)
+        .iter()
+        .map(|c| -c.gap_at(u))
         .fold(0.0, f64::max)
 }

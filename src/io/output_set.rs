@@ -491,6 +491,25 @@ pub fn write_set(
             .collect(),
         _ => Vec::new(),
     };
+    // Never a file another command's set in this folder lists.
+    let others: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(Result::ok)
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| {
+                    n.starts_with('.')
+                        && n.ends_with(".manifest.json")
+                        && *n != manifest_name(command)
+                })
+                .filter_map(|n| read_record(&dir.join(n)).ok())
+                .flat_map(|r| r.files.into_iter().map(|e| e.name))
+                .collect()
+        })
+        .unwrap_or_default();
+    let obsolete: Vec<String> = obsolete
+        .into_iter()
+        .filter(|n| !others.contains(n))
+        .collect();
     // (2) the journal: the commit point.
     let journal = Record {
         format: FORMAT,

@@ -465,7 +465,20 @@ pub fn simulate(
             cfg.band_mm * 1e-3,
             cfg.band_mm,
             half_width,
-        )?,
+        )
+        .map_err(|e| match (e, cfg.boundary) {
+            (MarshallError::NoNodes { head, .. }, Boundary::Strips) => {
+                MarshallError::Range(crate::material::RangeError::new(
+                    "marshall.strip_width_mm",
+                    cfg.strip_width_mm,
+                    format!(
+                        "a strip wide enough to hold particle centres under the {head} strip within marshall.band_mm = {} mm (the its command sets it from its.strip_width_mm; EN 12697-23: 12.7)",
+                        crate::numfmt::fmt_num(cfg.band_mm)
+                    ),
+                ))
+            }
+            (e, _) => e,
+        })?,
         Some(r) => r.seated(),
     };
     let base = input.contact;

@@ -1054,10 +1054,10 @@ impl Stepper<'_, '_> {
 
     /// Keep the candidates complete: every pair outside them has a gap above
     /// the margin m at the state `stone_ref` of the last search, so while no
-    /// node has moved m/2 from it none can have met. Beyond that, search the
-    /// current positions again (pairs within m plus a tenth of the smallest
-    /// radius) and add every pair whose small-strain gap g₀ − s + n·(u_j − u_i)
-    /// is at most m — active if it is closed (< 0). True when a closed pair
+    /// node has moved m/2 from it none can have met. Beyond that, find every
+    /// pair whose small-strain gap g₀ − s + n·(u_j − u_i) is at most m
+    /// ([`crate::failure::stone::closable`], exact) and add those missing —
+    /// active if closed (< 0). True when a closed pair
     /// was added (the state must be solved again); any addition sets the
     /// system up anew.
     fn refresh_stones(&mut self, fl: &Failure, u: &[f64]) -> bool {
@@ -1076,36 +1076,25 @@ impl Stepper<'_, '_> {
             return false;
         }
         let net = self.p.network;
-        let slack = 0.1 * net.radii.iter().fold(f64::INFINITY, |a, r| a.min(*r));
-        let near = crate::failure::stone::pairs_within(
+        let near = crate::failure::stone::closable(
             &net.nodes,
             &net.radii,
-            Some(u),
+            u,
             fl.films,
-            m + slack,
+            m,
+            fl.stone_modulus,
         );
         let (mut added, mut closed) = (false, false);
-        for (i, j, ..) in near {
+        for c in near {
             if self
                 .stones
-                .binary_search_by_key(&(i, j), |c| (c.i, c.j))
+                .binary_search_by_key(&(c.i, c.j), |o| (o.i, o.j))
                 .is_ok()
             {
                 continue;
             }
-            let c = crate::failure::stone::stone(
-                &net.nodes,
-                &net.radii,
-                i,
-                j,
-                fl.films,
-                fl.stone_modulus,
-            );
             let g = c.gap_at(u);
-            if g > m {
-                continue;
-            }
-            let at = self.stones.partition_point(|o| (o.i, o.j) < (i, j));
+            let at = self.stones.partition_point(|o| (o.i, o.j) < (c.i, c.j));
             self.stones.insert(at, c);
             self.active.insert(at, g < -self.gap_tol);
             added = true;
@@ -1247,8 +1236,10 @@ impl Stepper<'_, '_> {
             ));
             let mut r = resisting(els, &f, n_nodes);
             // Every closed pair engages, every pulled one leaves; a pair that
-            // left stays released for the rest of this solve, so the passes
-            // end (each pair changes at most twice).
+            // left stays released until the passes settle (releasing and
+            // engaging the same pair in turn can cycle); then the released
+            // ones that overlap may engage again, up to 4 × MAX_CONTACT_PASSES
+            // passes in all (else ContactCycling).
             let mut stones_changed = false;
             for (m, (c, on)) in self.stones.iter().zip(self.active.iter_mut()).enumerate() {
                 let g = c.gap_at(&u_new);
@@ -1268,7 +1259,7 @@ impl Stepper<'_, '_> {
             if let Some(fl) = p.failure {
                 if self.refresh_stones(fl, &u_new) {
                     passes += 1;
-                    if passes >= MAX_CONTACT_PASSES + 2 * self.stones.len() {
+                    if passes >= 4 * MAX_CONTACT_PASSES {
                         return Err(MarshallError::ContactCycling { step, passes });
                     }
                     continue;
@@ -1295,11 +1286,19 @@ impl Stepper<'_, '_> {
                     floor,
                 );
             if !ties_changed && !stones_changed {
-                return Ok(State { u: u_new, f, r });
+                // A pair left released that now overlaps may engage again.
+                let overlapping: Vec<usize> = (0..self.stones.len())
+                    .filter(|&m| released[m] && self.stones[m].gap_at(&u_new) < -self.gap_tol)
+                    .collect();
+                if overlapping.is_empty() {
+                    return Ok(State { u: u_new, f, r });
+                }
+                for m in overlapping {
+                    released[m] = false;
+                }
             }
             passes += 1;
-            // Each stone contact engages and leaves at most once per solve.
-            if passes >= MAX_CONTACT_PASSES + 2 * self.stones.len() {
+            if passes >= 4 * MAX_CONTACT_PASSES {
                 return Err(MarshallError::ContactCycling { step, passes });
             }
         }

@@ -656,11 +656,16 @@ fn failure(md: &mut String, d: &ReportData) {
         "Extension (issue 14), information, no paper verdict: the canonical specimen with element failure switched on \
          (`failure.law`; docs/model.md \"Failure\"). The strength parameters are declared assumptions, not measured and \
          not fitted: σ_t = {} Pa on the elements' Voronoi-consistent areas, G_f = {} J/m² (linear softening, {} teeth), \
-         no strength scatter, stone-on-stone contacts on. Figures: [failure_curves.svg](failure_curves.svg), \
+         no strength scatter, stone-on-stone contacts {}. Figures: [failure_curves.svg](failure_curves.svg), \
          [crack_pattern.svg](crack_pattern.svg).",
         num(c.tensile_strength_pa),
         num(c.fracture_energy_j_per_m2),
-        c.teeth
+        c.teeth,
+        if c.stone_contact {
+            "on"
+        } else {
+            "off (the default: docs/limitations.md)"
+        }
     );
     let _ = writeln!(md);
     let _ = writeln!(
