@@ -1573,6 +1573,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         };
         // The head displacement of the accepted state `u`.
         let mut h0 = (n - 1) as f64 * du;
+        // Time at head displacement h within the step (constant rate).
+        let time_at = |h: f64| t - dt + (h - (n - 1) as f64 * du) / du * dt;
         let no_damage: Vec<f64> = Vec::new();
         loop {
             let s = damage.as_ref().map_or(&no_damage, |d| &d.s);
@@ -1623,8 +1625,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                         r,
                     }
                 };
-                // Time at the cut: the head moves at the constant rate.
-                let th = t - dt + (h - (n - 1) as f64 * du) / du * dt;
+                let th = time_at(h);
                 if lam > 1e-12 {
                     u = accept(
                         p,
@@ -1661,11 +1662,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 next = dm.critical(&state.f);
             }
             dm.trace.release += dissipated;
-            let th = if dm.exact {
-                t - dt + (h - (n - 1) as f64 * du) / du * dt
-            } else {
-                t
-            };
+            let th = if dm.exact { time_at(h) } else { t };
             u = accept(
                 p,
                 &mut hist,
