@@ -92,6 +92,14 @@ impl FailureConfig {
         !self.enabled()
     }
 
+    /// Teeth of the elements' law: an element past its last one is broken.
+    pub fn teeth_count(&self) -> u16 {
+        match self.law {
+            Law::LinearSoftening => self.teeth,
+            Law::None | Law::Brittle => 1,
+        }
+    }
+
     /// Is failure switched on?
     pub fn enabled(&self) -> bool {
         self.law != Law::None

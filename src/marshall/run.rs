@@ -1168,8 +1168,10 @@ impl Stepper<'_, '_> {
             // Active stone contacts: stiffness k_s and the force at the state
             // the solve starts from (hereditary: increments from `u`;
             // secant: totals, so the force at u = 0).
-            let mut bs = b.clone();
+            let mut with_stones_b = Vec::new();
             if !self.stones.is_empty() {
+                with_stones_b.clone_from(&b);
+                let bs = &mut with_stones_b;
                 k_eff.truncate(n_bonds);
                 for (c, &on) in self.stones.iter().zip(&self.active) {
                     k_eff.push(if on { c.k } else { 0.0 });
@@ -1178,10 +1180,16 @@ impl Stepper<'_, '_> {
                             Formulation::Hereditary => c.gap_at(u),
                             Formulation::Secant => c.gap,
                         };
-                        add_pair_force(&mut bs, c, c.k * g);
+                        add_pair_force(bs, c, c.k * g);
                     }
                 }
             }
+            // Without stone contacts the history load as it is (no copy per pass).
+            let bs: &[f64] = if self.stones.is_empty() {
+                &b
+            } else {
+                &with_stones_b
+            };
             let (fixed, mut x) = prescribed(p, &self.ties, &head_u, u);
             let frames: Vec<Option<Frame>> = match self.slip {
                 HeadContact::NoSlip => Vec::new(),
@@ -1218,7 +1226,7 @@ impl Stepper<'_, '_> {
                 &k_eff,
                 &fixed,
                 &frames,
-                &bs,
+                bs,
                 &mut x,
                 &mut self.timing,
             )?;

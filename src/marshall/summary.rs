@@ -180,7 +180,7 @@ pub fn add_failure(
     s.flow_mm = Some(flow);
     let mut first = Vec::new();
     for ev in &tr.events {
-        if first.len() < 10 && ev.tooth == teeth_of(f) {
+        if first.len() < 10 && ev.tooth == f.config.teeth_count() {
             first.push(ev.element);
         }
     }
@@ -194,7 +194,7 @@ pub fn add_failure(
         tr.stage
             .iter()
             .enumerate()
-            .filter(|&(_, &st)| st == teeth_of(f))
+            .filter(|&(_, &st)| st == f.config.teeth_count())
             .map(|(e, _)| f.config.fracture_energy_j_per_m2 * f.area[e])
             .sum()
     });
@@ -239,14 +239,6 @@ pub fn add_failure(
         energy_balance: balance,
         fracture_energy_of_broken_j: g_f,
     });
-}
-
-/// Teeth of the elements' law (its last tooth: broken).
-fn teeth_of(f: &crate::failure::Failure) -> u16 {
-    match f.config.law {
-        crate::failure::Law::LinearSoftening => f.config.teeth,
-        _ => 1,
-    }
 }
 
 /// Force (kN) at displacement `u_mm` by linear interpolation.

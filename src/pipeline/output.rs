@@ -152,10 +152,7 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
     let c = &o.curve;
     let pairs: Vec<(u32, u32)> = net.elements.iter().map(|e| (e.i, e.j)).collect();
     // 0 intact, 1 damaged, 2 broken (past the last tooth).
-    let teeth = match sc.failure.law {
-        crate::failure::Law::LinearSoftening => sc.failure.teeth,
-        _ => 1,
-    };
+    let teeth = sc.failure.teeth_count();
     let state: Vec<u8> = tr
         .stage
         .iter()
