@@ -9,6 +9,7 @@
     reason = "node, element and tetrahedron ids are u32: specimens are validated below 2^31 particles and the memory check refuses networks anywhere near 2^32 entries; engine atom ids parsed from their dumps are positive integers"
 )]
 
+pub mod failure;
 pub mod heads;
 
 use crate::decks::{self, LoadCase};

@@ -156,6 +156,12 @@ enum Command {
         /// End of the loading curve, mm (default: marshall.max_displacement_mm).
         #[arg(long, requires = "points")]
         u_mm: Option<f64>,
+        /// Compare brittle failure instead (needs `failure.law: brittle`):
+        /// the scenario's network with its strengths, loaded past its peak;
+        /// the first 10 broken elements in order and the peak force
+        /// (docs/crosscheck.md, "Brittle failure").
+        #[arg(long, conflicts_with_all = ["points", "mpi"])]
+        failure: bool,
     },
     /// Regenerate the verification report (REPORT.md and its figures).
     Report {
@@ -572,6 +578,39 @@ fn print_rows<T: serde::Serialize>(
     Ok(())
 }
 
+/// `crosscheck --failure`: brittle failure past the peak (issue 14, item 7).
+fn crosscheck_failure(
+    engine: Engines,
+    sc: &ScenarioArgs,
+    out: &Path,
+    as_json: bool,
+) -> Result<(), Failure> {
+    use asphalt_dem::crosscheck::failure as cf;
+    let s = load(sc)?;
+    prepare_out::<&str>(out, &[])?;
+    let limit = std::time::Duration::from_secs(3600);
+    let fc = cf::specimen_check(&s, cf::STEPS, cf::REACH, cf::AFTER)?;
+    let tol = cf::tolerance(&fc);
+    let mut rows = Vec::new();
+    if engine != Engines::Yade {
+        let e = cf::run_lammps_failure(&fc, &out.join("lammps-failure"), limit)?;
+        rows.push(cf::compare_failure("lammps", &fc, &e, tol));
+    }
+    if engine != Engines::Lammps {
+        let e = cf::run_yade_failure(&fc, &out.join("yade-failure"), limit)?;
+        rows.push(cf::compare_failure("yade", &fc, &e, tol));
+    }
+    let text: String = rows.iter().map(cf::failure_text).collect();
+    let passed = rows.iter().all(|r| r.pass);
+    print_rows(
+        &rows,
+        as_json,
+        &text,
+        passed,
+        "the breaking order or a force",
+    )
+}
+
 /// `crosscheck --points N [--u-mm U]`: the whole loading curve (issue 15).
 fn crosscheck_curve(
     engine: Engines,
@@ -693,10 +732,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
             engine,
             sc,
             out,
+            json,
+            failure: true,
+            ..
+        } => crosscheck_failure(engine, &sc, &out, json),
+        Command::Crosscheck {
+            engine,
+            sc,
+            out,
             mpi,
             json,
             points: Some(points),
             u_mm,
+            ..
         } => crosscheck_curve(engine, &sc, &out, mpi, json, points, u_mm),
         Command::Crosscheck {
             engine,

@@ -24,7 +24,7 @@
     clippy::cast_possible_truncation,
     reason = "node ids of a few hundred nodes as u32"
 )]
-use asphalt_dem::failure::{Failure, FailureConfig, Law};
+use asphalt_dem::failure::{Events, Failure, FailureConfig, Law};
 use asphalt_dem::marshall::Formulation;
 use asphalt_dem::marshall::loading::Heads;
 use asphalt_dem::marshall::run::{Curve, Problem, run_stepping};
@@ -345,4 +345,65 @@ fn stone_contact_engages_when_the_gap_closes() {
     let tr = c.failure.as_ref().unwrap();
     assert!(tr.events.is_empty(), "compression breaks nothing");
     assert_eq!(*tr.stones.last().unwrap(), 1);
+}
+
+#[test]
+fn cascade_rule_most_critical_against_all_over() {
+    // A bar A (k) in parallel with a chain B–C (k each, k/2 in series)
+    // between a held node P and a node Q, driven through a soft spring S
+    // (k_s = k/100). A carries 2/3 of the load and breaks at 10 N; the soft
+    // drive keeps the force (F ≈ 15 N), so the chain's force jumps from 5 N
+    // to 14.8 N, over both B (12 N) and C (13 N):
+    //
+    //   P ●━━━━━━━━━━━━━━━● Q ~~~~ S ~~~~ ● driven down
+    //     ╰──B──● M ──C──╯
+    //
+    // * most_critical: B (ratio 1.23) breaks, the chain unloads, C holds;
+    // * all_over: B and C break in the same event round.
+    let len = 5e-3;
+    let nodes: Vec<[f64; 3]> = (0..4).map(|i| [0.0, 0.0, -(i as f64) * len]).collect();
+    let radii = vec![0.25 * len; 4];
+    let pairs = [(0, 2), (0, 1), (1, 2), (2, 3)];
+    let elements = pairs
+        .iter()
+        .map(|&(i, j)| Element::new(i, j, &nodes, &radii, 1.0))
+        .collect();
+    let net = Network {
+        nodes,
+        radii,
+        elements,
+    };
+    let heads = Heads {
+        top: vec![3],
+        bottom: vec![0],
+    };
+    let rollers = vec![3, 4, 6, 7];
+    let k = [1e4, 1e4, 1e4, 1e2];
+    let broken = |events: Events| {
+        let failure = Failure {
+            config: FailureConfig {
+                events,
+                ..config(Law::Brittle, 1)
+            },
+            area: vec![1e-5; 4],
+            // f_t = 10 N × w: A 10 N, B 12 N, C 13 N, S never.
+            scatter: vec![1.0, 1.2, 1.3, 1e9],
+            stone_modulus: 0.0,
+            films: 0.0,
+        };
+        let c = run_case(&net, &heads, rollers.clone(), &k, &failure, 0.2, 20);
+        let tr = c.failure.unwrap();
+        let order: Vec<u32> = tr.events.iter().map(|e| e.element).collect();
+        // Every event of the cascade at A's breaking displacement.
+        assert!(
+            tr.events
+                .iter()
+                .all(|e| rel(e.head_u, tr.events[0].head_u) < 1e-12),
+            "{:?}",
+            tr.events
+        );
+        order
+    };
+    assert_eq!(broken(Events::MostCritical), vec![0, 1]);
+    assert_eq!(broken(Events::AllOver), vec![0, 1, 2]);
 }

@@ -181,6 +181,74 @@ pub fn curve_script(c: &LoadCase, increments: &[Increment]) -> String {
     s
 }
 
+/// The input script of a brittle failure curve (issue 14): per element e a
+/// `fix bond/break` on its own bond type with the breaking distance
+/// `rmax[e]` (r0 + f_t/k: harmonic force 2K(r − r0) = k(r − r0) reaches the
+/// strength f_t there); per increment the upper head moves to `increments[k]`
+/// (m, downwards), then a cascade at that displacement: minimise (hftn, force
+/// tolerance `ftol` N), `run 1` with no integrator (the atoms stay where the
+/// minimiser left them; `fix bond/break` looks at every bond of its type at
+/// that equilibrium and removes it beyond `rmax`), and while bonds went,
+/// `ASPHALT_DEM_BROKEN k step` and the surviving bond types (`broken_k_step.txt`,
+/// a `write_dump local` of `property/local btype`), then again. After the
+/// cascade: `ASPHALT_DEM_STEP k F_top F_bottom bonds`. Breaking is only ever
+/// checked at an equilibrium: the zero-rate limit of damped dynamics.
+pub fn failure_script(c: &LoadCase, rmax: &[f64], increments: &[f64], ftol: f64) -> String {
+    let mut s = preamble(
+        c,
+        &format!(
+            "brittle bond failure, quasi-static, {} increments",
+            increments.len()
+        ),
+    );
+    // A broken bond's atoms may become 1-3 neighbours through a shared
+    // one: fix bond/break grows the special lists, past the room read_data
+    // leaves (this LAMMPS then corrupts its heap: a crash in a later
+    // minimisation or at exit). A list never holds more than every atom.
+    s = s.replace(
+        "read_data network.data\n",
+        &format!(
+            "read_data network.data extra/special/per/atom {}\n",
+            c.network.nodes.len()
+        ),
+    );
+    fixes_and_minimiser(&mut s, c);
+    reactions(&mut s);
+    for (e, r) in rmax.iter().enumerate() {
+        let _ = writeln!(s, "fix break{} all bond/break 1 {} {}", e + 1, e + 1, f(*r));
+    }
+    // The reduce makes the property/local compute current after each run
+    // (thermo invokes it), which write_dump requires.
+    let _ = writeln!(s, "compute btype all property/local btype");
+    let _ = writeln!(s, "compute btsum all reduce sum c_btype");
+    let _ = writeln!(s, "thermo_style custom step pe fnorm bonds c_btsum");
+    let _ = writeln!(s, "thermo_modify norm no");
+    let _ = writeln!(s, "variable nb equal bonds");
+    let _ = writeln!(s, "variable nbprev equal {}", rmax.len());
+    let mut u_prev = 0.0;
+    for (k, u) in increments.iter().enumerate() {
+        let k = k + 1;
+        let _ = writeln!(s, "# increment {k}: u = {} m", f(*u));
+        let _ = writeln!(s, "displace_atoms top move 0 0 {} units box", f(u_prev - u));
+        let _ = writeln!(s, "label cascade{k}");
+        let _ = writeln!(s, "minimize 0.0 {} 100000 1000000", f(ftol));
+        let _ = writeln!(s, "run 1");
+        let _ = writeln!(
+            s,
+            "if \"${{nb}} < ${{nbprev}}\" then \"print 'ASPHALT_DEM_BROKEN {k} $(step)'\" \"write_dump all local broken_{k}_$(step).txt c_btype\" \"variable nbprev equal ${{nb}}\" \"jump SELF cascade{k}\""
+        );
+        let _ = writeln!(
+            s,
+            "print \"ASPHALT_DEM_STEP {k} ${{sftz}} ${{sfbz}} ${{nb}}\""
+        );
+        u_prev = *u;
+    }
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_TOP_Z ${{sftz}}\"");
+    let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
+    final_dump(&mut s);
+    s
+}
+
 /// The input script of frictionless rigid heads ([`super::HeadsDeck`]).
 ///
 /// Each head is a cylinder of radius R_h about an axis parallel to y through

@@ -170,6 +170,30 @@ pub fn heads_json(d: &super::HeadsDeck) -> String {
     s
 }
 
+/// Unbalanced-force tolerance of each increment's relaxation in the
+/// failure curve: breaking is decided during the relaxation (the fragile
+/// law acts at every step), so this sets how near equilibrium each bond's
+/// force is when it is compared with its strength.
+pub const FAILURE_UNBALANCED_TOL: f64 = 1e-7;
+
+/// `network.json` of a brittle failure curve (issue 14): [`network_json`]
+/// (the case's u should be 0: the increments move the head) plus `failure`:
+/// each bond's strength f_t (N, its `normalAdhesion` with `fragile`), the
+/// upper head's displacement after each increment (m) and the tolerance.
+pub fn failure_json(c: &LoadCase, strengths: &[f64], increments: &[f64]) -> String {
+    let mut s = network_json(c);
+    s.pop();
+    let list = |v: &[f64]| v.iter().map(|x| f(*x)).collect::<Vec<_>>().join(", ");
+    let _ = write!(
+        s,
+        ", \"failure\": {{\"tol\": {}, \"strengths\": [{}], \"increments\": [{}]}}}}",
+        f(FAILURE_UNBALANCED_TOL),
+        list(strengths),
+        list(increments)
+    );
+    s
+}
+
 /// The fixed script `run.py`.
 pub const RUN_PY: &str = r#"# asphalt-dem: quasi-static network step in YADE. Reads network.json; no other input.
 import json, math, sys
@@ -177,7 +201,7 @@ from yade import O, utils
 from yade.wrapper import (CohFrictMat, ForceResetter, FrictMat, InteractionLoop, Ig2_Facet_Sphere_ScGeom,
                           Ig2_Sphere_Sphere_ScGeom6D, Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
                           Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
-                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, PyRunner)
 from yade import Quaternion, Vector3
 
 d = json.load(open('network.json'))
@@ -298,7 +322,90 @@ def relax(u=None):
             return True
     return False
 
-if heads:
+fail = d.get('failure')
+if fail:
+    # Brittle bonds (issue 14): each CohFrictPhys gets its strength as
+    # normalAdhesion and fragile = True, so YADE's own law removes the bond
+    # the step its tension exceeds it (no collider: it never comes back).
+    # Every iteration a PyRunner counts the real interactions and, when that
+    # falls, prints which bonds went: ASPHALT_DEM_BROKEN k iteration bond.
+    tol = fail['tol']
+    pairs = [(int(i), int(j)) for i, j, kn in d['bonds']]
+    for b, (i, j) in enumerate(pairs):
+        ph = O.interactions[i, j].phys
+        ph.normalAdhesion = fail['strengths'][b]
+        ph.fragile = True
+    alive = set(range(len(pairs)))
+    state = {'step': 0, 'real': O.interactions.countReal()}
+
+    def bonded(i, j):
+        try:
+            return O.interactions[i, j].isReal
+        except Exception:
+            return False
+
+    def watch():
+        n = O.interactions.countReal()
+        if n != state['real']:
+            for b in sorted(alive):
+                if not bonded(*pairs[b]):
+                    alive.discard(b)
+                    print('ASPHALT_DEM_BROKEN %d %d %d' % (state['step'], O.iter, b))
+            state['real'] = n
+    # Every 20 iterations: at equilibrium (unbalanced force below tol) the
+    # relaxation pauses (O.run(..., True) returns; short O.run chunks cost
+    # more in their start and stop than in their steps here).
+    def settled():
+        if utils.unbalancedForce() < tol:
+            state['settled'] = True
+            O.pause()
+    O.engines = O.engines + [PyRunner(iterPeriod=1, command='watch()'),
+                             PyRunner(iterPeriod=20, command='settled()')]
+
+    def relax_failure():
+        state['settled'] = False
+        O.run(2000000, True)
+        return state['settled']
+    held = set(d['top'] + d['bottom'])
+    start = {i: Vector3(O.bodies[i].state.pos) for i in d['top']}
+    # The driven and the held heads' mean heights (an affine field between them).
+    zd = sum(O.bodies[i].state.pos[2] for i in d['top']) / len(d['top'])
+    zh = sum(O.bodies[i].state.pos[2] for i in d['bottom']) / len(d['bottom'])
+    z0 = [b.state.pos[2] for b in spheres]
+    prev = [Vector3(b.state.pos) for b in spheres]
+    uprev, duprev, broke = 0.0, 0.0, True
+    converged = True
+    for step, u in enumerate(fail['increments']):
+        state['step'] = step + 1
+        cur = [Vector3(b.state.pos) for b in spheres]
+        # Predictor. After an increment without a break: the free spheres
+        # extrapolated along it (the equilibrium of a linear network is
+        # linear in u). After a break (and at the first increment): the
+        # last equilibrium plus the affine field of the head's move (an
+        # extrapolated break would throw the spheres past their new
+        # equilibrium and break bonds that statically hold).
+        for b in spheres:
+            if b.id in held:
+                continue
+            if not broke and duprev > 0.0:
+                a = (u - uprev) / duprev
+                b.state.pos = cur[b.id] + a * (cur[b.id] - prev[b.id])
+            else:
+                dz = -(u - uprev) * (z0[b.id] - zh) / (zd - zh)
+                b.state.pos = cur[b.id] + Vector3(0.0, 0.0, dz)
+        intact = len(alive)
+        for b in spheres:
+            b.state.vel = Vector3(0.0, 0.0, 0.0)
+        for i in d['top']:
+            O.bodies[i].state.pos = start[i] + Vector3(0.0, 0.0, -u)
+        ok = relax_failure()
+        converged = converged and ok
+        top = sum(O.forces.f(i)[2] for i in d['top'])
+        bottom = sum(O.forces.f(i)[2] for i in d['bottom'])
+        print('ASPHALT_DEM_STEP %d %.17g %.17g %d %.17g %d' % (step + 1, top, bottom, len(alive), utils.unbalancedForce(), ok))
+        sys.stdout.flush()
+        prev, uprev, duprev, broke = cur, u, u - uprev, len(alive) < intact
+elif heads:
     converged = True
     for step, u in enumerate(heads['increments']):
         for head, node, fid, pos in contacts:
@@ -336,7 +443,7 @@ elif curve:
         print('ASPHALT_DEM_STEP %d %.17g %.17g %.17g %d' % (step + 1, top, bottom, utils.unbalancedForce(), ok))
 else:
     converged = relax()
-if not heads:
+if not heads and not fail:
     top = sum(O.forces.f(i)[2] for i in d['top'])
     bottom = sum(O.forces.f(i)[2] for i in d['bottom'])
 print('ASPHALT_DEM_ITERATIONS %d' % O.iter)

@@ -38,6 +38,19 @@ pub mod stone;
 pub use law::{Law, Softening, Teeth};
 use serde::{Deserialize, Serialize};
 
+/// Which elements an event advances, at one head displacement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Events {
+    /// The most critical element (largest force over strength), then a
+    /// re-solve: sequentially linear, the default.
+    MostCritical,
+    /// Every element over its strength at once, then a re-solve: what the
+    /// engines do (LAMMPS' `fix bond/break` at an equilibrium); fewer
+    /// solves where many elements go together, a different cascade.
+    AllOver,
+}
+
 /// Scenario section `failure` (every key has a default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -63,6 +76,8 @@ pub struct FailureConfig {
     pub stone_contact: bool,
     /// Candidate pairs of the stone contact: initial gap (minus films) up to this, mm.
     pub contact_margin_mm: f64,
+    /// `most_critical` (default) or `all_over`: the elements an event advances.
+    pub events: Events,
     /// Where the strength parameters come from.
     pub provenance: String,
 }
@@ -80,6 +95,7 @@ impl Default for FailureConfig {
             stop_fraction: 0.3,
             stone_contact: false,
             contact_margin_mm: 0.5,
+            events: Events::MostCritical,
             provenance: "assumed (docs/model.md, Failure): not from the paper, not fitted"
                 .to_owned(),
         }

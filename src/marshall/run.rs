@@ -1344,6 +1344,8 @@ struct Damage {
     s: Vec<f64>,
     /// Rate-independent elements: the events are found exactly (the step is cut).
     exact: bool,
+    /// `failure.events: all_over`: an event advances every element over its strength.
+    all_over: bool,
     trace: Trace,
 }
 
@@ -1366,6 +1368,20 @@ impl Damage {
             }
         }
         best
+    }
+
+    /// Every element over its strength other than `but`, most critical first.
+    fn over(&self, f: &[f64], but: usize) -> Vec<usize> {
+        let mut v: Vec<(f64, usize)> = f
+            .iter()
+            .zip(&self.bonds)
+            .enumerate()
+            .filter(|&(e, (&fe, _))| e != but && fe > 0.0)
+            .map(|(e, (&fe, b))| (fe / b.strength(self.stage[e]), e))
+            .filter(|&(r, _)| r > OVER)
+            .collect();
+        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        v.into_iter().map(|(_, e)| e).collect()
     }
 
     /// Advance element `e` one tooth (an event).
@@ -1496,6 +1512,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 s: vec![1.0; bonds.len()],
                 bonds,
                 exact,
+                all_over: fl.config.events == crate::failure::Events::AllOver,
                 trace,
             })
         }
@@ -1661,6 +1678,11 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut next = Some(e_star);
             while let Some(e) = next {
                 dm.damage(e, curve.u.len(), h, state.f[e]);
+                if dm.all_over {
+                    for o in dm.over(&state.f, e) {
+                        dm.damage(o, curve.u.len(), h, state.f[o]);
+                    }
+                }
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
                     let after = stored(&state.f, &k_now, &dm.s);
