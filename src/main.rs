@@ -589,7 +589,7 @@ fn crosscheck_failure(
     let s = load(sc)?;
     prepare_out::<&str>(out, &[])?;
     let limit = std::time::Duration::from_secs(3600);
-    let fc = cf::specimen_check(&s, cf::STEPS, cf::REACH, cf::AFTER)?;
+    let fc = cf::specimen_check(&s, cf::Schedule::default())?;
     let tol = cf::tolerance(&fc);
     let mut rows = Vec::new();
     if engine != Engines::Yade {

@@ -24,12 +24,13 @@
 mod common;
 
 use asphalt_dem::crosscheck::failure::{
-    AFTER, FailureCheck, REACH, STEPS, compare_failure, failure_check, failure_text,
-    run_lammps_failure, run_yade_failure, specimen_check, tolerance,
+    FailureCheck, Schedule, compare_failure, failure_check, failure_text, run_lammps_failure,
+    run_yade_failure, specimen_check, tolerance,
 };
 use asphalt_dem::crosscheck::fcc_case;
 use asphalt_dem::failure::{Events, scatter};
 use asphalt_dem::scenario::Scenario;
+use asphalt_dem::solver::SolverConfig;
 use std::time::Duration;
 
 fn dir(name: &str) -> std::path::PathBuf {
@@ -50,9 +51,8 @@ fn lattice() -> FailureCheck {
         case,
         &s,
         Events::MostCritical,
-        STEPS,
-        REACH,
-        AFTER,
+        SolverConfig::default(),
+        Schedule::default(),
     )
     .unwrap()
 }
@@ -71,7 +71,7 @@ fn specimen() -> FailureCheck {
     .map(|s| (*s).to_owned())
     .collect();
     let sc = Scenario::from_yaml("test", "", &sets).unwrap();
-    specimen_check(&sc, STEPS, REACH, AFTER).unwrap()
+    specimen_check(&sc, Schedule::default()).unwrap()
 }
 
 fn check(engine: &str, fc: &FailureCheck) {

@@ -28,8 +28,13 @@ pub fn peak_rss_mib() -> f64 {
 /// The canonical specimen scaled to `n` particles at constant density, with
 /// the paper's 4812/1012 elements per node.
 pub fn scaled(n: usize) -> Scenario {
+    Scenario::from_yaml("bench", "", &scaled_sets(n)).expect("scenario")
+}
+
+/// The `--set`s of [`scaled`].
+pub fn scaled_sets(n: usize) -> Vec<String> {
     let scale = (n as f64 / 1012.0).cbrt();
-    let sets = vec![
+    vec![
         format!("specimen.particles={n}"),
         format!("specimen.diameter_mm={}", 101.6 * scale),
         format!("specimen.height_mm={}", 63.5 * scale),
@@ -37,8 +42,31 @@ pub fn scaled(n: usize) -> Scenario {
             "network.target_elements={}",
             (4812.0 / 1012.0 * n as f64).round() as usize
         ),
-    ];
-    Scenario::from_yaml("bench", "", &sets).expect("scenario")
+    ]
+}
+
+/// The machine, as a bench reports it: CPU model and cores (/proc/cpuinfo), memory.
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = cpu
+        .lines()
+        .find_map(|l| l.strip_prefix("model name"))
+        .map(|v| v.trim_start_matches([' ', '\t', ':']).to_owned())
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = cpu.lines().filter(|l| l.starts_with("processor")).count();
+    let mem = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find(|l| l.starts_with("MemTotal:"))
+                .and_then(|l| {
+                    l.split_whitespace()
+                        .nth(1)
+                        .and_then(|v| v.parse::<f64>().ok())
+                })
+        })
+        .map_or(0.0, |kb| kb / 1024.0 / 1024.0);
+    format!("{model}, {cores} cores, {mem:.0} GiB")
 }
 
 /// Run this bench binary once per size (`--size N`) so each size's peak

@@ -7,7 +7,7 @@
 //! ```text
 //!   increment k: head to u_k ─┬─ LAMMPS: minimise → run 1 (fix bond/break looks) → again while bonds went
 //!                             ├─ YADE:   predictor → damped relaxation (the fragile law acts every step)
-//!                             └─ ours:   each element's event cut exactly, one at a time, re-solved
+//!                             └─ ours:   the first crossing cut exactly, the most critical element first, re-solved
 //!   compared: the first 10 broken elements in order, the force after each increment, the peak
 //! ```
 //!
@@ -59,15 +59,30 @@ pub const FIRST_BREAK: f64 = 1e-5;
 /// Broken elements compared in order.
 pub const FIRST: usize = 10;
 
-/// Our curve in STEPS increments to REACH × the first break's displacement
-/// u₁: increments of u₁/200, finer than the gaps between the first ten
-/// breaks of both cases (at u₁/50 two of the lattice's fell in one
-/// increment); the engines get them to AFTER past our peak.
-pub const STEPS: usize = 2000;
-/// See [`STEPS`].
-pub const REACH: f64 = 10.0;
-/// See [`STEPS`].
-pub const AFTER: usize = 10;
+/// The increments: our curve in `steps` increments to `reach` × the first
+/// break's displacement u₁; the engines get them to `after` past our peak.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Schedule {
+    /// Increments of our curve.
+    pub steps: usize,
+    /// Its end, × u₁.
+    pub reach: f64,
+    /// Increments past our peak handed to the engines.
+    pub after: usize,
+}
+
+impl Default for Schedule {
+    /// Increments of u₁/200 to 10 u₁, 10 past the peak: finer than the gaps
+    /// between the first ten breaks of both cases of the test (at u₁/50 two
+    /// of the lattice's fell in one increment).
+    fn default() -> Self {
+        Self {
+            steps: 2000,
+            reach: 10.0,
+            after: 10,
+        }
+    }
+}
 
 /// Residual stiffness of a broken element in our solve (relative): the
 /// engines delete the bond; 1e-9 keeps our matrix regular where a particle
@@ -96,11 +111,12 @@ pub struct FailureCheck {
 }
 
 /// Our brittle curve of `case` with strengths `strengths` (N) over
-/// `steps` steps to `max_u` (m).
+/// `steps` steps to `max_u` (m); `events: None`: the linear curve (no failure).
 fn ours_curve(
     case: &LoadCase,
     strengths: &[f64],
-    events: Events,
+    events: Option<Events>,
+    solver: crate::solver::SolverConfig,
     max_u: f64,
     steps: usize,
 ) -> Result<crate::marshall::run::Curve, CrossError> {
@@ -118,7 +134,7 @@ fn ours_curve(
             stone_contact: false,
             // The curve ends at max_u (the failure's own limit would go on).
             max_displacement_mm: max_u * 1e3,
-            events,
+            events: events.unwrap_or(Events::MostCritical),
             ..FailureConfig::default()
         },
         area: vec![1.0; k.len()],
@@ -139,21 +155,20 @@ fn ours_curve(
         max_u,
         steps,
         contact: None,
-        failure: Some(&failure),
+        failure: events.is_some().then_some(&failure),
         extra_fixed: case
             .rollers
             .iter()
             .flat_map(|&i| [3 * i as usize, 3 * i as usize + 1])
             .collect(),
-        solver: crate::solver::SolverConfig::default(),
+        solver,
     };
     Ok(run_stepping(&p)?)
 }
 
-/// Build the check (our events advancing `events`): `strengths` (any scale) are scaled to break first at
-/// [`FIRST_BREAK`] × the mean length; our curve in `steps` increments to
-/// `reach` × that first-break displacement; the increments handed to the
-/// engines end `after` increments past our peak.
+/// Build the check (our events advancing `events`, our solves by `solver`):
+/// `strengths` (any scale) are scaled to break first at [`FIRST_BREAK`] ×
+/// the mean length; our curve and the engines' increments on `schedule`.
 ///
 /// # Errors
 ///
@@ -163,10 +178,14 @@ pub fn failure_check(
     case: LoadCase,
     strengths: &[f64],
     events: Events,
-    steps: usize,
-    reach: f64,
-    after: usize,
+    solver: crate::solver::SolverConfig,
+    schedule: Schedule,
 ) -> Result<FailureCheck, CrossError> {
+    let Schedule {
+        steps,
+        reach,
+        after,
+    } = schedule;
     let n = case.network.elements.len();
     let mean_len = case.network.elements.iter().map(|e| e.length).sum::<f64>() / n as f64;
     let no_break = || CrossError::Failed {
@@ -174,19 +193,33 @@ pub fn failure_check(
         why: "no element breaks in the probe".into(),
         log: String::new(),
     };
-    // Probe: where does the first element break at these strengths?
-    let probe = ours_curve(&case, strengths, events, 1.0, 1)?;
-    let u1 = probe
-        .failure
-        .as_ref()
-        .and_then(|t| t.events.first())
-        .map(|e| e.head_u)
-        .ok_or_else(no_break)?;
+    // Where the first element breaks at these strengths: the network is
+    // linear up to it, so from one solve at a unit head displacement,
+    // u₁ = min over elements in tension of f_t,e / f_e(u = 1).
+    let linear = ours_curve(&case, strengths, None, solver, 1.0, 1)?;
+    let full: Vec<f64> = linear.displacement.iter().flatten().copied().collect();
+    let u1 = case
+        .network
+        .elements
+        .iter()
+        .zip(strengths)
+        .filter_map(|(e, s)| {
+            let (i, j) = (3 * e.i as usize, 3 * e.j as usize);
+            let f = e.k_n
+                * (0..3)
+                    .map(|a| e.normal[a] * (full[j + a] - full[i + a]))
+                    .sum::<f64>();
+            (f > 0.0).then(|| s / f)
+        })
+        .fold(f64::INFINITY, f64::min);
+    if !(u1.is_finite() && u1 > 0.0) {
+        return Err(no_break());
+    }
     let scale = FIRST_BREAK * mean_len / u1;
     let strengths: Vec<f64> = strengths.iter().map(|s| s * scale).collect();
     let max_u = reach * FIRST_BREAK * mean_len;
     let t0 = Instant::now();
-    let c = ours_curve(&case, &strengths, events, max_u, steps)?;
+    let c = ours_curve(&case, &strengths, Some(events), solver, max_u, steps)?;
     let seconds = t0.elapsed().as_secs_f64();
     let tr = c.failure.as_ref().ok_or_else(no_break)?;
     // After each increment: the last curve point at its displacement.
@@ -212,14 +245,25 @@ pub fn failure_check(
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(b.1))
         .map_or(0, |p| p.0);
-    let end = (peak + 1 + after).min(steps);
+    if peak + 1 + after > steps {
+        return Err(CrossError::Failed {
+            engine: "asphalt-dem",
+            why: format!(
+                "our force still rises at {reach} × the first break's displacement (peak at increment {} of {steps}): no peak to compare",
+                peak + 1
+            ),
+            log: String::new(),
+        });
+    }
+    let end = peak + 1 + after;
     increments.truncate(end);
     ours.truncate(end);
     ours_broken.truncate(end);
-    // The engines go to half the first break's displacement in one
-    // increment: below it the network is linear, and an increment as small
-    // as u₁/200 from rest sits at YADE's round-off floor (an unbalanced
-    // force of 1.6e-7 at 3.8e-10 m on the specimen, never below its 1e-7).
+    // The engines go to (about) half the first break's displacement in one
+    // increment (the last of ours below u₁/2): below it the network is
+    // linear, and a first increment as small as u₁/200 from rest leaves
+    // YADE at its round-off floor (an unbalanced force of 1.6e-7 at
+    // 3.8e-10 m on the specimen, never below its 1e-7 tolerance).
     let skip = increments
         .iter()
         .take_while(|&&u| u < 0.5 * FIRST_BREAK * mean_len)
@@ -249,7 +293,7 @@ pub fn failure_check(
 /// The specimen check of a scenario (`crosscheck --failure`): its network
 /// under its bands (element k_n as built), strengths σ_t A_e w_e from its
 /// `failure` section (areas over the specimen's volume, Weibull scatter
-/// from its seed), our curve in `steps` increments to `reach` × u₁.
+/// from its seed), our curve on `schedule`.
 ///
 /// # Errors
 ///
@@ -257,16 +301,18 @@ pub fn failure_check(
 /// are brittle; exit 2), the network fails, or our solve does.
 pub fn specimen_check(
     sc: &crate::scenario::Scenario,
-    steps: usize,
-    reach: f64,
-    after: usize,
+    schedule: Schedule,
 ) -> Result<FailureCheck, CrossError> {
     use crate::material::RangeError;
     let fl = &sc.failure;
     if fl.law != Law::Brittle {
         return Err(crate::marshall::MarshallError::from(RangeError::choice(
             "failure.law",
-            &format!("{:?}", fl.law).to_lowercase(),
+            match fl.law {
+                Law::None => "none",
+                Law::Brittle => "brittle",
+                Law::LinearSoftening => "linear_softening",
+            },
             "brittle with crosscheck --failure (the engines' bonds break, they do not soften)",
         ))
         .into());
@@ -283,7 +329,7 @@ pub fn specimen_check(
         .map(|(a, w)| fl.tensile_strength_pa * a * w)
         .collect();
     let name = format!("{} ({} particles)", sc.name, case.network.nodes.len());
-    failure_check(&name, case, &strengths, fl.events, steps, reach, after)
+    failure_check(&name, case, &strengths, fl.events, sc.solver, schedule)
 }
 
 /// The required relative agreement of the forces: 2 u_p / L̄ (u_p our
@@ -322,16 +368,21 @@ pub struct EngineFailure {
     pub log: String,
 }
 
-/// Numbers after `key` on each line that starts with it.
-fn keyed(text: &str, key: &str) -> Vec<Vec<f64>> {
+/// The numbers after `key` on each line that starts with it, each line
+/// with at least `min` fields, every field a number; `None` otherwise.
+fn keyed(text: &str, key: &str, min: usize) -> Option<Vec<Vec<f64>>> {
     text.lines()
         .filter_map(|l| l.trim().strip_prefix(key))
         .map(|rest| {
-            rest.split_whitespace()
-                .filter_map(|x| x.parse().ok())
-                .collect()
+            let v: Option<Vec<f64>> = rest.split_whitespace().map(|x| x.parse().ok()).collect();
+            v.filter(|v| v.len() >= min)
         })
         .collect()
+}
+
+/// A non-negative integer printed as a number (`%g` may print 1e+06).
+fn index(x: f64, below: usize) -> Option<usize> {
+    (x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < below as f64).then_some(x as usize)
 }
 
 fn failed(engine: &'static str, log: &Path, why: String) -> CrossError {
@@ -381,21 +432,31 @@ pub fn run_lammps_failure(
         .lines()
         .filter_map(|l| l.trim().strip_prefix("Stopping criterion = "))
         .all(|c| c == "force tolerance");
-    let steps = keyed(&text, "ASPHALT_DEM_STEP");
-    let mut alive: BTreeSet<u32> = (0..net.elements.len() as u32).collect();
+    let bad = |what: &str| failed("lammps", &log, format!("unreadable {what} in the output"));
+    let steps = keyed(&text, "ASPHALT_DEM_STEP", 4).ok_or_else(|| bad("ASPHALT_DEM_STEP line"))?;
+    let n = net.elements.len();
+    let mut alive: BTreeSet<u32> = (0..n as u32).collect();
     let mut rounds = Vec::new();
-    for b in keyed(&text, "ASPHALT_DEM_BROKEN") {
-        let (k, step) = (b[0] as usize, b[1] as u64);
+    for b in keyed(&text, "ASPHALT_DEM_BROKEN", 2).ok_or_else(|| bad("ASPHALT_DEM_BROKEN line"))? {
+        let (Some(k), Some(step)) = (index(b[0], usize::MAX), index(b[1], usize::MAX)) else {
+            return Err(bad("ASPHALT_DEM_BROKEN line"));
+        };
         let file = dir.join(format!("broken_{k}_{step}.txt"));
         let dump = std::fs::read_to_string(&file)
             .map_err(|e| failed("lammps", &log, format!("{}: {e}", file.display())))?;
         let entries = dump.split("ITEM: ENTRIES").nth(1).unwrap_or("");
-        let now: BTreeSet<u32> = entries
-            .lines()
-            .skip(1)
-            .filter_map(|l| l.trim().parse::<u32>().ok())
-            .map(|t| t - 1)
-            .collect();
+        // Bond types 1..=n (one per element), one per line.
+        let mut now = BTreeSet::new();
+        for l in entries.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+            let t = l
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .and_then(|t| index(t, n + 1))
+                .filter(|&t| t >= 1)
+                .ok_or_else(|| bad(&format!("bond type `{}` in {}", l.trim(), file.display())))?;
+            now.insert(t as u32 - 1);
+        }
         let gone: Vec<u32> = alive.difference(&now).copied().collect();
         alive = now;
         rounds.push((k, gone));
@@ -427,21 +488,30 @@ pub fn run_yade_failure(
     let seconds = t0.elapsed().as_secs_f64();
     let log = dir.join("run.log");
     let text = read_log("yade", &log)?;
-    let steps = keyed(&text, "ASPHALT_DEM_STEP");
+    let bad = |what: &str| failed("yade", &log, format!("unreadable {what} in the output"));
+    let steps = keyed(&text, "ASPHALT_DEM_STEP", 6).ok_or_else(|| bad("ASPHALT_DEM_STEP line"))?;
     #[allow(clippy::float_cmp, reason = "the flag is printed as 0 or 1")]
-    let converged = steps.iter().all(|s| s.get(5) == Some(&1.0));
+    let converged = steps.iter().all(|s| s[5] == 1.0);
     // ASPHALT_DEM_BROKEN k iteration bond: one round per (k, iteration).
+    let n = fc.case.network.elements.len();
     let mut rounds: Vec<(usize, Vec<u32>)> = Vec::new();
     let mut last_key = None;
-    for b in keyed(&text, "ASPHALT_DEM_BROKEN") {
-        let key = (b[0] as usize, b[1] as u64);
-        if last_key == Some(key) {
+    for b in keyed(&text, "ASPHALT_DEM_BROKEN", 3).ok_or_else(|| bad("ASPHALT_DEM_BROKEN line"))? {
+        let (Some(k), Some(it), Some(bond)) = (
+            index(b[0], usize::MAX),
+            index(b[1], usize::MAX),
+            index(b[2], n),
+        ) else {
+            return Err(bad("ASPHALT_DEM_BROKEN line"));
+        };
+        let bond = bond as u32;
+        if last_key == Some((k, it)) {
             if let Some(r) = rounds.last_mut() {
-                r.1.push(b[2] as u32);
+                r.1.push(bond);
             }
         } else {
-            rounds.push((key.0, vec![b[2] as u32]));
-            last_key = Some(key);
+            rounds.push((k, vec![bond]));
+            last_key = Some((k, it));
         }
     }
     engine_failure(
@@ -464,21 +534,22 @@ fn engine_failure(
     engine: &'static str,
     log: &Path,
 ) -> Result<EngineFailure, CrossError> {
-    if steps.len() != fc.increments.len() || steps.iter().any(|s| s.len() < 4) {
+    let n = fc.case.network.elements.len();
+    let intact: Option<Vec<usize>> = steps.iter().map(|s| index(s[3], n + 1)).collect();
+    let Some(intact) = intact.filter(|_| steps.len() == fc.increments.len()) else {
         return Err(failed(
             engine,
             log,
             format!(
-                "printed {} of {} increments",
+                "printed {} of {} increments (or a bond count outside 0..={n})",
                 steps.len(),
                 fc.increments.len()
             ),
         ));
-    }
-    let n = fc.case.network.elements.len();
+    };
     Ok(EngineFailure {
         force_top: steps.iter().map(|s| s[1]).collect(),
-        broken: steps.iter().map(|s| n - s[3] as usize).collect(),
+        broken: intact.iter().map(|b| n - b).collect(),
         rounds,
         converged,
         version,
@@ -502,7 +573,9 @@ pub struct FailureComparison {
     pub ours_first: Vec<u32>,
     /// The engine's, in order (a tied round sorted by id).
     pub engine_first: Vec<u32>,
-    /// Rounds among the engine's first that broke more than one element.
+    /// Ties among the first: the engine's rounds that broke more than one
+    /// of them, plus pairs of ours at different displacements inside one
+    /// engine increment.
     pub ties: usize,
     /// Our peak force over the increments, N.
     pub ours_peak: f64,
@@ -512,9 +585,9 @@ pub struct FailureComparison {
     pub peak_increment: [usize; 2],
     /// |Δ peak| / our peak.
     pub rel_peak: f64,
-    /// Increments over which the broken counts agree (from the first).
+    /// Increments after which the same elements are broken in both.
     pub agreeing_increments: usize,
-    /// Largest relative force difference over those increments.
+    /// Largest relative force difference at those increments.
     pub worst_rel_force: f64,
     /// Every equilibrium met the engine's criterion.
     pub converged: bool,
@@ -551,6 +624,16 @@ pub fn compare_failure(
         engine_first.extend(r);
     }
     engine_first.truncate(FIRST);
+    // Two of our first ten at different displacements inside one engine
+    // increment: the engine meets both at once (LAMMPS at one equilibrium,
+    // YADE within one relaxation), so its order between them is not the
+    // statics' — unresolved, counted as a tie whatever the engine printed.
+    let first_u: Vec<f64> = fc.events.iter().take(FIRST).map(|e| e.1).collect();
+    let increment_of = |u: f64| fc.increments.iter().position(|&x| u <= x * (1.0 + 1e-12));
+    let unresolved = first_u
+        .windows(2)
+        .filter(|w| w[1] > w[0] && increment_of(w[0]) == increment_of(w[1]))
+        .count();
     let peak = |v: &[f64]| {
         v.iter()
             .copied()
@@ -561,19 +644,33 @@ pub fn compare_failure(
     let (po, fo) = peak(&fc.ours);
     let (pe, fe) = peak(&e.force_top);
     let rel_peak = ((fe - fo) / fo).abs();
-    let agreeing = fc
-        .ours_broken
+    // Every increment after which the same elements are broken in both (a
+    // NaN is the worst difference).
+    let mut same: Vec<(f64, f64)> = Vec::new();
+    let (mut ours_set, mut engine_set) = (BTreeSet::new(), BTreeSet::new());
+    let (mut next_event, mut next_round) = (0, 0);
+    for (k, &u) in fc.increments.iter().enumerate() {
+        while next_event < fc.events.len() && fc.events[next_event].1 <= u * (1.0 + 1e-12) {
+            ours_set.insert(fc.events[next_event].0);
+            next_event += 1;
+        }
+        while next_round < e.rounds.len() && e.rounds[next_round].0 <= k + 1 {
+            engine_set.extend(e.rounds[next_round].1.iter().copied());
+            next_round += 1;
+        }
+        if ours_set == engine_set {
+            same.push((fc.ours[k], e.force_top[k]));
+        }
+    }
+    let agreeing = same.len();
+    let worst = same
         .iter()
-        .zip(&e.broken)
-        .take_while(|(a, b)| a == b)
-        .count();
-    let worst = fc
-        .ours
-        .iter()
-        .zip(&e.force_top)
-        .take(agreeing)
-        .map(|(o, f)| ((f - o) / o).abs())
+        .map(|(o, f)| {
+            let r = ((f - o) / o).abs();
+            if r.is_nan() { f64::INFINITY } else { r }
+        })
         .fold(0.0, f64::max);
+    let ties = ties + unresolved;
     let pass = e.converged
         && ties == 0
         && ours_first.len() == FIRST
@@ -605,7 +702,7 @@ pub fn compare_failure(
 /// A comparison as text.
 pub fn failure_text(c: &FailureComparison) -> String {
     format!(
-        "{} {}: {} elements, {} increments; first {}: ours {:?}, engine {:?} ({} ties); peak ours {:.6e} N (increment {}), engine {:.6e} N (increment {}), rel {:.2e}; counts agree over {} increments, worst force {:.2e}; converged {}; tolerance {:.1e}; {} ({:.1} s, {})\n",
+        "{} {}: {} elements, {} increments; first {}: ours {:?}, engine {:?} ({} ties); peak ours {:.6e} N (increment {}), engine {:.6e} N (increment {}), rel {:.2e}; same broken elements at {} increments, worst force there {:.2e}; converged {}; tolerance {:.1e}; {} ({:.1} s, {})\n",
         c.engine,
         c.case,
         c.elements,
@@ -623,8 +720,35 @@ pub fn failure_text(c: &FailureComparison) -> String {
         c.worst_rel_force,
         c.converged,
         c.tolerance,
-        if c.pass { "pass" } else { "FAIL" },
+        if c.pass {
+            "pass".to_owned()
+        } else {
+            format!("FAIL ({})", why(c).join(", "))
+        },
         c.seconds,
         c.version
     )
+}
+
+/// Why a comparison failed.
+fn why(c: &FailureComparison) -> Vec<&'static str> {
+    let mut v = Vec::new();
+    if !c.converged {
+        v.push("an equilibrium did not meet the engine's criterion");
+    }
+    if c.ours_first.len() < FIRST {
+        v.push("fewer than 10 of our elements break");
+    } else if c.ours_first != c.engine_first {
+        v.push("a different first 10");
+    }
+    if c.ties > 0 {
+        v.push("ties among the first 10");
+    }
+    if c.rel_peak.is_nan() || c.rel_peak > c.tolerance {
+        v.push("the peak differs beyond the tolerance");
+    }
+    if c.worst_rel_force.is_nan() || c.worst_rel_force > c.tolerance {
+        v.push("a force differs beyond the tolerance");
+    }
+    v
 }

@@ -201,15 +201,16 @@ pub fn failure_script(c: &LoadCase, rmax: &[f64], increments: &[f64], ftol: f64)
             increments.len()
         ),
     );
-    // A broken bond's atoms may become 1-3 neighbours through a shared
-    // one: fix bond/break grows the special lists, past the room read_data
-    // leaves (this LAMMPS then corrupts its heap: a crash in a later
-    // minimisation or at exit). A list never holds more than every atom.
+    // fix bond/break rebuilds the special lists of a broken bond's atoms
+    // and their neighbours past the room read_data leaves (this LAMMPS then
+    // corrupts its heap: a crash in a later minimisation or at exit). The
+    // room added: the most atoms within three bonds of one atom (what a
+    // list of 1-2, 1-3 and 1-4 neighbours can hold), i.e. twice LAMMPS' own.
     s = s.replace(
         "read_data network.data\n",
         &format!(
             "read_data network.data extra/special/per/atom {}\n",
-            c.network.nodes.len()
+            three_bond_neighbours(c)
         ),
     );
     fixes_and_minimiser(&mut s, c);
@@ -247,6 +248,38 @@ pub fn failure_script(c: &LoadCase, rmax: &[f64], increments: &[f64], ftol: f64)
     let _ = writeln!(s, "print \"ASPHALT_DEM_REACTION_BOTTOM_Z ${{sfbz}}\"");
     final_dump(&mut s);
     s
+}
+
+/// The most atoms within three bonds of one atom (breadth-first).
+fn three_bond_neighbours(c: &LoadCase) -> usize {
+    let n = c.network.nodes.len();
+    let mut adj = vec![Vec::new(); n];
+    for e in &c.network.elements {
+        adj[e.i as usize].push(e.j as usize);
+        adj[e.j as usize].push(e.i as usize);
+    }
+    let mut seen = vec![usize::MAX; n];
+    let mut most = 0;
+    for a in 0..n {
+        seen[a] = a;
+        let mut front = vec![a];
+        let mut count = 0;
+        for _ in 0..3 {
+            let mut next = Vec::new();
+            for &v in &front {
+                for &w in &adj[v] {
+                    if seen[w] != a {
+                        seen[w] = a;
+                        next.push(w);
+                    }
+                }
+            }
+            count += next.len();
+            front = next;
+        }
+        most = most.max(count);
+    }
+    most.max(1)
 }
 
 /// The input script of frictionless rigid heads ([`super::HeadsDeck`]).

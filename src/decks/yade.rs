@@ -366,7 +366,7 @@ if fail:
         state['settled'] = False
         O.run(2000000, True)
         return state['settled']
-    held = set(d['top'] + d['bottom'])
+    held = set(d['top'] + d['bottom'] + d['strained'])
     start = {i: Vector3(O.bodies[i].state.pos) for i in d['top']}
     # The driven and the held heads' mean heights (an affine field between them).
     zd = sum(O.bodies[i].state.pos[2] for i in d['top']) / len(d['top'])

@@ -1422,8 +1422,9 @@ fn stored(f: &[f64], k_now: &[f64], s: &[f64]) -> f64 {
 /// rigid heads the tie set follows the unilateral contact (module doc).
 ///
 /// With failure ([`Problem::failure`]): after each solve the most critical
-/// element over its current strength advances one tooth and the state is
-/// solved again at the same head displacement, one element per event, until
+/// element over its current strength advances one tooth (`failure.events:
+/// all_over`: every element over its strength, each its own event record)
+/// and the state is solved again at the same head displacement, until
 /// none is over (the force drops at a fixed displacement, as under a
 /// displacement-controlled press). Rate-independent elements (no Prony
 /// term): the step is first cut where the critical element reaches its
@@ -1671,8 +1672,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 }
                 h0 = h;
             }
-            // Events at the fixed head displacement h: one element each,
-            // the most critical, until none is over its strength.
+            // Events at the fixed head displacement h: the most critical
+            // element (all_over: with every other one over its strength),
+            // re-solved, until none is over its strength.
             let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
