@@ -102,12 +102,25 @@ pub struct FailureCheck {
     pub increments: Vec<f64>,
     /// Our upper-head force after each increment (its events done), N.
     pub ours: Vec<f64>,
-    /// Our broken-element count after each increment.
-    pub ours_broken: Vec<usize>,
     /// Our events in order: (element, head displacement m).
     pub events: Vec<(u32, f64)>,
     /// Our wall time, s.
     pub seconds: f64,
+}
+
+/// Mean element length, m.
+fn mean_length(case: &LoadCase) -> f64 {
+    let els = &case.network.elements;
+    els.iter().map(|e| e.length).sum::<f64>() / els.len() as f64
+}
+
+/// Index and value of the largest force (0 and NaN for none).
+fn peak(v: &[f64]) -> (usize, f64) {
+    v.iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, f64::NAN))
 }
 
 /// Our brittle curve of `case` with strengths `strengths` (N) over
@@ -186,8 +199,7 @@ pub fn failure_check(
         reach,
         after,
     } = schedule;
-    let n = case.network.elements.len();
-    let mean_len = case.network.elements.iter().map(|e| e.length).sum::<f64>() / n as f64;
+    let mean_len = mean_length(&case);
     let no_break = || CrossError::Failed {
         engine: "asphalt-dem",
         why: "no element breaks in the probe".into(),
@@ -204,11 +216,7 @@ pub fn failure_check(
         .iter()
         .zip(strengths)
         .filter_map(|(e, s)| {
-            let (i, j) = (3 * e.i as usize, 3 * e.j as usize);
-            let f = e.k_n
-                * (0..3)
-                    .map(|a| e.normal[a] * (full[j + a] - full[i + a]))
-                    .sum::<f64>();
+            let f = e.k_n * e.elongation(&full);
             (f > 0.0).then(|| s / f)
         })
         .fold(f64::INFINITY, f64::min);
@@ -224,7 +232,6 @@ pub fn failure_check(
     let tr = c.failure.as_ref().ok_or_else(no_break)?;
     // After each increment: the last curve point at its displacement.
     let mut ours = Vec::with_capacity(steps);
-    let mut ours_broken = Vec::with_capacity(steps);
     let mut increments = Vec::with_capacity(steps);
     for s in 1..=steps {
         let u = max_u * s as f64 / steps as f64;
@@ -238,13 +245,8 @@ pub fn failure_check(
             })?;
         increments.push(u);
         ours.push(c.f_top[last]);
-        ours_broken.push(tr.broken[last] as usize);
     }
-    let peak = ours
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map_or(0, |p| p.0);
+    let (peak, _) = peak(&ours);
     if peak + 1 + after > steps {
         return Err(CrossError::Failed {
             engine: "asphalt-dem",
@@ -258,7 +260,6 @@ pub fn failure_check(
     let end = peak + 1 + after;
     increments.truncate(end);
     ours.truncate(end);
-    ours_broken.truncate(end);
     // The engines go to (about) half the first break's displacement in one
     // increment (the last of ours below u₁/2): below it the network is
     // linear, and a first increment as small as u₁/200 from rest leaves
@@ -271,7 +272,6 @@ pub fn failure_check(
         .saturating_sub(1);
     increments.drain(..skip);
     ours.drain(..skip);
-    ours_broken.drain(..skip);
     let events = tr
         .events
         .iter()
@@ -284,7 +284,6 @@ pub fn failure_check(
         strengths,
         increments,
         ours,
-        ours_broken,
         events,
         seconds,
     })
@@ -338,15 +337,8 @@ pub fn specimen_check(
 /// by O(u/L) (element rotations): measured 0.56 u_p/L̄ on the lattice and
 /// 0.30 u_p/L̄ on the 200-particle specimen (docs/crosscheck.md).
 pub fn tolerance(fc: &FailureCheck) -> f64 {
-    let els = &fc.case.network.elements;
-    let mean_len = els.iter().map(|e| e.length).sum::<f64>() / els.len() as f64;
-    let peak = fc
-        .ours
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map_or(0, |p| p.0);
-    2.0 * fc.increments.get(peak).copied().unwrap_or(0.0) / mean_len
+    let (p, _) = peak(&fc.ours);
+    2.0 * fc.increments.get(p).copied().unwrap_or(0.0) / mean_length(&fc.case)
 }
 
 /// An engine's failure curve.
@@ -354,8 +346,6 @@ pub fn tolerance(fc: &FailureCheck) -> f64 {
 pub struct EngineFailure {
     /// Upper-head force after each increment, N.
     pub force_top: Vec<f64>,
-    /// Broken bonds after each increment.
-    pub broken: Vec<usize>,
     /// The breaking rounds in order: (increment, elements broken together).
     pub rounds: Vec<(usize, Vec<u32>)>,
     /// Every equilibrium met the engine's own criterion.
@@ -534,22 +524,42 @@ fn engine_failure(
     engine: &'static str,
     log: &Path,
 ) -> Result<EngineFailure, CrossError> {
-    let n = fc.case.network.elements.len();
-    let intact: Option<Vec<usize>> = steps.iter().map(|s| index(s[3], n + 1)).collect();
-    let Some(intact) = intact.filter(|_| steps.len() == fc.increments.len()) else {
+    if steps.len() != fc.increments.len() {
         return Err(failed(
             engine,
             log,
             format!(
-                "printed {} of {} increments (or a bond count outside 0..={n})",
+                "printed {} of {} increments",
                 steps.len(),
                 fc.increments.len()
             ),
         ));
-    };
+    }
+    // The bonds the engine counts after each increment are those its
+    // reported rounds left (a misread dump or log would differ).
+    let n = fc.case.network.elements.len();
+    let mut gone = 0;
+    let mut next = 0;
+    for (k, s) in steps.iter().enumerate() {
+        while next < rounds.len() && rounds[next].0 <= k + 1 {
+            gone += rounds[next].1.len();
+            next += 1;
+        }
+        if index(s[3], n + 1) != Some(n - gone.min(n)) {
+            return Err(failed(
+                engine,
+                log,
+                format!(
+                    "increment {}: {} bonds printed, {} left by the rounds read",
+                    k + 1,
+                    s[3],
+                    n - gone.min(n)
+                ),
+            ));
+        }
+    }
     Ok(EngineFailure {
         force_top: steps.iter().map(|s| s[1]).collect(),
-        broken: intact.iter().map(|b| n - b).collect(),
         rounds,
         converged,
         version,
@@ -634,13 +644,6 @@ pub fn compare_failure(
         .windows(2)
         .filter(|w| w[1] > w[0] && increment_of(w[0]) == increment_of(w[1]))
         .count();
-    let peak = |v: &[f64]| {
-        v.iter()
-            .copied()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap_or((0, f64::NAN))
-    };
     let (po, fo) = peak(&fc.ours);
     let (pe, fe) = peak(&e.force_top);
     let rel_peak = ((fe - fo) / fo).abs();
