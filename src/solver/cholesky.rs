@@ -12,7 +12,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
     LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, Par, Side};
 
 /// Above this many unknowns nested dissection is tried besides AMD.
@@ -57,6 +57,21 @@ pub enum SolveError {
         /// The bound asked for, / max K_ii.
         tol_ratio: f64,
     },
+    /// The co-rotational Newton solve used its iterations without reaching
+    /// its tolerance (nor the rounding floor near it).
+    #[error(
+        "Newton did not converge: largest residual {} N after {iterations} iterations (needs {} N)",
+        crate::numfmt::fmt_num(*residual),
+        crate::numfmt::fmt_num(*tol)
+    )]
+    NewtonNotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Largest free-dof residual at the end, N.
+        residual: f64,
+        /// The tolerance asked for, N.
+        tol: f64,
+    },
     /// The iterative solve did not reach its tolerance.
     #[error(
         "the iterative solve did not converge: relative residual {} after {iterations} iterations (solver.rtol = {}); allowed: more iterations (solver.max_iterations, at most 100000), a looser solver.rtol (at most 1e-3), or solver.kind = direct",
@@ -81,15 +96,49 @@ pub struct SpdSolver {
     ordering: Ordering,
     values: Vec<f64>,
     matrix: SparseColMat<usize, f64>,
+    /// The triplets' (row, column) sequence of `matrix` and its sort order,
+    /// so a refactorisation with the same sequence (the stepping loop's new
+    /// stiffnesses) fills the values without sorting again.
+    pattern: Pattern,
     solve_scratch: std::cell::RefCell<MemBuffer>,
 }
 
-fn build(n: usize, lower: &[(usize, usize, f64)]) -> Result<SparseColMat<usize, f64>, SolveError> {
-    let t: Vec<Triplet<usize, usize, f64>> = lower
+/// The (row, column) sequence of a matrix's triplets and faer's order of
+/// their values (duplicates summed the same way as from the triplets).
+struct Pattern {
+    pairs: Vec<(u32, u32)>,
+    argsort: Argsort<usize>,
+}
+
+impl Pattern {
+    fn same(&self, lower: &[(usize, usize, f64)]) -> bool {
+        self.pairs.len() == lower.len()
+            && self
+                .pairs
+                .iter()
+                .zip(lower)
+                .all(|(&(r, c), &(lr, lc, _))| r as usize == lr && c as usize == lc)
+    }
+}
+
+#[allow(
+    clippy::cast_possible_truncation,
+    reason = "equation numbers of a direct solve: the memory check refuses systems anywhere near 2^32 unknowns"
+)]
+fn build(
+    n: usize,
+    lower: &[(usize, usize, f64)],
+) -> Result<(SparseColMat<usize, f64>, Pattern), SolveError> {
+    let idx: Vec<Pair<usize, usize>> = lower
         .iter()
-        .map(|&(r, c, v)| Triplet::new(r, c, v))
+        .map(|&(row, col, _)| Pair { row, col })
         .collect();
-    SparseColMat::try_new_from_triplets(n, n, &t).map_err(|e| SolveError::Faer(format!("{e:?}")))
+    let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &idx)
+        .map_err(|e| SolveError::Faer(format!("{e:?}")))?;
+    let pairs = idx.iter().map(|p| (p.row as u32, p.col as u32)).collect();
+    let values: Vec<f64> = lower.iter().map(|t| t.2).collect();
+    let matrix = SparseColMat::new_from_argsort(symbolic, &argsort, &values).map_err(faer_err)?;
+    Ok((matrix, Pattern { pairs, argsort }))
 }
 
 fn faer_err(e: impl std::fmt::Debug) -> SolveError {
@@ -140,7 +189,7 @@ impl SpdSolver {
     ///
     /// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
     pub fn new(n: usize, lower: &[(usize, usize, f64)]) -> Result<Self, SolveError> {
-        let matrix = build(n, lower)?;
+        let (matrix, pattern) = build(n, lower)?;
         let (symbolic, ordering) = analyse(n, lower, &matrix)?;
         let values = factor(&symbolic, &matrix, n)?;
         let scratch = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
@@ -151,6 +200,7 @@ impl SpdSolver {
             ordering,
             values,
             matrix,
+            pattern,
             solve_scratch: std::cell::RefCell::new(scratch),
         })
     }
@@ -161,7 +211,19 @@ impl SpdSolver {
     ///
     /// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
     pub fn refactor(&mut self, lower: &[(usize, usize, f64)]) -> Result<(), SolveError> {
-        let matrix = build(self.n, lower)?;
+        let matrix = if self.pattern.same(lower) {
+            let values: Vec<f64> = lower.iter().map(|t| t.2).collect();
+            SparseColMat::new_from_argsort(
+                self.matrix.symbolic().to_owned().map_err(faer_err)?,
+                &self.pattern.argsort,
+                &values,
+            )
+            .map_err(faer_err)?
+        } else {
+            let (matrix, pattern) = build(self.n, lower)?;
+            self.pattern = pattern;
+            matrix
+        };
         self.values = factor(&self.symbolic, &matrix, self.n)?;
         self.matrix = matrix;
         Ok(())
