@@ -4,6 +4,8 @@
 //! * the paper's specimen, brittle and 10-tooth softening, each with both
 //!   event rules (`failure.events`: most_critical, all_over): the curve's
 //!   own time (network built before the clock starts) and the whole run;
+//! * with `-- --corotational`: the paper's specimen on the co-rotational
+//!   path (`marshall.geometry: corotational`), brittle and softening;
 //! * with `-- --graded`: the 1 mm graded preset (`scenarios/graded-ac16.yaml`,
 //!   ~2 × 10^4 particles), brittle, both rules;
 //! * with `-- --large`: the canonical specimen scaled to 10^4 and 10^5
@@ -13,7 +15,7 @@
 //!
 //! Each case runs in its own process (its own peak memory) under a time
 //! limit (`--limit S`, default 900 s); one that does not finish is reported
-//! as such. Run: `cargo bench --bench failure [-- --graded] [-- --large]`.
+//! as such. Run: `cargo bench --bench failure [-- --corotational] [-- --graded] [-- --large]`.
 
 mod common;
 
@@ -149,6 +151,17 @@ fn main() {
                 s(&[
                     &format!("failure.law={law}"),
                     &format!("failure.events={rule}"),
+                ]),
+            ));
+        }
+    }
+    if args.iter().any(|a| a == "--corotational") {
+        for law in ["brittle", "linear_softening"] {
+            cases.push((
+                format!("paper-{law}-most_critical-corotational"),
+                s(&[
+                    &format!("failure.law={law}"),
+                    "marshall.geometry=corotational",
                 ]),
             ));
         }

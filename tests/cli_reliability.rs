@@ -218,23 +218,6 @@ fn input_errors_exit_2_and_name_the_key() {
         &["specimen.particles = 2"],
         Some(&d),
     );
-    rejects(
-        &[
-            "marshall",
-            "--set",
-            "marshall.steps=1",
-            "--set",
-            "marshall.geometry=corotational",
-            "--set",
-            "marshall.formulation=secant",
-            "--set",
-            "marshall.stage2_window_mm=[0,3.8]",
-            "--out",
-            d.to_str().unwrap(),
-        ],
-        &["marshall.steps = 1"],
-        Some(&d),
-    );
     rejects(&["deck", "gromacs"], &["gromacs"], None);
     rejects(&["marshall", "--seeds", "0"], &["--seeds"], None);
 }

@@ -95,3 +95,24 @@ fn corotational_hereditary_tends_to_small_strain() {
         last = d;
     }
 }
+
+#[test]
+fn corotational_secant_equilibrium_does_not_depend_on_the_step() {
+    // Secant elements are elastic, so the co-rotational state at 3.8 mm is
+    // one equilibrium whatever the path: one step of 3.8 mm (whose first
+    // Newton iterates meet an indefinite consistent tangent and go on with
+    // the tensile geometric part; solver::corotational) against 19 steps.
+    let mut sc = Scenario::canonical();
+    let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).unwrap();
+    sc.marshall.geometry = marshall::Geometry::Corotational;
+    sc.marshall.formulation = marshall::Formulation::Secant;
+    sc.marshall.stage2_window_mm = [0.0, 3.8];
+    let mut f = Vec::new();
+    for steps in [1, 19] {
+        sc.marshall.steps = steps;
+        let c = pipeline::simulate_on(&sc, built.clone()).unwrap().curve;
+        f.push(*c.f_top.last().unwrap());
+    }
+    eprintln!("F(3.8 mm): 1 step {} N, 19 steps {} N", f[0], f[1]);
+    assert!(rel(f[0], f[1]) < 1e-9, "{f:?}");
+}

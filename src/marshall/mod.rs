@@ -64,7 +64,7 @@ pub enum Geometry {
     /// Small strain (eqn 9), one factorisation for the whole curve.
     SmallStrain,
     /// Geometrically nonlinear (co-rotational Newton each step), as the real
-    /// engines compute; with the secant formulation only.
+    /// engines compute; bands only (with either formulation, and failure).
     Corotational,
 }
 
@@ -156,7 +156,8 @@ pub enum MarshallError {
         passes: usize,
     },
     /// The co-rotational Newton solve of a step failed (a step too large
-    /// for the geometry: the tangent lost definiteness or did not converge).
+    /// for the geometry: it did not converge in its iterations, or even the
+    /// tangent with only the tensile geometric part lost definiteness).
     #[error(
         "marshall.steps = {steps}: the co-rotational Newton solve of step {step} failed ({source}); allowed range: more marshall.steps (smaller steps)"
     )]
@@ -374,11 +375,11 @@ pub fn validate_failure(
             "none with marshall.boundary: rigid_heads (the heads' active set cycles once a head's particles lose their bonds; failure runs with bands or strips so far)",
         ));
     }
-    if failure.enabled() && cfg.geometry == Geometry::Corotational {
+    if failure.enabled() && failure.stone_contact && cfg.geometry == Geometry::Corotational {
         return Err(crate::material::RangeError::choice(
-            "failure.law",
-            "brittle/linear_softening",
-            "none with marshall.geometry: corotational (failure is on the small-strain path so far)",
+            "failure.stone_contact",
+            "true",
+            "false with marshall.geometry: corotational (the stone contacts are small-strain)",
         ));
     }
     Ok(())

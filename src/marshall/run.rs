@@ -1353,7 +1353,98 @@ struct Damage {
 /// f > (1 + 1e-9) f_i (round-off of a state at its strength is not).
 const OVER: f64 = 1.0 + 1e-9;
 
+/// The last step of a curve: `marshall.steps`, or with failure the last
+/// whole step at or below `failure.max_displacement_mm` (the same step on).
+fn last_step(p: &Problem, du: f64) -> usize {
+    match p.failure {
+        #[allow(
+            clippy::cast_sign_loss,
+            reason = "a positive ratio of validated lengths, far below 2^52"
+        )]
+        Some(fl) => p
+            .steps
+            .max((fl.config.max_displacement_mm * 1e-3 / du + 1e-9).floor() as usize),
+        None => p.steps,
+    }
+}
+
 impl Damage {
+    /// No element damaged yet; `exact`: the events are cut exactly
+    /// (rate-independent elements with a fixed set of driven nodes).
+    fn new(fl: &Failure, k_ref: &[f64], exact: bool) -> Result<Self, MarshallError> {
+        let bonds = fl.bonds(k_ref)?;
+        let mut trace = Trace::default();
+        trace.broken.push(0);
+        trace.damaged.push(0);
+        trace.stones.push(0);
+        if exact {
+            trace.dissipated.push(0.0);
+            trace.stored.push(0.0);
+        }
+        Ok(Self {
+            stage: vec![0; bonds.len()],
+            s: vec![1.0; bonds.len()],
+            bonds,
+            exact,
+            all_over: fl.config.events == crate::failure::Events::AllOver,
+            trace,
+        })
+    }
+
+    /// Bookkeeping at the end of step `n` of `last` (`points` curve points
+    /// so far, `u` the accepted state): a snapshot for the damage series
+    /// when one is due; true when the curve stops (past `steps`, the force
+    /// `f_now` below `failure.stop_fraction` of the peak).
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the step's position in the curve and its state"
+    )]
+    fn end_of_step(
+        &mut self,
+        fl: &Failure,
+        n: usize,
+        steps: usize,
+        last: usize,
+        peak: f64,
+        f_now: f64,
+        points: usize,
+        u: &[f64],
+    ) -> bool {
+        let stop = n >= steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
+        if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
+            self.trace.frames.push(crate::failure::Snapshot {
+                point: points - 1,
+                displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+                omega: self.s.iter().map(|s| 1.0 - s).collect(),
+            });
+        }
+        stop
+    }
+
+    /// The counts of an accepted point (`stones`: active stone contacts).
+    fn record(&mut self, stones: u32) {
+        let (broken, damaged) = self.broken();
+        self.trace.broken.push(broken);
+        self.trace.damaged.push(damaged);
+        self.trace.stones.push(stones);
+    }
+
+    /// The trace of the finished curve (final state `u`; `ended`: why it
+    /// ended early, if it did).
+    fn finish(mut self, fl: &Failure, p: &Problem, u: &[f64], ended: Option<String>) -> Trace {
+        self.trace.ended = ended;
+        self.trace.overlap_at_end = crate::failure::stone::largest_overlap(
+            &p.network.nodes,
+            &p.network.radii,
+            u,
+            fl.films,
+            fl.stone_modulus,
+        );
+        self.trace.omega = self.s.iter().map(|s| 1.0 - s).collect();
+        self.trace.stage = self.stage;
+        self.trace
+    }
+
     /// The most critical element over its strength (largest f/f_i > OVER).
     fn critical(&self, f: &[f64]) -> Option<usize> {
         let mut best = None;
@@ -1493,43 +1584,16 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
     let mut damage = match p.failure {
         None => None,
         Some(fl) => {
-            let bonds = fl.bonds(&k_ref)?;
             // Exact events: rate-independent elements and a fixed set of
             // driven nodes (with rigid heads the contact set may change
             // within a cut step, so the events are found at the steps' ends).
             let exact = p.contact.is_none()
                 && !fl.config.stone_contact
                 && p.relaxation.terms.iter().all(|&(e, _)| e == 0.0);
-            let mut trace = Trace::default();
-            trace.broken.push(0);
-            trace.damaged.push(0);
-            trace.stones.push(0);
-            if exact {
-                trace.dissipated.push(0.0);
-                trace.stored.push(0.0);
-            }
-            Some(Damage {
-                stage: vec![0; bonds.len()],
-                s: vec![1.0; bonds.len()],
-                bonds,
-                exact,
-                all_over: fl.config.events == crate::failure::Events::AllOver,
-                trace,
-            })
+            Some(Damage::new(fl, &k_ref, exact)?)
         }
     };
-    let last = match p.failure {
-        // The same step on to the failure's displacement limit.
-        #[allow(
-            clippy::cast_sign_loss,
-            reason = "a positive ratio of validated lengths, far below 2^52"
-        )]
-        Some(fl) => p
-            .steps
-            // The last whole step at or below the limit.
-            .max((fl.config.max_displacement_mm * 1e-3 / du + 1e-9).floor() as usize),
-        None => p.steps,
-    };
+    let last = last_step(p, du);
     // Stone-on-stone contacts: candidates appended to the solves' elements.
     let stones: Vec<Stone> = match p.failure {
         Some(fl) if fl.config.stone_contact => crate::failure::stone::candidates(
@@ -1719,15 +1783,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                     dm.trace.max_overlap = dm.trace.max_overlap.max(-c.gap_at(&u));
                 }
             }
-            let stop = n >= p.steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
-            if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
-                dm.trace.frames.push(crate::failure::Snapshot {
-                    point: curve.u.len() - 1,
-                    displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
-                    omega: dm.s.iter().map(|s| 1.0 - s).collect(),
-                });
-            }
-            if stop {
+            if dm.end_of_step(fl, n, p.steps, last, peak, f_now, curve.u.len(), &u) {
                 break;
             }
         }
@@ -1745,18 +1801,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if let (Some(mut dm), Some(fl)) = (damage, p.failure) {
-        dm.trace.ended = ended;
-        dm.trace.overlap_at_end = crate::failure::stone::largest_overlap(
-            &p.network.nodes,
-            &p.network.radii,
-            &u,
-            fl.films,
-            fl.stone_modulus,
-        );
-        dm.trace.omega = dm.s.iter().map(|s| 1.0 - s).collect();
-        dm.trace.stage = dm.stage;
-        curve.failure = Some(dm.trace);
+    if let (Some(dm), Some(fl)) = (damage, p.failure) {
+        curve.failure = Some(dm.finish(fl, p, &u, ended));
     }
     curve.set_displacement(&u);
     Ok(curve)
@@ -1809,12 +1855,7 @@ fn accept(
     let (ft, fb, count) = st.head_forces(&r);
     curve.push(t, un, ft, fb, count);
     if let Some(dm) = damage {
-        let (broken, damaged) = dm.broken();
-        dm.trace.broken.push(broken);
-        dm.trace.damaged.push(damaged);
-        dm.trace
-            .stones
-            .push(st.active.iter().filter(|a| **a).count() as u32);
+        dm.record(st.active.iter().filter(|a| **a).count() as u32);
         if dm.exact {
             // Rate-independent: k_now is the elements' (undamaged) stiffness.
             dm.trace.stored.push(stored(&state.f, k_now, &dm.s));
@@ -1872,9 +1913,18 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         .collect();
     let mut curve = Curve::start(n_nodes, [p.heads.top.len(), p.heads.bottom.len()]);
     let mut u = vec![0.0; 3 * n_nodes];
-    let bar = long_run(p).then(|| crate::progress::bar(p.steps as u64, "load steps"));
+    // Failure: the events are found at the steps' ends (the response is
+    // not linear between them), f = s f_spring with the damage factor s.
+    let mut damage = p
+        .failure
+        .map(|fl| Damage::new(fl, &k_ref, false))
+        .transpose()?;
+    let last = last_step(p, du);
+    let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
     let mut linear: Option<LinearSolver> = None;
-    for n in 1..=p.steps {
+    let mut peak = 0.0_f64;
+    let mut ended: Option<String> = None;
+    for n in 1..=last {
         if let Some(b) = &bar {
             b.inc(1);
         }
@@ -1909,37 +1959,98 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         for &d in &s.top_dof {
             u[d] = -un;
         }
-        let scale = kels.iter().map(|e| e.k_n).fold(0.0, f64::max) * p.max_u;
-        let eq = crate::solver::corotational::solve(
-            &p.network.nodes,
-            &kels,
-            &prescribed,
-            &u,
-            1e-12 * scale,
-            50,
-            &p.solver,
-            &mut linear,
-        )
-        .map_err(|source| MarshallError::Newton {
-            step: n,
-            steps: p.steps,
-            source,
-        })?;
+        // The tolerance from the undamaged springs (the same through the events).
+        let tol = 1e-12 * kels.iter().map(|e| e.k_n).fold(0.0, f64::max) * p.max_u;
+        let mut newton = |from: &[f64], sd: Option<&[f64]>| {
+            let damaged: Vec<Element>;
+            let springs = match sd {
+                None => &kels,
+                Some(sd) => {
+                    damaged = kels
+                        .iter()
+                        .zip(sd)
+                        .map(|(e, s)| Element {
+                            k_n: e.k_n * s,
+                            ..*e
+                        })
+                        .collect();
+                    &damaged
+                }
+            };
+            let eq = crate::solver::corotational::solve(
+                &p.network.nodes,
+                springs,
+                &prescribed,
+                from,
+                tol,
+                NEWTON_ITERATIONS,
+                &p.solver,
+                &mut linear,
+            )
+            .map_err(|source| MarshallError::Newton {
+                step: n,
+                steps: p.steps,
+                source,
+            })?;
+            newton_converged(&eq, tol, n, p.steps)?;
+            Ok::<_, MarshallError>(eq)
+        };
+        let mut eq = match newton(&u, damage.as_ref().map(|d| d.s.as_slice())) {
+            Ok(eq) => eq,
+            Err(e) if n > p.steps && damage.is_some() => {
+                ended = Some(format!("{e} (the specimen has come apart)"));
+                break;
+            }
+            Err(e) => return Err(e),
+        };
+        if let Some(dm) = damage.as_mut() {
+            // Events at this head displacement until none is over its strength.
+            let mut apart = None;
+            while let Some(e) = dm.critical(&eq.force) {
+                dm.damage(e, curve.u.len(), un, eq.force[e]);
+                if dm.all_over {
+                    for o in dm.over(&eq.force, e) {
+                        dm.damage(o, curve.u.len(), un, eq.force[o]);
+                    }
+                }
+                match newton(&eq.u, Some(&dm.s)) {
+                    Ok(next) => eq = next,
+                    Err(e) if n > p.steps => {
+                        apart = Some(format!("{e} (the specimen has come apart)"));
+                        break;
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            if apart.is_some() {
+                ended = apart;
+                break;
+            }
+        }
         u = eq.u;
         if p.formulation == Formulation::Hereditary {
+            // The histories follow the undamaged elongation (f = s f_ve).
             for (k, e) in els.iter().enumerate() {
                 let (_, l) = crate::solver::corotational::geometry(&p.network.nodes, &u, e);
                 hist[k].step(&p.relaxation, &decay, l - e.length);
             }
         }
         let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, &u, els, &eq.force);
+        let f_now: f64 = s.top_dof.iter().map(|&d| fz[d / 3]).sum();
         curve.push(
             t,
             un,
-            s.top_dof.iter().map(|&d| fz[d / 3]).sum(),
+            f_now,
             -s.bottom_dof.iter().map(|&d| fz[d / 3]).sum::<f64>(),
             curve.contacts[0],
         );
+        if let (Some(fl), Some(dm)) = (p.failure, damage.as_mut()) {
+            dm.record(0);
+            peak = peak.max(f_now);
+            if dm.end_of_step(fl, n, p.steps, last, peak, f_now, curve.u.len(), &u) {
+                break;
+            }
+        }
     }
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -1948,6 +2059,34 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         curve.solver = sv.stats().clone();
     }
     curve.head_nodes = [p.heads.top.clone(), p.heads.bottom.clone()];
+    if let (Some(dm), Some(fl)) = (damage, p.failure) {
+        curve.failure = Some(dm.finish(fl, p, &u, ended));
+    }
     curve.set_displacement(&u);
     Ok(curve)
+}
+
+/// Most Newton iterations of one co-rotational solve.
+const NEWTON_ITERATIONS: usize = 50;
+
+/// A co-rotational solve that used all its iterations without reaching its
+/// tolerance or its rounding floor is an error, never a silent result.
+fn newton_converged(
+    eq: &crate::solver::corotational::Equilibrium,
+    tol: f64,
+    step: usize,
+    steps: usize,
+) -> Result<(), MarshallError> {
+    if eq.residual <= crate::solver::corotational::STALL_FLOOR * tol {
+        return Ok(());
+    }
+    Err(MarshallError::Newton {
+        step,
+        steps,
+        source: crate::solver::SolveError::NewtonNotConverged {
+            iterations: eq.iterations,
+            residual: eq.residual,
+            tol,
+        },
+    })
 }

@@ -6,7 +6,11 @@
 //! linear solver ([`super::linear`]) kept across iterations and steps: the
 //! direct one reuses its symbolic factorisation, the iterative one its
 //! multigrid hierarchy while it converges fast, each solve from zero (the
-//! Newton correction).
+//! Newton correction). When compressed bars make the consistent tangent
+//! indefinite (their neighbours having lost stiffness, as under failure),
+//! the rest of that solve keeps only the tensile part of the geometric
+//! stiffness, max(f, 0)/L (I − n nᵀ): a positive definite tangent that
+//! converges to the same equilibrium, linearly instead of quadratically.
 
 use super::element::Element;
 use super::{Dofs, LinearSolver, SolveError, SolverConfig};
@@ -72,6 +76,9 @@ pub fn solve(
     let mut u = u0.to_vec();
     let mut iterations = 0;
     let mut previous = f64::INFINITY;
+    // Whether the tangent keeps only the tensile part of the geometric
+    // stiffness (after the consistent one lost definiteness in this solve).
+    let mut tensile_only = false;
     loop {
         // Forces and residual.
         let mut r = vec![0.0; dofs.n_free];
@@ -89,7 +96,7 @@ pub fn solve(
                     }
                 }
             }
-            let g = f / l;
+            let g = if tensile_only { f.max(0.0) } else { f } / l;
             let mut b = [[0.0; 3]; 3];
             for p in 0..3 {
                 for q in 0..3 {
@@ -125,13 +132,24 @@ pub fn solve(
                 residual: res,
             });
         }
-        match solver.as_mut() {
-            Some(s) if s.n() == dofs.n_free => s.refactor(&lower)?,
-            _ => {
-                *solver = Some(LinearSolver::new(dofs.n_free, &lower, cfg, || {
-                    super::amg::rigid_body_modes(&dofs.eq, dofs.n_free, nodes)
-                })?);
+        let factorised = match solver.as_mut() {
+            Some(s) if s.n() == dofs.n_free => s.refactor(&lower),
+            _ => LinearSolver::new(dofs.n_free, &lower, cfg, || {
+                super::amg::rigid_body_modes(&dofs.eq, dofs.n_free, nodes)
+            })
+            .map(|s| *solver = Some(s)),
+        };
+        match factorised {
+            Ok(()) => {}
+            // Compressed bars made the consistent tangent indefinite (bars
+            // whose neighbours have lost their stiffness, e.g. by failure):
+            // go on with the tensile geometric part only, a positive
+            // definite tangent of the same equilibrium (a modified Newton).
+            Err(SolveError::NotPositiveDefinite { .. }) if !tensile_only => {
+                tensile_only = true;
+                continue;
             }
+            Err(e) => return Err(e),
         }
         let dx = match solver.as_mut() {
             Some(s) => s.solve(&r, None)?,

@@ -1,0 +1,205 @@
+//! Element failure on the co-rotational path (issue 14 item 1: damage
+//! f = (1 − ω) f on every path), an extension beyond the paper.
+//!
+//! ```text
+//!   chain (series)                    specimen, tiny strengths
+//!     ● held                          small strain  ─┐ same events, same
+//!     |  k, f_t = 10 N × w_e                         ├ order, same points;
+//!     ●  rollers                      co-rotational ─┘ peak within 2 u_p/L̄
+//!     |
+//!     ● driven down
+//! ```
+//!
+//! * a straight chain pulled along its axis has no geometric nonlinearity:
+//!   the co-rotational peak is the weakest element's strength (1e-9) and only
+//!   it breaks, as on the small-strain path (tests/failure_closed_form.rs);
+//! * in the small-displacement limit the co-rotational path is the
+//!   small-strain one: on a 200-particle specimen whose elements fail below
+//!   1 µm of head travel both break the same elements in the same order at
+//!   the same curve points, and their peaks differ by less than 2 u_p/L̄
+//!   (u_p the flow, L̄ the mean element length: the size of the geometric
+//!   terms the small-strain path leaves out);
+//! * at the paper's strengths the same specimen runs to the post-peak stop
+//!   (compressed bars next to broken ones make the consistent tangent
+//!   indefinite; the solve goes on with the tensile geometric part only).
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "node ids of a few nodes as u32"
+)]
+use asphalt_dem::failure::{Failure, FailureConfig, Law};
+use asphalt_dem::marshall::Formulation;
+use asphalt_dem::marshall::loading::Heads;
+use asphalt_dem::marshall::run::{Problem, run_corotational};
+use asphalt_dem::network::{Element, Network};
+use asphalt_dem::pipeline;
+use asphalt_dem::scenario::Scenario;
+use asphalt_dem::solver::viscoelastic::Relaxation;
+
+fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+fn peak(f: &[f64]) -> (usize, f64) {
+    f.iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap()
+}
+
+#[test]
+fn corotational_brittle_chain_peaks_at_its_weakest_element() {
+    // 8 vertical bars of 5 mm, k = 1e4 N/m, A = 1e-5 m², σ_t = 1 MPa:
+    // f_t = 10 N × w; the weakest (w = 0.9, element 1) breaks at
+    // u = 8 × 0.9 mm = 7.2 mm, a step end of 100 steps to 10 mm.
+    let w = [1.3, 0.9, 1.7, 0.95, 1.1, 0.91, 1.25, 1.05];
+    let n = w.len();
+    let len = 5e-3;
+    let nodes: Vec<[f64; 3]> = (0..=n).map(|i| [0.0, 0.0, -(i as f64) * len]).collect();
+    let radii = vec![0.25 * len; n + 1];
+    let elements = (0..n)
+        .map(|i| Element::new(i as u32, i as u32 + 1, &nodes, &radii, 1.0))
+        .collect();
+    let net = Network {
+        nodes,
+        radii,
+        elements,
+    };
+    let heads = Heads {
+        top: vec![n as u32],
+        bottom: vec![0],
+    };
+    let failure = Failure {
+        config: FailureConfig {
+            law: Law::Brittle,
+            tensile_strength_pa: 1e6,
+            residual_fraction: 1e-9,
+            stone_contact: false,
+            ..FailureConfig::default()
+        },
+        area: vec![1e-5; n],
+        scatter: w.to_vec(),
+        stone_modulus: 0.0,
+        films: 0.0,
+    };
+    let k_of = |_e: usize, eb: f64| Ok(eb * 1e4);
+    let p = Problem {
+        network: &net,
+        heads: &heads,
+        k_of_eb: &k_of,
+        relaxation: Relaxation {
+            e_inf: 1.0,
+            terms: vec![],
+        },
+        formulation: Formulation::Hereditary,
+        rate: 1e-3,
+        max_u: 10e-3,
+        steps: 100,
+        contact: None,
+        failure: Some(&failure),
+        // Inner nodes on rollers (x, y held).
+        extra_fixed: (1..n).flat_map(|i| [3 * i, 3 * i + 1]).collect(),
+        solver: Default::default(),
+    };
+    let c = run_corotational(&p).unwrap();
+    let (kp, fp) = peak(&c.f_top);
+    assert!(rel(fp, 9.0) < 1e-9, "peak {fp} N");
+    assert!(rel(c.u[kp], 7.2e-3) < 1e-9, "at {} m", c.u[kp]);
+    let tr = c.failure.as_ref().unwrap();
+    assert_eq!(tr.events.len(), 1, "one element breaks: {:?}", tr.events);
+    assert_eq!(tr.events[0].element, 1);
+    assert!(*c.f_top.last().unwrap() < 1e-6 * fp);
+}
+
+fn specimen(extra: &[&str]) -> Scenario {
+    let mut sets: Vec<String> = [
+        "specimen.particles=200",
+        "specimen.diameter_mm=50",
+        "specimen.height_mm=30",
+        "network.target_elements=950",
+        "marshall.band_mm=5",
+        "failure.law=brittle",
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .collect();
+    sets.extend(extra.iter().map(|s| (*s).to_owned()));
+    Scenario::from_yaml("test", "", &sets).unwrap()
+}
+
+#[test]
+fn corotational_failure_is_the_small_strain_one_at_small_displacement() {
+    // σ_t = 2 kPa with Weibull scatter (m = 4): the elements fail below
+    // 1 µm; 400 steps of 25 nm to 10 µm.
+    let tiny = [
+        "failure.tensile_strength_pa=2000",
+        "failure.strength_weibull_modulus=4",
+        "marshall.max_displacement_mm=0.01",
+        "marshall.steps=400",
+        "marshall.stage2_window_mm=[0.002,0.008]",
+    ];
+    let small = pipeline::simulate(&specimen(&tiny)).unwrap();
+    let mut with = tiny.to_vec();
+    with.push("marshall.geometry=corotational");
+    let co = pipeline::simulate(&specimen(&with)).unwrap();
+    let ev = |o: &asphalt_dem::marshall::Outcome| -> Vec<(u32, u32)> {
+        o.curve
+            .failure
+            .as_ref()
+            .unwrap()
+            .events
+            .iter()
+            .map(|e| (e.element, e.point))
+            .collect()
+    };
+    let (a, b) = (ev(&small), ev(&co));
+    assert!(a.len() > 100, "{} events", a.len());
+    assert_eq!(a[..10], b[..10], "the first ten events and their points");
+    let (kp, fp) = peak(&small.curve.f_top);
+    let (_, fc) = peak(&co.curve.f_top);
+    let els = &small.built.network.elements;
+    let mean_length = els.iter().map(|e| e.length).sum::<f64>() / els.len() as f64;
+    let tol = 2.0 * small.curve.u[kp] / mean_length;
+    eprintln!(
+        "{} / {} events, the same first {}; peak {fp} N against {fc} N: {:.2e} (tolerance {tol:.2e})",
+        a.len(),
+        b.len(),
+        a.iter().zip(&b).take_while(|(x, y)| x == y).count(),
+        rel(fc, fp)
+    );
+    assert!(rel(fc, fp) < tol, "peaks {fp} and {fc} N");
+}
+
+#[test]
+fn corotational_failure_runs_past_the_peak() {
+    let o = pipeline::simulate(&specimen(&["marshall.geometry=corotational"])).unwrap();
+    let f = o.summary.failure.as_ref().unwrap();
+    eprintln!(
+        "stability {} kN, flow {} mm, quotient {} kN/mm, {} events, end {}",
+        f.stability_kn, f.flow_mm, f.quotient_kn_per_mm, f.events, f.end_reason
+    );
+    assert!(f.post_peak_drop, "{}", f.end_reason);
+    for v in [f.stability_kn, f.flow_mm, f.quotient_kn_per_mm] {
+        assert!(v.is_finite() && v > 0.0);
+    }
+    assert!(f.events > 0);
+}
+
+#[test]
+fn corotational_failure_refuses_stone_contacts() {
+    let sets: Vec<String> = [
+        "failure.law=brittle",
+        "marshall.geometry=corotational",
+        "failure.stone_contact=true",
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .collect();
+    // Every scenario error is input (exit 2); this one names the key.
+    let e = Scenario::from_yaml("test", "", &sets).unwrap_err();
+    assert!(
+        matches!(e, asphalt_dem::scenario::ScenarioError::Range(_)),
+        "{e}"
+    );
+    assert!(e.to_string().contains("failure.stone_contact"), "{e}");
+}
