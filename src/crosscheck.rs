@@ -815,6 +815,14 @@ pub fn curve_check(
         ))
         .into());
     }
+    if sc.failure.enabled() {
+        return Err(crate::marshall::MarshallError::from(RangeError::choice(
+            "failure.law",
+            "brittle/linear_softening",
+            "none with crosscheck --points (the curve cross-check loads the engines with elastic springs; failure has crosscheck --failure)",
+        ))
+        .into());
+    }
     let radius_mm = 0.5 * sc.specimen.diameter_mm;
     if !(u_mm.is_finite() && u_mm > 0.0 && u_mm < radius_mm) {
         return Err(crate::marshall::MarshallError::from(RangeError::new(

@@ -21,7 +21,11 @@
 //!   terms the small-strain path leaves out);
 //! * at the paper's strengths the same specimen runs to the post-peak stop
 //!   (compressed bars next to broken ones make the consistent tangent
-//!   indefinite; the solve goes on with the tensile geometric part only).
+//!   indefinite on larger specimens; the solve goes on with the tensile
+//!   geometric part only: tests/marshall_fast_path.rs), with the direct and
+//!   the iterative solver alike (same events, stability to 1e-6);
+//! * a Newton solve that runs out of iterations is an error, never a result;
+//!   the curve cross-check (elastic springs in the engines) refuses failure.
 #![allow(
     clippy::cast_possible_truncation,
     reason = "node ids of a few nodes as u32"
@@ -183,6 +187,76 @@ fn corotational_failure_runs_past_the_peak() {
         assert!(v.is_finite() && v > 0.0);
     }
     assert!(f.events > 0);
+    // The same run with the iterative solver.
+    let it = pipeline::simulate(&specimen(&[
+        "marshall.geometry=corotational",
+        "solver.kind=iterative",
+    ]))
+    .unwrap();
+    let fi = it.summary.failure.as_ref().unwrap();
+    let ev = |o: &asphalt_dem::marshall::Outcome| -> Vec<(u32, u32)> {
+        let tr = o.curve.failure.as_ref().unwrap();
+        tr.events.iter().map(|e| (e.element, e.point)).collect()
+    };
+    assert_eq!(ev(&o), ev(&it), "the same events with both solvers");
+    eprintln!(
+        "iterative: stability {} kN ({:.1e} from direct)",
+        fi.stability_kn,
+        rel(fi.stability_kn, f.stability_kn)
+    );
+    assert!(rel(fi.stability_kn, f.stability_kn) < 1e-6);
+}
+
+#[test]
+fn newton_out_of_iterations_is_an_error() {
+    // One free node held by three bars to fixed nodes (a rigid corner),
+    // started 0.3 m away from equilibrium: one iteration is not enough.
+    let nodes = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.3, 0.3, 0.8],
+    ];
+    let radii = [0.1; 4];
+    let elements: Vec<Element> = (0..3)
+        .map(|i| Element::new(i, 3, &nodes, &radii, 1e4))
+        .collect();
+    let mut prescribed = vec![true; 12];
+    prescribed[9..].iter_mut().for_each(|p| *p = false);
+    let mut u0 = vec![0.0; 12];
+    u0[9..].copy_from_slice(&[0.3, 0.3, 0.3]);
+    let solve = |iterations: usize| {
+        asphalt_dem::solver::corotational::solve(
+            &nodes,
+            &elements,
+            &prescribed,
+            &u0,
+            1e-9,
+            iterations,
+            &Default::default(),
+            &mut None,
+        )
+    };
+    let e = solve(1).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            asphalt_dem::solver::SolveError::NewtonNotConverged { iterations: 1, .. }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("Newton did not converge"), "{e}");
+    let eq = solve(50).unwrap();
+    assert!(eq.residual <= 1e-9 * asphalt_dem::solver::corotational::STALL_FLOOR);
+}
+
+#[test]
+fn curve_crosscheck_refuses_failure() {
+    let Err(e) = asphalt_dem::crosscheck::curve_check(&specimen(&[]), 5, 0.1) else {
+        panic!("the curve cross-check must refuse failure");
+    };
+    assert!(e.is_input(), "{e}");
+    assert!(e.to_string().contains("failure.law"), "{e}");
 }
 
 #[test]

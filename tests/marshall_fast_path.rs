@@ -21,6 +21,7 @@
 use asphalt_dem::marshall::{self, run};
 use asphalt_dem::pipeline;
 use asphalt_dem::scenario::Scenario;
+use asphalt_dem::solver::SolverKind;
 
 fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
@@ -100,19 +101,30 @@ fn corotational_hereditary_tends_to_small_strain() {
 fn corotational_secant_equilibrium_does_not_depend_on_the_step() {
     // Secant elements are elastic, so the co-rotational state at 3.8 mm is
     // one equilibrium whatever the path: one step of 3.8 mm (whose first
-    // Newton iterates meet an indefinite consistent tangent and go on with
-    // the tensile geometric part; solver::corotational) against 19 steps.
+    // Newton iterates meet an indefinite consistent tangent — in the
+    // factorisation, or in conjugate gradients with the iterative solver —
+    // and go on with the tensile geometric part; solver::corotational)
+    // against 19 steps.
     let mut sc = Scenario::canonical();
     let (_, built) = asphalt_dem::pipeline::specimen_and_network(&sc).unwrap();
     sc.marshall.geometry = marshall::Geometry::Corotational;
     sc.marshall.formulation = marshall::Formulation::Secant;
     sc.marshall.stage2_window_mm = [0.0, 3.8];
     let mut f = Vec::new();
-    for steps in [1, 19] {
+    for (steps, kind) in [
+        (19, SolverKind::Direct),
+        (1, SolverKind::Direct),
+        (1, SolverKind::Iterative),
+    ] {
         sc.marshall.steps = steps;
+        sc.solver.kind = kind;
         let c = pipeline::simulate_on(&sc, built.clone()).unwrap().curve;
         f.push(*c.f_top.last().unwrap());
     }
-    eprintln!("F(3.8 mm): 1 step {} N, 19 steps {} N", f[0], f[1]);
-    assert!(rel(f[0], f[1]) < 1e-9, "{f:?}");
+    eprintln!(
+        "F(3.8 mm): 19 steps {} N, 1 step {} N (iterative {} N)",
+        f[0], f[1], f[2]
+    );
+    assert!(rel(f[1], f[0]) < 1e-9, "{f:?}");
+    assert!(rel(f[2], f[0]) < 1e-9, "{f:?}");
 }

@@ -1415,7 +1415,7 @@ impl Damage {
             self.trace.frames.push(crate::failure::Snapshot {
                 point: points - 1,
                 displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
-                omega: self.s.iter().map(|s| 1.0 - s).collect(),
+                omega: self.omega(),
             });
         }
         stop
@@ -1429,9 +1429,30 @@ impl Damage {
         self.trace.stones.push(stones);
     }
 
-    /// The trace of the finished curve (final state `u`; `ended`: why it
-    /// ended early, if it did).
-    fn finish(mut self, fl: &Failure, p: &Problem, u: &[f64], ended: Option<String>) -> Trace {
+    /// The trace of the finished curve (`points` curve points, final state
+    /// `u`; `ended`: why it ended early, if it did — then the series gets
+    /// its closing snapshot here).
+    fn finish(
+        mut self,
+        fl: &Failure,
+        p: &Problem,
+        points: usize,
+        u: &[f64],
+        ended: Option<String>,
+    ) -> Trace {
+        if ended.is_some()
+            && self
+                .trace
+                .frames
+                .last()
+                .is_none_or(|f| f.point + 1 != points)
+        {
+            self.trace.frames.push(crate::failure::Snapshot {
+                point: points - 1,
+                displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+                omega: self.omega(),
+            });
+        }
         self.trace.ended = ended;
         self.trace.overlap_at_end = crate::failure::stone::largest_overlap(
             &p.network.nodes,
@@ -1440,7 +1461,7 @@ impl Damage {
             fl.films,
             fl.stone_modulus,
         );
-        self.trace.omega = self.s.iter().map(|s| 1.0 - s).collect();
+        self.trace.omega = self.omega();
         self.trace.stage = self.stage;
         self.trace
     }
@@ -1473,6 +1494,23 @@ impl Damage {
             .collect();
         v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         v.into_iter().map(|(_, e)| e).collect()
+    }
+
+    /// An event at curve point `point`, head displacement `head_u`, element
+    /// forces `f`: the critical element `e` one tooth on and, with
+    /// `all_over`, every other element over its strength too.
+    fn event(&mut self, e: usize, point: usize, head_u: f64, f: &[f64]) {
+        self.damage(e, point, head_u, f[e]);
+        if self.all_over {
+            for o in self.over(f, e) {
+                self.damage(o, point, head_u, f[o]);
+            }
+        }
+    }
+
+    /// ω = 1 − s of each element.
+    fn omega(&self) -> Vec<f64> {
+        self.s.iter().map(|s| 1.0 - s).collect()
     }
 
     /// Advance element `e` one tooth (an event).
@@ -1743,12 +1781,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
             while let Some(e) = next {
-                dm.damage(e, curve.u.len(), h, state.f[e]);
-                if dm.all_over {
-                    for o in dm.over(&state.f, e) {
-                        dm.damage(o, curve.u.len(), h, state.f[o]);
-                    }
-                }
+                dm.event(e, curve.u.len(), h, &state.f);
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
                     let after = stored(&state.f, &k_now, &dm.s);
@@ -1802,7 +1835,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         b.finish_and_clear();
     }
     if let (Some(dm), Some(fl)) = (damage, p.failure) {
-        curve.failure = Some(dm.finish(fl, p, &u, ended));
+        curve.failure = Some(dm.finish(fl, p, curve.u.len(), &u, ended));
     }
     curve.set_displacement(&u);
     Ok(curve)
@@ -1966,18 +1999,12 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             let springs = match sd {
                 None => &kels,
                 Some(sd) => {
-                    damaged = kels
-                        .iter()
-                        .zip(sd)
-                        .map(|(e, s)| Element {
-                            k_n: e.k_n * s,
-                            ..*e
-                        })
-                        .collect();
+                    let k: Vec<f64> = kels.iter().zip(sd).map(|(e, s)| e.k_n * s).collect();
+                    damaged = with_k(&kels, &k);
                     &damaged
                 }
             };
-            let eq = crate::solver::corotational::solve(
+            crate::solver::corotational::solve(
                 &p.network.nodes,
                 springs,
                 &prescribed,
@@ -1987,46 +2014,54 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 &p.solver,
                 &mut linear,
             )
-            .map_err(|source| MarshallError::Newton {
-                step: n,
-                steps: p.steps,
-                source,
-            })?;
-            newton_converged(&eq, tol, n, p.steps)?;
-            Ok::<_, MarshallError>(eq)
         };
-        let mut eq = match newton(&u, damage.as_ref().map(|d| d.s.as_slice())) {
-            Ok(eq) => eq,
-            Err(e) if n > p.steps && damage.is_some() => {
-                ended = Some(format!("{e} (the specimen has come apart)"));
-                break;
-            }
-            Err(e) => return Err(e),
+        // Past marshall.max_displacement_mm with failure, a step whose
+        // Newton solve fails (no stable state: the specimen has come apart)
+        // ends the curve at the last accepted state, without its events.
+        let comes_apart = |e: &SolveError| {
+            n > p.steps
+                && matches!(
+                    e,
+                    SolveError::NotPositiveDefinite { .. } | SolveError::NewtonNotConverged { .. }
+                )
         };
-        if let Some(dm) = damage.as_mut() {
+        let newton_error = |source| MarshallError::Newton {
+            step: n,
+            steps: p.steps,
+            source,
+        };
+        let before = damage
+            .as_ref()
+            .filter(|_| n > p.steps)
+            .map(|d| (d.stage.clone(), d.s.clone(), d.trace.events.len()));
+        let mut outcome = newton(&u, damage.as_ref().map(|d| d.s.as_slice()));
+        if let (Some(dm), Ok(first)) = (damage.as_mut(), &outcome) {
             // Events at this head displacement until none is over its strength.
-            let mut apart = None;
-            while let Some(e) = dm.critical(&eq.force) {
-                dm.damage(e, curve.u.len(), un, eq.force[e]);
-                if dm.all_over {
-                    for o in dm.over(&eq.force, e) {
-                        dm.damage(o, curve.u.len(), un, eq.force[o]);
-                    }
+            let mut state = first.clone();
+            outcome = loop {
+                let Some(e) = dm.critical(&state.force) else {
+                    break Ok(state);
+                };
+                dm.event(e, curve.u.len(), un, &state.force);
+                match newton(&state.u, Some(&dm.s)) {
+                    Ok(next) => state = next,
+                    Err(err) => break Err(err),
                 }
-                match newton(&eq.u, Some(&dm.s)) {
-                    Ok(next) => eq = next,
-                    Err(e) if n > p.steps => {
-                        apart = Some(format!("{e} (the specimen has come apart)"));
-                        break;
-                    }
-                    Err(e) => return Err(e),
+            };
+        }
+        let eq = match outcome {
+            Ok(eq) => eq,
+            Err(e) if comes_apart(&e) && damage.is_some() => {
+                if let (Some(dm), Some((stage, sd, events))) = (damage.as_mut(), before) {
+                    dm.stage = stage;
+                    dm.s = sd;
+                    dm.trace.events.truncate(events);
                 }
-            }
-            if apart.is_some() {
-                ended = apart;
+                ended = Some(format!("{} (the specimen has come apart)", newton_error(e)));
                 break;
             }
-        }
+            Err(e) => return Err(newton_error(e)),
+        };
         u = eq.u;
         if p.formulation == Formulation::Hereditary {
             // The histories follow the undamaged elongation (f = s f_ve).
@@ -2060,7 +2095,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     }
     curve.head_nodes = [p.heads.top.clone(), p.heads.bottom.clone()];
     if let (Some(dm), Some(fl)) = (damage, p.failure) {
-        curve.failure = Some(dm.finish(fl, p, &u, ended));
+        curve.failure = Some(dm.finish(fl, p, curve.u.len(), &u, ended));
     }
     curve.set_displacement(&u);
     Ok(curve)
@@ -2068,25 +2103,3 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
 
 /// Most Newton iterations of one co-rotational solve.
 const NEWTON_ITERATIONS: usize = 50;
-
-/// A co-rotational solve that used all its iterations without reaching its
-/// tolerance or its rounding floor is an error, never a silent result.
-fn newton_converged(
-    eq: &crate::solver::corotational::Equilibrium,
-    tol: f64,
-    step: usize,
-    steps: usize,
-) -> Result<(), MarshallError> {
-    if eq.residual <= crate::solver::corotational::STALL_FLOOR * tol {
-        return Ok(());
-    }
-    Err(MarshallError::Newton {
-        step,
-        steps,
-        source: crate::solver::SolveError::NewtonNotConverged {
-            iterations: eq.iterations,
-            residual: eq.residual,
-            tol,
-        },
-    })
-}

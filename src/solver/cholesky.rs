@@ -133,12 +133,22 @@ fn build(
         .iter()
         .map(|&(row, col, _)| Pair { row, col })
         .collect();
-    let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &idx)
-        .map_err(|e| SolveError::Faer(format!("{e:?}")))?;
+    let (symbolic, argsort) =
+        SymbolicSparseColMat::try_new_from_indices(n, n, &idx).map_err(faer_err)?;
     let pairs = idx.iter().map(|p| (p.row as u32, p.col as u32)).collect();
-    let values: Vec<f64> = lower.iter().map(|t| t.2).collect();
-    let matrix = SparseColMat::new_from_argsort(symbolic, &argsort, &values).map_err(faer_err)?;
+    let matrix = fill(symbolic, &argsort, lower)?;
     Ok((matrix, Pattern { pairs, argsort }))
+}
+
+/// The matrix of structure `symbolic` with the triplets' values, in the
+/// order `argsort` gives (duplicates summed as from the triplets).
+fn fill(
+    symbolic: SymbolicSparseColMat<usize>,
+    argsort: &Argsort<usize>,
+    lower: &[(usize, usize, f64)],
+) -> Result<SparseColMat<usize, f64>, SolveError> {
+    let values: Vec<f64> = lower.iter().map(|t| t.2).collect();
+    SparseColMat::new_from_argsort(symbolic, argsort, &values).map_err(faer_err)
 }
 
 fn faer_err(e: impl std::fmt::Debug) -> SolveError {
@@ -211,21 +221,19 @@ impl SpdSolver {
     ///
     /// `SolveError` when the matrix is not positive definite (a mechanism or a floating part) or faer fails.
     pub fn refactor(&mut self, lower: &[(usize, usize, f64)]) -> Result<(), SolveError> {
-        let matrix = if self.pattern.same(lower) {
-            let values: Vec<f64> = lower.iter().map(|t| t.2).collect();
-            SparseColMat::new_from_argsort(
-                self.matrix.symbolic().to_owned().map_err(faer_err)?,
-                &self.pattern.argsort,
-                &values,
-            )
-            .map_err(faer_err)?
+        let (matrix, pattern) = if self.pattern.same(lower) {
+            let symbolic = self.matrix.symbolic().to_owned().map_err(faer_err)?;
+            (fill(symbolic, &self.pattern.argsort, lower)?, None)
         } else {
             let (matrix, pattern) = build(self.n, lower)?;
-            self.pattern = pattern;
-            matrix
+            (matrix, Some(pattern))
         };
         self.values = factor(&self.symbolic, &matrix, self.n)?;
+        // The matrix and its pattern change together, after a successful factorisation.
         self.matrix = matrix;
+        if let Some(pattern) = pattern {
+            self.pattern = pattern;
+        }
         Ok(())
     }
 

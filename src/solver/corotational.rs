@@ -45,18 +45,21 @@ pub fn geometry(nodes: &[[f64; 3]], u: &[f64], e: &Element) -> ([f64; 3], f64) {
 
 /// Solve for equilibrium with the dofs marked in `prescribed` (3 per node) held at
 /// the values of `u0`; free dofs start from `u0` too. Stops when the largest
-/// free-dof residual is below `tol` (N), when it no longer falls while within
+/// free-dof residual is below `tol` (N), or when it no longer falls while within
 /// [`STALL_FLOOR`] × `tol` (not below its previous value, from the third
 /// iteration on: the rounding floor
 /// of the forces, which a `tol` below it would otherwise chase for all
-/// `max_iter` iterations) or after `max_iter` iterations.
+/// `max_iter` iterations); after `max_iter` iterations above that floor it
+/// is an error.
 /// `solver` carries the linear solver from one call to the next (the same
 /// prescribed set each time; `None` on the first call).
 ///
 /// # Errors
 ///
-/// `SolveError` when the matrix is not positive definite (a mechanism or a
-/// floating part), faer fails or an iterative solve does not converge.
+/// `SolveError` when the matrix is not positive definite even with the
+/// tensile geometric part only (a mechanism or a floating part), faer fails,
+/// an iterative solve does not converge, or Newton does not
+/// (`NewtonNotConverged`, after `max_iter` iterations).
 #[allow(
     clippy::too_many_arguments,
     reason = "the problem, its tolerances and the solver carried between calls"
@@ -124,7 +127,7 @@ pub fn solve(
         let res = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         let stalled = iterations >= 3 && res >= previous && res <= STALL_FLOOR * tol;
         previous = res;
-        if res <= tol || stalled || iterations >= max_iter || dofs.n_free == 0 {
+        if res <= tol || stalled || dofs.n_free == 0 {
             return Ok(Equilibrium {
                 u,
                 force,
@@ -132,28 +135,48 @@ pub fn solve(
                 residual: res,
             });
         }
-        let factorised = match solver.as_mut() {
+        if iterations >= max_iter {
+            // Within the rounding floor near the tolerance it has converged
+            // as far as the forces allow; otherwise it has not.
+            if res <= STALL_FLOOR * tol {
+                return Ok(Equilibrium {
+                    u,
+                    force,
+                    iterations,
+                    residual: res,
+                });
+            }
+            return Err(SolveError::NewtonNotConverged {
+                iterations,
+                residual: res,
+                tol,
+            });
+        }
+        let step = match solver.as_mut() {
             Some(s) if s.n() == dofs.n_free => s.refactor(&lower),
             _ => LinearSolver::new(dofs.n_free, &lower, cfg, || {
                 super::amg::rigid_body_modes(&dofs.eq, dofs.n_free, nodes)
             })
             .map(|s| *solver = Some(s)),
-        };
-        match factorised {
-            Ok(()) => {}
+        }
+        .and_then(|()| match solver.as_mut() {
+            Some(s) => s.solve(&r, None),
+            None => Ok(Vec::new()),
+        });
+        let dx = match step {
+            Ok(dx) => dx,
             // Compressed bars made the consistent tangent indefinite (bars
-            // whose neighbours have lost their stiffness, e.g. by failure):
-            // go on with the tensile geometric part only, a positive
-            // definite tangent of the same equilibrium (a modified Newton).
+            // whose neighbours have lost their stiffness, e.g. by failure),
+            // found by the factorisation or by conjugate gradients: go on
+            // with the tensile geometric part only, a positive definite
+            // tangent of the same equilibrium (a modified Newton), from
+            // the same state (no stall is read into the repeated residual).
             Err(SolveError::NotPositiveDefinite { .. }) if !tensile_only => {
                 tensile_only = true;
+                previous = f64::INFINITY;
                 continue;
             }
             Err(e) => return Err(e),
-        }
-        let dx = match solver.as_mut() {
-            Some(s) => s.solve(&r, None)?,
-            None => Vec::new(),
         };
         for (d, eq) in dofs.eq.iter().enumerate() {
             if let Some(q) = eq {
