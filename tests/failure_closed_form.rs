@@ -24,6 +24,8 @@
     clippy::cast_possible_truncation,
     reason = "node ids of a few hundred nodes as u32"
 )]
+mod common;
+
 use asphalt_dem::failure::{Events, Failure, FailureConfig, Law};
 use asphalt_dem::marshall::Formulation;
 use asphalt_dem::marshall::loading::Heads;
@@ -46,31 +48,6 @@ fn config(law: Law, teeth: u16) -> FailureConfig {
         stone_contact: false,
         ..FailureConfig::default()
     }
-}
-
-/// A vertical chain of `n` bars of length `len` hanging below its held end;
-/// lateral dofs of the inner nodes on rollers. The driven ("top") head moves
-/// down as in the Marshall test, so here it pulls the chain (tension).
-fn chain(n: usize, len: f64) -> (Network, Heads, Vec<usize>) {
-    let nodes: Vec<[f64; 3]> = (0..=n).map(|i| [0.0, 0.0, -(i as f64) * len]).collect();
-    let radii = vec![0.25 * len; n + 1];
-    let elements = (0..n)
-        .map(|i| Element::new(i as u32, i as u32 + 1, &nodes, &radii, 1.0))
-        .collect();
-    let rollers = (1..n).flat_map(|i| [3 * i, 3 * i + 1]).collect();
-    let heads = Heads {
-        top: vec![n as u32],
-        bottom: vec![0],
-    };
-    (
-        Network {
-            nodes,
-            radii,
-            elements,
-        },
-        heads,
-        rollers,
-    )
 }
 
 /// `n` parallel vertical bars hanging from a held row of nodes, their lower
@@ -157,7 +134,7 @@ fn peak(c: &Curve) -> (usize, f64) {
 fn brittle_chain_peaks_at_its_weakest_element() {
     // 8 bars, k = 1e4 N/m, A = 1e-5 m², σ_t = 1 MPa: f_t = 10 N × w.
     let w = [1.3, 0.9, 1.7, 0.95, 1.1, 0.91, 1.25, 1.05];
-    let (net, heads, rollers) = chain(8, 5e-3);
+    let (net, heads, rollers) = common::bar_chain(8, 5e-3);
     let k = vec![1e4; 8];
     let failure = Failure {
         config: config(Law::Brittle, 1),
@@ -220,7 +197,7 @@ fn softening_bar_dissipates_g_f_a() {
     // One bar, k = 1e4 N/m, A = 1e-5 m², f_t = 10 N (δ₀ = 1 mm),
     // G_f = 200 J/m²: G_f A = 2e-3 J, δ_f = 2 G_f A / f_t = 0.4 mm … times 1:
     // x_f = δ_f/δ₀ must exceed 1, so G_f = 2000 J/m²: δ_f = 4 mm.
-    let (net, heads, rollers) = chain(1, 5e-3);
+    let (net, heads, rollers) = common::bar_chain(1, 5e-3);
     for teeth in [2, 10, 40] {
         let mut cfg = config(Law::LinearSoftening, teeth);
         cfg.fracture_energy_j_per_m2 = 2000.0;
@@ -267,7 +244,7 @@ fn softening_energy_does_not_depend_on_the_resolution() {
     let mut excess = std::collections::BTreeMap::new();
     for teeth in [20u16, 80] {
         for n in [1usize, 2, 4, 8] {
-            let (net, heads, rollers) = chain(n, 10e-3 / n as f64);
+            let (net, heads, rollers) = common::bar_chain(n, 10e-3 / n as f64);
             let k = vec![n as f64 * 1e4; n];
             let mut w = vec![1.0; n];
             w[n / 2] = 0.99;

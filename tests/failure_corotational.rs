@@ -30,11 +30,12 @@
     clippy::cast_possible_truncation,
     reason = "node ids of a few nodes as u32"
 )]
+mod common;
+
 use asphalt_dem::failure::{Failure, FailureConfig, Law};
 use asphalt_dem::marshall::Formulation;
-use asphalt_dem::marshall::loading::Heads;
 use asphalt_dem::marshall::run::{Problem, run_corotational};
-use asphalt_dem::network::{Element, Network};
+use asphalt_dem::network::Element;
 use asphalt_dem::pipeline;
 use asphalt_dem::scenario::Scenario;
 use asphalt_dem::solver::viscoelastic::Relaxation;
@@ -58,21 +59,7 @@ fn corotational_brittle_chain_peaks_at_its_weakest_element() {
     // u = 8 × 0.9 mm = 7.2 mm, a step end of 100 steps to 10 mm.
     let w = [1.3, 0.9, 1.7, 0.95, 1.1, 0.91, 1.25, 1.05];
     let n = w.len();
-    let len = 5e-3;
-    let nodes: Vec<[f64; 3]> = (0..=n).map(|i| [0.0, 0.0, -(i as f64) * len]).collect();
-    let radii = vec![0.25 * len; n + 1];
-    let elements = (0..n)
-        .map(|i| Element::new(i as u32, i as u32 + 1, &nodes, &radii, 1.0))
-        .collect();
-    let net = Network {
-        nodes,
-        radii,
-        elements,
-    };
-    let heads = Heads {
-        top: vec![n as u32],
-        bottom: vec![0],
-    };
+    let (net, heads, rollers) = common::bar_chain(n, 5e-3);
     let failure = Failure {
         config: FailureConfig {
             law: Law::Brittle,
@@ -101,8 +88,7 @@ fn corotational_brittle_chain_peaks_at_its_weakest_element() {
         steps: 100,
         contact: None,
         failure: Some(&failure),
-        // Inner nodes on rollers (x, y held).
-        extra_fixed: (1..n).flat_map(|i| [3 * i, 3 * i + 1]).collect(),
+        extra_fixed: rollers,
         solver: Default::default(),
     };
     let c = run_corotational(&p).unwrap();
@@ -113,6 +99,12 @@ fn corotational_brittle_chain_peaks_at_its_weakest_element() {
     assert_eq!(tr.events.len(), 1, "one element breaks: {:?}", tr.events);
     assert_eq!(tr.events[0].element, 1);
     assert!(*c.f_top.last().unwrap() < 1e-6 * fp);
+}
+
+/// (element, curve point) of each event.
+fn events(o: &asphalt_dem::marshall::Outcome) -> Vec<(u32, u32)> {
+    let tr = o.curve.failure.as_ref().unwrap();
+    tr.events.iter().map(|e| (e.element, e.point)).collect()
 }
 
 fn specimen(extra: &[&str]) -> Scenario {
@@ -146,17 +138,7 @@ fn corotational_failure_is_the_small_strain_one_at_small_displacement() {
     let mut with = tiny.to_vec();
     with.push("marshall.geometry=corotational");
     let co = pipeline::simulate(&specimen(&with)).unwrap();
-    let ev = |o: &asphalt_dem::marshall::Outcome| -> Vec<(u32, u32)> {
-        o.curve
-            .failure
-            .as_ref()
-            .unwrap()
-            .events
-            .iter()
-            .map(|e| (e.element, e.point))
-            .collect()
-    };
-    let (a, b) = (ev(&small), ev(&co));
+    let (a, b) = (events(&small), events(&co));
     assert!(a.len() > 100, "{} events", a.len());
     assert_eq!(a[..10], b[..10], "the first ten events and their points");
     let (kp, fp) = peak(&small.curve.f_top);
@@ -194,11 +176,7 @@ fn corotational_failure_runs_past_the_peak() {
     ]))
     .unwrap();
     let fi = it.summary.failure.as_ref().unwrap();
-    let ev = |o: &asphalt_dem::marshall::Outcome| -> Vec<(u32, u32)> {
-        let tr = o.curve.failure.as_ref().unwrap();
-        tr.events.iter().map(|e| (e.element, e.point)).collect()
-    };
-    assert_eq!(ev(&o), ev(&it), "the same events with both solvers");
+    assert_eq!(events(&o), events(&it), "the same events with both solvers");
     eprintln!(
         "iterative: stability {} kN ({:.1e} from direct)",
         fi.stability_kn,

@@ -308,3 +308,37 @@ pub fn certify_structure(p: &[[f64; 3]], d: &Delaunay) {
     let euler = p.len() as i64 - edges.len() as i64 + faces.len() as i64 - d.tets.len() as i64;
     assert_eq!(euler, 1, "V - E + F - T");
 }
+
+/// A vertical chain of `n` bars of length `len` hanging below its held end
+/// (node 0, the "bottom" head); the lateral dofs of the inner nodes on
+/// rollers (returned, for `Problem::extra_fixed`). The driven ("top") head,
+/// node n, moves down as in the Marshall test, so it pulls the chain.
+pub fn bar_chain(
+    n: usize,
+    len: f64,
+) -> (
+    asphalt_dem::network::Network,
+    asphalt_dem::marshall::loading::Heads,
+    Vec<usize>,
+) {
+    use asphalt_dem::network::{Element, Network};
+    let nodes: Vec<[f64; 3]> = (0..=n).map(|i| [0.0, 0.0, -(i as f64) * len]).collect();
+    let radii = vec![0.25 * len; n + 1];
+    let elements = (0..n)
+        .map(|i| Element::new(i as u32, i as u32 + 1, &nodes, &radii, 1.0))
+        .collect();
+    let rollers = (1..n).flat_map(|i| [3 * i, 3 * i + 1]).collect();
+    let heads = asphalt_dem::marshall::loading::Heads {
+        top: vec![n as u32],
+        bottom: vec![0],
+    };
+    (
+        Network {
+            nodes,
+            radii,
+            elements,
+        },
+        heads,
+        rollers,
+    )
+}
