@@ -259,3 +259,38 @@ fn a_run_without_failure_removes_the_damage_files_of_one_with_it() {
 fn asphalt_dem_bin() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_BIN_EXE_asphalt-dem"))
 }
+
+#[test]
+fn a_curve_that_comes_apart_ends_without_the_unfinished_step() {
+    // A 200-particle specimen with stone contacts and no post-peak stop:
+    // past marshall.max_displacement_mm (1 mm) its contact set stops
+    // settling (bonds gone, particles on frictionless normal contacts only)
+    // and the curve ends at the last accepted state. The events of the step
+    // that did not settle are undone (brittle: one event per broken
+    // element), and the damage series closes at the curve's last point.
+    let o = run(&[
+        "specimen.particles=200",
+        "specimen.diameter_mm=50",
+        "specimen.height_mm=30",
+        "network.target_elements=950",
+        "marshall.band_mm=5",
+        "failure.law=brittle",
+        "failure.stone_contact=true",
+        "failure.stop_fraction=0",
+        "marshall.max_displacement_mm=1",
+        "marshall.steps=50",
+        "marshall.stage2_window_mm=[0.2,0.8]",
+    ]);
+    let tr = o.curve.failure.as_ref().unwrap();
+    let ended = tr.ended.as_deref().unwrap_or("");
+    assert!(ended.contains("did not settle"), "ended: {ended:?}");
+    let broken = *tr.broken.last().unwrap();
+    assert_eq!(
+        tr.events.len(),
+        broken as usize,
+        "events and broken elements"
+    );
+    let points = o.curve.u.len();
+    assert!(tr.events.iter().all(|e| (e.point as usize) < points));
+    assert_eq!(tr.frames.last().unwrap().point, points - 1);
+}

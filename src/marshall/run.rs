@@ -1349,6 +1349,14 @@ struct Damage {
     trace: Trace,
 }
 
+/// A damage state to go back to: the step that ended a curve early leaves
+/// no events.
+struct Checkpoint {
+    stage: Vec<u16>,
+    s: Vec<f64>,
+    events: usize,
+}
+
 /// Tolerance of the strength check: an element is over its strength when
 /// f > (1 + 1e-9) f_i (round-off of a state at its strength is not).
 const OVER: f64 = 1.0 + 1e-9;
@@ -1506,6 +1514,22 @@ impl Damage {
                 self.damage(o, point, head_u, f[o]);
             }
         }
+    }
+
+    /// The damage state, to go back to ([`Damage::rollback`]).
+    fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            stage: self.stage.clone(),
+            s: self.s.clone(),
+            events: self.trace.events.len(),
+        }
+    }
+
+    /// Back to a checkpoint: the events since are undone.
+    fn rollback(&mut self, c: Checkpoint) {
+        self.stage = c.stage;
+        self.s = c.s;
+        self.trace.events.truncate(c.events);
     }
 
     /// ω = 1 − s of each element.
@@ -1668,6 +1692,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
     // bonds, held by normal contacts only) ends the curve at the last
     // accepted state instead of failing the run.
     let mut ended: Option<String> = None;
+    // The damage state at the start of a step past marshall.steps (events
+    // at the steps' ends): a step that ends the curve leaves no events.
+    let mut before: Option<Checkpoint> = None;
     macro_rules! solve_or_end {
         ($e:expr, $n:expr, $end:lifetime) => {
             match $e {
@@ -1688,6 +1715,10 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         if let Some(b) = &bar {
             b.inc(1);
         }
+        before = damage
+            .as_ref()
+            .filter(|d| n > p.steps && !d.exact)
+            .map(Damage::checkpoint);
         let t = n as f64 * dt;
         let un = n as f64 * du;
         let k_now: Vec<f64> = match p.formulation {
@@ -1819,6 +1850,11 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             if dm.end_of_step(fl, n, p.steps, last, peak, f_now, curve.u.len(), &u) {
                 break;
             }
+        }
+    }
+    if ended.is_some() {
+        if let (Some(dm), Some(c)) = (damage.as_mut(), before.take()) {
+            dm.rollback(c);
         }
     }
     for (i, tie) in st.ties.iter().enumerate() {
@@ -2033,7 +2069,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         let before = damage
             .as_ref()
             .filter(|_| n > p.steps)
-            .map(|d| (d.stage.clone(), d.s.clone(), d.trace.events.len()));
+            .map(Damage::checkpoint);
         let mut outcome = newton(&u, damage.as_ref().map(|d| d.s.as_slice()));
         if let (Some(dm), Ok(first)) = (damage.as_mut(), &outcome) {
             // Events at this head displacement until none is over its strength.
@@ -2052,10 +2088,8 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         let eq = match outcome {
             Ok(eq) => eq,
             Err(e) if comes_apart(&e) && damage.is_some() => {
-                if let (Some(dm), Some((stage, sd, events))) = (damage.as_mut(), before) {
-                    dm.stage = stage;
-                    dm.s = sd;
-                    dm.trace.events.truncate(events);
+                if let (Some(dm), Some(c)) = (damage.as_mut(), before) {
+                    dm.rollback(c);
                 }
                 ended = Some(format!("{} (the specimen has come apart)", newton_error(e)));
                 break;
