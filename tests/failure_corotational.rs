@@ -15,8 +15,8 @@
 //!   it breaks, as on the small-strain path (tests/failure_closed_form.rs);
 //! * in the small-displacement limit the co-rotational path is the
 //!   small-strain one: on a 200-particle specimen whose elements fail below
-//!   1 µm of head travel both break the same elements in the same order at
-//!   the same curve points, and their peaks differ by less than 2 u_p/L̄
+//!   1 µm of head travel both break the same first 10 elements in the same
+//!   order at the same curve points, and their peaks differ by less than 2 u_p/L̄
 //!   (u_p the flow, L̄ the mean element length: the size of the geometric
 //!   terms the small-strain path leaves out);
 //! * at the paper's strengths the same specimen runs to the post-peak stop

@@ -2020,13 +2020,11 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 })
                 .collect(),
         };
-        if record {
-            curve
-                .springs
-                .push(kels.iter().map(|e| [e.k_n, e.length]).collect());
-        }
+        // The trial state: the accepted one with the upper head moved on
+        // (`u` stays the accepted state, should the step end the curve).
+        let mut trial = u.clone();
         for &d in &s.top_dof {
-            u[d] = -un;
+            trial[d] = -un;
         }
         // The tolerance from the undamaged springs (the same through the events).
         let tol = 1e-12 * kels.iter().map(|e| e.k_n).fold(0.0, f64::max) * p.max_u;
@@ -2070,7 +2068,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             .as_ref()
             .filter(|_| n > p.steps)
             .map(Damage::checkpoint);
-        let mut outcome = newton(&u, damage.as_ref().map(|d| d.s.as_slice()));
+        let mut outcome = newton(&trial, damage.as_ref().map(|d| d.s.as_slice()));
         if let (Some(dm), Ok(first)) = (damage.as_mut(), &outcome) {
             // Events at this head displacement until none is over its strength.
             let mut state = first.clone();
@@ -2096,6 +2094,11 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             }
             Err(e) => return Err(newton_error(e)),
         };
+        if record {
+            curve
+                .springs
+                .push(kels.iter().map(|e| [e.k_n, e.length]).collect());
+        }
         u = eq.u;
         if p.formulation == Formulation::Hereditary {
             // The histories follow the undamaged elongation (f = s f_ve).
