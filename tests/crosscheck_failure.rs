@@ -58,18 +58,7 @@ fn lattice() -> FailureCheck {
 }
 
 fn specimen() -> FailureCheck {
-    let sets: Vec<String> = [
-        "specimen.particles=200",
-        "specimen.diameter_mm=50",
-        "specimen.height_mm=30",
-        "network.target_elements=950",
-        "marshall.band_mm=5",
-        "failure.law=brittle",
-        "failure.strength_weibull_modulus=4",
-    ]
-    .iter()
-    .map(|s| (*s).to_owned())
-    .collect();
+    let sets = common::small_failure_sets(&["failure.strength_weibull_modulus=4"]);
     let sc = Scenario::from_yaml("test", "", &sets).unwrap();
     specimen_check(&sc, Schedule::default()).unwrap()
 }

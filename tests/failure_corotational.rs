@@ -108,18 +108,7 @@ fn events(o: &asphalt_dem::marshall::Outcome) -> Vec<(u32, u32)> {
 }
 
 fn specimen(extra: &[&str]) -> Scenario {
-    let mut sets: Vec<String> = [
-        "specimen.particles=200",
-        "specimen.diameter_mm=50",
-        "specimen.height_mm=30",
-        "network.target_elements=950",
-        "marshall.band_mm=5",
-        "failure.law=brittle",
-    ]
-    .iter()
-    .map(|s| (*s).to_owned())
-    .collect();
-    sets.extend(extra.iter().map(|s| (*s).to_owned()));
+    let sets = common::small_failure_sets(extra);
     Scenario::from_yaml("test", "", &sets).unwrap()
 }
 

@@ -8,6 +8,8 @@
 //! Prony at 60 °C) with `failure.law` brittle or linear_softening at the
 //! section's defaults (σ_t = 0.5 MPa, G_f = 300 J/m², 10 teeth); the
 //! rate-independent cases take `marshall.modulus: table2`.
+mod common;
+
 use asphalt_dem::marshall::Outcome;
 use asphalt_dem::pipeline::simulate;
 use asphalt_dem::scenario::Scenario;
@@ -268,19 +270,14 @@ fn a_curve_that_comes_apart_ends_without_the_unfinished_step() {
     // and the curve ends at the last accepted state. The events of the step
     // that did not settle are undone (brittle: one event per broken
     // element), and the damage series closes at the curve's last point.
-    let o = run(&[
-        "specimen.particles=200",
-        "specimen.diameter_mm=50",
-        "specimen.height_mm=30",
-        "network.target_elements=950",
-        "marshall.band_mm=5",
-        "failure.law=brittle",
+    let sets = common::small_failure_sets(&[
         "failure.stone_contact=true",
         "failure.stop_fraction=0",
         "marshall.max_displacement_mm=1",
         "marshall.steps=50",
         "marshall.stage2_window_mm=[0.2,0.8]",
     ]);
+    let o = simulate(&Scenario::load(None, &sets).unwrap()).unwrap();
     let tr = o.curve.failure.as_ref().unwrap();
     let ended = tr.ended.as_deref().unwrap_or("");
     assert!(ended.contains("did not settle"), "ended: {ended:?}");

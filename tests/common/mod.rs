@@ -342,3 +342,21 @@ pub fn bar_chain(
         rollers,
     )
 }
+
+/// The small specimen of the failure tests and their engine check: 200
+/// particles in a 50 × 30 mm cylinder, 950 elements, 5 mm bands, brittle
+/// failure; then `extra` (`--set` arguments).
+pub fn small_failure_sets(extra: &[&str]) -> Vec<String> {
+    [
+        "specimen.particles=200",
+        "specimen.diameter_mm=50",
+        "specimen.height_mm=30",
+        "network.target_elements=950",
+        "marshall.band_mm=5",
+        "failure.law=brittle",
+    ]
+    .iter()
+    .chain(extra)
+    .map(|s| (*s).to_owned())
+    .collect()
+}
