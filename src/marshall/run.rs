@@ -1420,13 +1420,18 @@ impl Damage {
     ) -> bool {
         let stop = n >= steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
         if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
-            self.trace.frames.push(crate::failure::Snapshot {
-                point: points - 1,
-                displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
-                omega: self.omega(),
-            });
+            self.snapshot(points - 1, u);
         }
         stop
+    }
+
+    /// A frame of the damage series: curve point `point`, state `u`.
+    fn snapshot(&mut self, point: usize, u: &[f64]) {
+        self.trace.frames.push(crate::failure::Snapshot {
+            point,
+            displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            omega: self.omega(),
+        });
     }
 
     /// The counts of an accepted point (`stones`: active stone contacts).
@@ -1455,11 +1460,7 @@ impl Damage {
                 .last()
                 .is_none_or(|f| f.point + 1 != points)
         {
-            self.trace.frames.push(crate::failure::Snapshot {
-                point: points - 1,
-                displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
-                omega: self.omega(),
-            });
+            self.snapshot(points - 1, u);
         }
         self.trace.ended = ended;
         self.trace.overlap_at_end = crate::failure::stone::largest_overlap(
@@ -2068,11 +2069,10 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             .as_ref()
             .filter(|_| n > p.steps)
             .map(Damage::checkpoint);
-        let mut outcome = newton(&trial, damage.as_ref().map(|d| d.s.as_slice()));
-        if let (Some(dm), Ok(first)) = (damage.as_mut(), &outcome) {
+        let first = newton(&trial, damage.as_ref().map(|d| d.s.as_slice()));
+        let outcome = match (damage.as_mut(), first) {
             // Events at this head displacement until none is over its strength.
-            let mut state = first.clone();
-            outcome = loop {
+            (Some(dm), Ok(mut state)) => loop {
                 let Some(e) = dm.critical(&state.force) else {
                     break Ok(state);
                 };
@@ -2081,8 +2081,9 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                     Ok(next) => state = next,
                     Err(err) => break Err(err),
                 }
-            };
-        }
+            },
+            (_, first) => first,
+        };
         let eq = match outcome {
             Ok(eq) => eq,
             Err(e) if comes_apart(&e) && damage.is_some() => {

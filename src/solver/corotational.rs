@@ -127,7 +127,10 @@ pub fn solve(
         let res = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         let stalled = iterations >= 3 && res >= previous && res <= STALL_FLOOR * tol;
         previous = res;
-        if res <= tol || stalled || dofs.n_free == 0 {
+        // Out of iterations within the rounding floor near the tolerance it
+        // has converged as far as the forces allow; above it, it has not.
+        let out = iterations >= max_iter;
+        if res <= tol || stalled || dofs.n_free == 0 || (out && res <= STALL_FLOOR * tol) {
             return Ok(Equilibrium {
                 u,
                 force,
@@ -135,17 +138,7 @@ pub fn solve(
                 residual: res,
             });
         }
-        if iterations >= max_iter {
-            // Within the rounding floor near the tolerance it has converged
-            // as far as the forces allow; otherwise it has not.
-            if res <= STALL_FLOOR * tol {
-                return Ok(Equilibrium {
-                    u,
-                    force,
-                    iterations,
-                    residual: res,
-                });
-            }
+        if out {
             return Err(SolveError::NewtonNotConverged {
                 iterations,
                 residual: res,
