@@ -51,7 +51,7 @@ use crate::failure::{Bond, Event, Failure, Trace};
 use crate::network::{Element, Network};
 use crate::solver::amg::rigid_body_modes;
 use crate::solver::element::resisting;
-use crate::solver::lowrank::{Change, LowRank};
+use crate::solver::lowrank::{Change, Entries, LowRank};
 use crate::solver::viscoelastic::{History, Relaxation};
 use crate::solver::{
     Dofs, Frame, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble,
@@ -377,6 +377,9 @@ struct System {
     low: LowRank,
     /// Direct: the last base right-hand side and K₀⁻¹ of it.
     y_cache: Option<(Vec<f64>, Vec<f64>)>,
+    /// Direct, failure: the elements likely to change next, most likely
+    /// first (their columns are solved with a needed one, [`LowRank::set`]).
+    hint: Vec<usize>,
 }
 
 impl System {
@@ -543,6 +546,15 @@ fn solve_in_frames(
 /// corrections before it is refactorised ([`crate::solver::lowrank`]).
 const MAX_LOW_RANK: usize = 48;
 
+/// The first of `ranked` elements if it is over its strength (f/f_i > OVER).
+fn first_over(ranked: &[(f64, usize)]) -> Option<usize> {
+    ranked.first().filter(|t| t.0 > OVER).map(|t| t.1)
+}
+
+/// Columns solved in one block when a changed element needs its column:
+/// it and the likeliest next ones ([`System::hint`]).
+const COLUMN_BLOCK: usize = 4;
+
 /// An element whose stiffness differs from the factorised one.
 struct Changed {
     change: Change,
@@ -554,10 +566,12 @@ impl System {
     /// Carry the stiffnesses `k` as low-rank corrections of the factorised
     /// ones when few differ (direct solver only); false when it cannot.
     fn set_low_rank(&mut self, els: &[Element], k: &[f64]) -> Result<bool, SolveError> {
-        let Some(sv) = self.solver.as_mut() else {
-            return Ok(false);
-        };
-        if !self.tied.is_empty() || sv.stats().kind != "direct" {
+        if !self.tied.is_empty()
+            || self
+                .solver
+                .as_ref()
+                .is_none_or(|sv| sv.stats().kind != "direct")
+        {
             return Ok(false);
         }
         #[allow(clippy::float_cmp, reason = "which stiffnesses changed at all")]
@@ -566,19 +580,8 @@ impl System {
             return Ok(false);
         }
         let mut changed = Vec::with_capacity(diff.len());
-        for e in diff {
-            let el = &els[e];
-            let (mut g, mut fixed) = (Vec::new(), Vec::new());
-            for (node, sign) in [(el.i, -1.0), (el.j, 1.0)] {
-                for a in 0..3 {
-                    let d = 3 * node as usize + a;
-                    let v = sign * el.normal[a];
-                    match self.dofs.eq[d] {
-                        Some(q) => g.push((q, v)),
-                        None => fixed.push((d, v)),
-                    }
-                }
-            }
+        for &e in &diff {
+            let (g, fixed) = self.split(&els[e]);
             changed.push(Changed {
                 change: Change {
                     key: e,
@@ -588,16 +591,43 @@ impl System {
                 fixed,
             });
         }
+        let likely: Vec<(usize, Entries)> = self
+            .hint
+            .iter()
+            .filter(|e| diff.binary_search(e).is_err())
+            .map(|&e| (e, self.split(&els[e]).0))
+            .collect();
         let n = self.dofs.n_free;
         let free: Vec<Change> = changed
             .iter()
             .filter(|c| !c.change.g.is_empty())
             .map(|c| c.change.clone())
             .collect();
-        self.low.set(free, n, |g| sv.solve(g, None))?;
+        let Some(sv) = self.solver.as_mut() else {
+            return Ok(false);
+        };
+        self.low
+            .set(free, &likely, COLUMN_BLOCK, n, |b| sv.solve_many(b))?;
         self.changed = changed;
         self.k_eff = k.to_vec();
         Ok(true)
+    }
+
+    /// An element's g = ∂(elongation)/∂x split into its free part
+    /// (equation, value) and its prescribed part (dof, value).
+    fn split(&self, el: &Element) -> (Entries, Entries) {
+        let (mut g, mut fixed) = (Vec::new(), Vec::new());
+        for (node, sign) in [(el.i, -1.0), (el.j, 1.0)] {
+            for a in 0..3 {
+                let d = 3 * node as usize + a;
+                let v = sign * el.normal[a];
+                match self.dofs.eq[d] {
+                    Some(q) => g.push((q, v)),
+                    None => fixed.push((d, v)),
+                }
+            }
+        }
+        (g, fixed)
     }
 
     /// The corrected solution satisfies K x = −b on the free dofs to 1e-11
@@ -657,6 +687,10 @@ fn refactor_direct(
     timing[0] += t0.elapsed().as_secs_f64();
     let t0 = clock();
     let mut stats = sys.as_ref().map(System::stats).unwrap_or_default();
+    let hint = sys
+        .as_mut()
+        .map(|s| std::mem::take(&mut s.hint))
+        .unwrap_or_default();
     let solver = match (same_set, sys.take()) {
         (
             true,
@@ -690,6 +724,7 @@ fn refactor_direct(
         low: LowRank::new(),
         changed: Vec::new(),
         y_cache: None,
+        hint,
     });
     Ok(())
 }
@@ -778,6 +813,7 @@ fn solve_iterative(
             low: LowRank::new(),
             changed: Vec::new(),
             y_cache: None,
+            hint: Vec::new(),
         });
     }
     let Some(s) = sys.as_mut() else {
@@ -1025,6 +1061,15 @@ struct Stepper<'p, 'a> {
     kappa: Vec<f64>,
     decay: crate::solver::viscoelastic::Decay,
     timing: [f64; 3],
+}
+
+impl Stepper<'_, '_> {
+    /// The elements likely to change next ([`System::hint`]).
+    fn hint(&mut self, elements: Vec<usize>) {
+        if let Some(s) = self.sys.as_mut() {
+            s.hint = elements;
+        }
+    }
 }
 
 /// One solved state: displacements, element tensions, resisting forces.
@@ -1475,20 +1520,27 @@ impl Damage {
         self.trace
     }
 
-    /// The most critical element over its strength (largest f/f_i > OVER).
+    /// The most critical element over its strength (largest f/f_i > OVER;
+    /// of equal ones the first).
     fn critical(&self, f: &[f64]) -> Option<usize> {
-        let mut best = None;
-        let mut worst = OVER;
+        first_over(&self.ranked(f, 1))
+    }
+
+    /// The `k` elements in tension nearest their strength, (f/f_i, element),
+    /// nearest first (of equal ones the first): the likeliest next events.
+    fn ranked(&self, f: &[f64], k: usize) -> Vec<(f64, usize)> {
+        let mut top: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
         for (e, (&fe, b)) in f.iter().zip(&self.bonds).enumerate() {
             if fe > 0.0 {
                 let ratio = fe / b.strength(self.stage[e]);
-                if ratio > worst {
-                    worst = ratio;
-                    best = Some(e);
+                if top.len() < k || top.last().is_some_and(|l| ratio > l.0) {
+                    let at = top.partition_point(|t| t.0 >= ratio);
+                    top.insert(at, (ratio, e));
+                    top.truncate(k);
                 }
             }
         }
-        best
+        top
     }
 
     /// Every element over its strength other than `but`, most critical first.
@@ -1812,7 +1864,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
+            let mut top = dm.ranked(&state.f, COLUMN_BLOCK + 1);
             while let Some(e) = next {
+                st.hint(top.iter().map(|t| t.1).collect());
                 dm.event(e, curve.u.len(), h, &state.f);
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
@@ -1820,7 +1874,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                     dissipated += before - after;
                     energy = Some(after);
                 }
-                next = dm.critical(&state.f);
+                top = dm.ranked(&state.f, COLUMN_BLOCK + 1);
+                next = first_over(&top);
             }
             dm.trace.release += dissipated;
             let th = if dm.exact { time_at(h) } else { t };

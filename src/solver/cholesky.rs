@@ -264,6 +264,25 @@ impl SpdSolver {
         );
         (0..self.n).map(|i| x[(i, 0)]).collect()
     }
+    /// Solve K X = B for the columns of B at once: the factor is read once
+    /// for all of them (a block of 4 costs about twice one column here, on
+    /// the paper's specimen). One column is [`SpdSolver::solve`] itself.
+    pub fn solve_many(&self, b: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let k = b.len();
+        if k <= 1 {
+            return b.iter().map(|c| self.solve(c)).collect();
+        }
+        let mut x = faer::Mat::<f64>::from_fn(self.n, k, |i, j| b[j][i]);
+        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            x.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+        );
+        (0..k).map(|j| x.col(j).iter().copied().collect()).collect()
+    }
+
     /// y = K x (from the stored lower triangle).
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.n];

@@ -290,6 +290,20 @@ impl LinearSolver {
         Ok(perm.backward(&sol.x))
     }
 
+    /// Solve K X = B for several right-hand sides (direct: in one block;
+    /// iterative: one after the other, from zero).
+    ///
+    /// # Errors
+    ///
+    /// As [`LinearSolver::solve`].
+    pub fn solve_many(&mut self, b: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, SolveError> {
+        if let Inner::Direct(s) = &self.inner {
+            self.stats.solves += b.len();
+            return Ok(s.solve_many(b));
+        }
+        b.iter().map(|c| self.solve(c, None)).collect()
+    }
+
     /// Size.
     pub fn n(&self) -> usize {
         self.stats.unknowns

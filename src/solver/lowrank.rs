@@ -12,6 +12,9 @@
 //! factorisation; the caller refactorises when m reaches its limit and checks
 //! every corrected solution's residual through the elements.
 
+/// A sparse vector: (index, value) pairs.
+pub type Entries = Vec<(usize, f64)>;
+
 /// One rank-one change: its key (an element id), the sparse vector g
 /// (equation, value) and Δk.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,17 +22,30 @@ pub struct Change {
     /// Identifies the change across calls (its z is kept while it stays).
     pub key: usize,
     /// The sparse vector g (equation number, value).
-    pub g: Vec<(usize, f64)>,
+    pub g: Entries,
     /// Δk (any sign, nonzero).
     pub dk: f64,
 }
 
-/// The kept columns z_e = K₀⁻¹ g_e.
+/// The kept columns z_e = K₀⁻¹ g_e, and spare columns of elements not
+/// (yet) changed that were solved in the same block as a needed one.
 #[derive(Debug, Clone, Default)]
 pub struct LowRank {
     changes: Vec<Change>,
     z: Vec<Vec<f64>>,
+    spare: Vec<Spare>,
 }
+
+/// A column solved ahead for a likely change: its key, g and z = K₀⁻¹ g.
+#[derive(Debug, Clone)]
+struct Spare {
+    key: usize,
+    g: Entries,
+    z: Vec<f64>,
+}
+
+/// Most spare columns held (the oldest go first).
+const MAX_SPARE: usize = 64;
 
 impl LowRank {
     /// No change.
@@ -52,8 +68,14 @@ impl LowRank {
         &self.z
     }
 
-    /// Replace the set of changes; `solve0` solves with K₀ (called for the
-    /// changes not held before).
+    /// Replace the set of changes. `solve0` solves K₀ Z = B for a block of
+    /// columns; it is called once, for the changes whose column is neither
+    /// held nor spare, together with up to `block` minus their number of
+    /// `likely` ones (key, g: changes expected next, most likely first),
+    /// whose columns are kept as spares. A block of several columns costs
+    /// little more than one (the factor is read once), so a good guess saves
+    /// the next event its solve; a column is the same whether it was solved
+    /// alone or in a block, up to rounding.
     ///
     /// # Errors
     ///
@@ -61,25 +83,69 @@ impl LowRank {
     pub fn set<E>(
         &mut self,
         changes: Vec<Change>,
+        likely: &[(usize, Entries)],
+        block: usize,
         n: usize,
-        mut solve0: impl FnMut(&[f64]) -> Result<Vec<f64>, E>,
+        mut solve0: impl FnMut(&[Vec<f64>]) -> Result<Vec<Vec<f64>>, E>,
     ) -> Result<(), E> {
-        let mut z = Vec::with_capacity(changes.len());
-        for c in &changes {
-            let kept = self
+        let mut z: Vec<Vec<f64>> = Vec::with_capacity(changes.len());
+        let mut missing = Vec::new();
+        for (i, c) in changes.iter().enumerate() {
+            let held = self
                 .changes
                 .iter()
                 .position(|o| o.key == c.key && o.g == c.g)
-                .map(|i| std::mem::take(&mut self.z[i]));
-            match kept {
-                Some(col) if !col.is_empty() => z.push(col),
-                _ => {
-                    let mut g = vec![0.0; n];
-                    for &(q, v) in &c.g {
-                        g[q] += v;
-                    }
-                    z.push(solve0(&g)?);
+                .map(|i| std::mem::take(&mut self.z[i]))
+                .filter(|col| !col.is_empty());
+            let spare = || {
+                self.spare
+                    .iter()
+                    .position(|o| o.key == c.key && o.g == c.g)
+                    .map(|i| self.spare.remove(i).z)
+            };
+            match held.or_else(spare) {
+                Some(col) => z.push(col),
+                None => {
+                    z.push(Vec::new());
+                    missing.push(i);
                 }
+            }
+        }
+        if !missing.is_empty() {
+            let extra: Vec<&(usize, Entries)> = likely
+                .iter()
+                .filter(|(key, g)| {
+                    !g.is_empty()
+                        && !changes.iter().any(|c| c.key == *key)
+                        && !self.spare.iter().any(|o| o.key == *key && o.g == *g)
+                })
+                .take(block.saturating_sub(missing.len()))
+                .collect();
+            let dense = |g: &[(usize, f64)]| {
+                let mut v = vec![0.0; n];
+                for &(q, a) in g {
+                    v[q] += a;
+                }
+                v
+            };
+            let rhs: Vec<Vec<f64>> = missing
+                .iter()
+                .map(|&i| dense(&changes[i].g))
+                .chain(extra.iter().map(|(_, g)| dense(g)))
+                .collect();
+            let mut cols = solve0(&rhs)?.into_iter();
+            for &i in &missing {
+                z[i] = cols.next().unwrap_or_default();
+            }
+            for ((key, g), col) in extra.into_iter().zip(cols) {
+                self.spare.push(Spare {
+                    key: *key,
+                    g: g.clone(),
+                    z: col,
+                });
+            }
+            if self.spare.len() > MAX_SPARE {
+                self.spare.drain(..self.spare.len() - MAX_SPARE);
             }
         }
         self.changes = changes;
@@ -260,10 +326,58 @@ mod tests {
             Ok(r)
         };
         let mut lr = LowRank::new();
-        lr.set(changes, n, |b| solve_with(&k0, b)).unwrap();
+        lr.set(changes, &[], 1, n, |b| {
+            b.iter().map(|c| solve_with(&k0, c)).collect()
+        })
+        .unwrap();
         let r = [1.0, -2.0, 0.5, 3.0, 1.5];
         let x = lr.correct(solve_with(&k0, &r).unwrap()).unwrap();
         let exact = solve_with(&k, &r).unwrap();
+        for i in 0..n {
+            assert!((x[i] - exact[i]).abs() < 1e-13, "{i}");
+        }
+    }
+
+    #[test]
+    fn a_spare_column_saves_the_next_change_its_solve() {
+        // K0 = diag(2, 3, 4, 5); the first set needs element 1's column and
+        // solves element 2's with it; the second set (1 and 2) solves nothing.
+        let n: usize = 4;
+        let d = [2.0, 3.0, 4.0, 5.0];
+        let calls = std::cell::Cell::new(0usize);
+        let solve = |b: &[Vec<f64>]| -> Result<Vec<Vec<f64>>, ()> {
+            calls.set(calls.get() + b.len());
+            Ok(b.iter()
+                .map(|c| c.iter().zip(&d).map(|(v, k)| v / k).collect())
+                .collect())
+        };
+        let change = |key: usize, dk: f64| Change {
+            key,
+            g: vec![(key, 1.0), (key + 1, -1.0)],
+            dk,
+        };
+        let likely = [(2, change(2, 0.0).g), (0, Vec::new())];
+        let mut lr = LowRank::new();
+        lr.set(vec![change(1, -0.5)], &likely, 4, n, solve).unwrap();
+        assert_eq!(calls.get(), 2, "element 1 and the likely element 2");
+        lr.set(vec![change(1, -0.7), change(2, 1.5)], &[], 4, n, solve)
+            .unwrap();
+        assert_eq!(calls.get(), 2, "both columns were held");
+        let r = [1.0, -2.0, 0.5, 3.0];
+        let y: Vec<f64> = r.iter().zip(&d).map(|(v, k)| v / k).collect();
+        let x = lr.correct(y).unwrap();
+        let mut k: Vec<Vec<f64>> = (0..n)
+            .map(|i| (0..n).map(|j| if i == j { d[i] } else { 0.0 }).collect())
+            .collect();
+        for (key, dk) in [(1, -0.7), (2, 1.5)] {
+            for &(a, va) in &change(key, dk).g {
+                for &(b, vb) in &change(key, dk).g {
+                    k[a][b] += dk * va * vb;
+                }
+            }
+        }
+        let mut exact = r.to_vec();
+        dense_solve(&mut k, &mut exact).unwrap();
         for i in 0..n {
             assert!((x[i] - exact[i]).abs() < 1e-13, "{i}");
         }
