@@ -552,7 +552,11 @@ pub fn simulate(
             .and_then(|r| r.axial_pin(&net.nodes))
             .into_iter()
             .collect(),
-        solver: input.solver,
+        solver: if failure.is_some() {
+            input.solver.for_failure()
+        } else {
+            input.solver
+        },
         failure: failure.as_ref(),
     };
     let path = path.unwrap_or(match cfg.geometry {

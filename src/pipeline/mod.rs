@@ -120,7 +120,13 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             ),
         },
     };
-    let (solver_bytes, solver_what) = if sc.solver.iterative_for(unknowns(n)) {
+    // A run with failure solves its curve directly up to a larger size.
+    let solver = if sc.failure.enabled() {
+        sc.solver.for_failure()
+    } else {
+        sc.solver
+    };
+    let (solver_bytes, solver_what) = if solver.iterative_for(unknowns(n)) {
         (
             crate::budget::network_multigrid_bytes(n),
             "the network and the multigrid hierarchy of its stiffness",

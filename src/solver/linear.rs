@@ -7,7 +7,8 @@
 //! unknowns on — a fixed size, never a timing, so a scenario always takes the
 //! same path and gives the same numbers (docs/performance.md has the
 //! measurements behind the switch). Below it the direct solve is faster and
-//! the paper-size results are those of the direct solver.
+//! the paper-size results are those of the direct solver. A run with element
+//! failure switches later ([`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`]).
 //!
 //! The iterative solver keeps its hierarchy when the matrix changes
 //! ([`LinearSolver::refactor`]: a new tangent, new stiffnesses, a new contact
@@ -23,6 +24,14 @@ use serde::{Deserialize, Serialize};
 
 /// From this many unknowns on, `kind: auto` solves iteratively.
 pub const AUTO_ITERATIVE_MIN_UNKNOWNS: usize = 60_000;
+/// The same for the Marshall and indirect tensile solves of a run with
+/// element failure ([`SolverConfig::for_failure`]): its sequentially linear
+/// curve needs about one solve per event, which the direct solver does with
+/// low-rank corrections of one factorisation (`crate::solver::lowrank`) and
+/// the iterative one with a new PCG solve each. Measured (docs/performance.md,
+/// brittle): 60 486 unknowns, 2636 events in 96 s direct against more than
+/// 900 s iterative; 148 464 unknowns, 81 events in 89 s against 198 s.
+pub const FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS: usize = 150_000;
 /// Default relative residual of the iterative solve (the one at which the
 /// Marshall force agrees with the direct solve to 1e-9; docs/performance.md).
 pub const DEFAULT_RTOL: f64 = 1e-10;
@@ -39,7 +48,8 @@ pub const MIN_REUSE_LIMIT: usize = 20;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum SolverKind {
-    /// Direct below [`AUTO_ITERATIVE_MIN_UNKNOWNS`] unknowns, iterative from there.
+    /// Direct below [`AUTO_ITERATIVE_MIN_UNKNOWNS`] unknowns (with failure:
+    /// [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`]), iterative from there.
     #[default]
     Auto,
     /// Sparse Cholesky (faer).
@@ -58,6 +68,15 @@ pub struct SolverConfig {
     pub rtol: f64,
     /// Most iterations of one iterative solve, in [1, 100000].
     pub max_iterations: usize,
+    /// From this many unknowns on, `kind: auto` solves iteratively (not a
+    /// scenario key: [`AUTO_ITERATIVE_MIN_UNKNOWNS`], or
+    /// [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`] with failure).
+    #[serde(skip, default = "default_auto_min_unknowns")]
+    pub auto_min_unknowns: usize,
+}
+
+fn default_auto_min_unknowns() -> usize {
+    AUTO_ITERATIVE_MIN_UNKNOWNS
 }
 
 impl Default for SolverConfig {
@@ -66,6 +85,7 @@ impl Default for SolverConfig {
             kind: SolverKind::Auto,
             rtol: DEFAULT_RTOL,
             max_iterations: DEFAULT_MAX_ITERATIONS,
+            auto_min_unknowns: AUTO_ITERATIVE_MIN_UNKNOWNS,
         }
     }
 }
@@ -74,9 +94,19 @@ impl SolverConfig {
     /// Whether a system of `n` unknowns is solved iteratively.
     pub fn iterative_for(&self, n: usize) -> bool {
         match self.kind {
-            SolverKind::Auto => n >= AUTO_ITERATIVE_MIN_UNKNOWNS,
+            SolverKind::Auto => n >= self.auto_min_unknowns,
             SolverKind::Direct => false,
             SolverKind::Iterative => true,
+        }
+    }
+
+    /// The configuration of the solves of a run with element failure:
+    /// `auto` switches at [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`].
+    #[must_use]
+    pub fn for_failure(self) -> Self {
+        Self {
+            auto_min_unknowns: FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS,
+            ..self
         }
     }
 
@@ -312,5 +342,33 @@ impl LinearSolver {
     /// What the solves did so far.
     pub fn stats(&self) -> &SolveStats {
         &self.stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auto_switches_at_a_fixed_size_later_with_failure() {
+        let auto = SolverConfig::default();
+        assert!(!auto.iterative_for(AUTO_ITERATIVE_MIN_UNKNOWNS - 1));
+        assert!(auto.iterative_for(AUTO_ITERATIVE_MIN_UNKNOWNS));
+        let failure = auto.for_failure();
+        assert!(!failure.iterative_for(FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS - 1));
+        assert!(failure.iterative_for(FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS));
+        // An explicit kind stays as it is.
+        for kind in [SolverKind::Direct, SolverKind::Iterative] {
+            let cfg = SolverConfig { kind, ..auto };
+            assert_eq!(cfg.iterative_for(10), cfg.for_failure().iterative_for(10));
+        }
+        // Not a scenario key: a scenario's `solver` section reads and writes as before.
+        let read: SolverConfig = serde_yaml::from_str("kind: auto").unwrap();
+        assert_eq!(read, auto);
+        assert!(
+            !serde_yaml::to_string(&failure)
+                .unwrap()
+                .contains("auto_min")
+        );
     }
 }
