@@ -328,7 +328,15 @@ pub fn specimen_check(
         .map(|(a, w)| fl.tensile_strength_pa * a * w)
         .collect();
     let name = format!("{} ({} particles)", sc.name, case.network.nodes.len());
-    failure_check(&name, case, &strengths, fl.events, sc.solver, schedule)
+    // Our curve is the small-strain one with failure: `marshall`'s solver.
+    failure_check(
+        &name,
+        case,
+        &strengths,
+        fl.events,
+        sc.solver.for_failure(),
+        schedule,
+    )
 }
 
 /// The required relative agreement of the forces: 2 u_p / L̄ (u_p our

@@ -357,6 +357,23 @@ pub fn validate(
     Ok(())
 }
 
+/// The solver configuration of the curve: with failure on the small-strain
+/// path, whose one solve per event is a low-rank update of the direct
+/// factorisation, `auto` keeps the direct solver up to a larger size
+/// ([`crate::solver::SolverConfig::for_failure`]); the co-rotational path
+/// refactorises its tangent at every Newton iteration and keeps the usual switch.
+pub fn curve_solver(
+    solver: crate::solver::SolverConfig,
+    failure_on: bool,
+    geometry: Geometry,
+) -> crate::solver::SolverConfig {
+    if failure_on && geometry == Geometry::SmallStrain {
+        solver.for_failure()
+    } else {
+        solver
+    }
+}
+
 /// Check the `failure` section with the test it runs in.
 ///
 /// # Errors
@@ -552,11 +569,7 @@ pub fn simulate(
             .and_then(|r| r.axial_pin(&net.nodes))
             .into_iter()
             .collect(),
-        solver: if failure.is_some() {
-            input.solver.for_failure()
-        } else {
-            input.solver
-        },
+        solver: curve_solver(input.solver, failure.is_some(), cfg.geometry),
         failure: failure.as_ref(),
     };
     let path = path.unwrap_or(match cfg.geometry {

@@ -1533,6 +1533,9 @@ impl Damage {
         for (e, (&fe, b)) in f.iter().zip(&self.bonds).enumerate() {
             if fe > 0.0 {
                 let ratio = fe / b.strength(self.stage[e]);
+                if ratio.is_nan() {
+                    continue;
+                }
                 if top.len() < k || top.last().is_some_and(|l| ratio > l.0) {
                     let at = top.partition_point(|t| t.0 >= ratio);
                     top.insert(at, (ratio, e));

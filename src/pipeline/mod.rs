@@ -120,11 +120,13 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             ),
         },
     };
-    // A run with failure solves its curve directly up to a larger size.
-    let solver = if sc.failure.enabled() {
-        sc.solver.for_failure()
-    } else {
-        sc.solver
+    // A curve with failure is solved directly up to a larger size (the
+    // network stage's rigidity check keeps the usual switch).
+    let solver = match stage {
+        Stage::Marshall => {
+            crate::marshall::curve_solver(sc.solver, sc.failure.enabled(), sc.marshall.geometry)
+        }
+        Stage::Network => sc.solver,
     };
     let (solver_bytes, solver_what) = if solver.iterative_for(unknowns(n)) {
         (

@@ -24,14 +24,16 @@ use serde::{Deserialize, Serialize};
 
 /// From this many unknowns on, `kind: auto` solves iteratively.
 pub const AUTO_ITERATIVE_MIN_UNKNOWNS: usize = 60_000;
-/// The same for the Marshall and indirect tensile solves of a run with
-/// element failure ([`SolverConfig::for_failure`]): its sequentially linear
+/// The same for the small-strain Marshall and indirect tensile curves with
+/// element failure ([`SolverConfig::for_failure`]): the sequentially linear
 /// curve needs about one solve per event, which the direct solver does with
 /// low-rank corrections of one factorisation (`crate::solver::lowrank`) and
-/// the iterative one with a new PCG solve each. Measured (docs/performance.md,
-/// brittle): 60 486 unknowns, 2636 events in 96 s direct against more than
-/// 900 s iterative; 148 464 unknowns, 81 events in 89 s against 198 s.
-pub const FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS: usize = 150_000;
+/// the iterative one with a new PCG solve each. Counted as the switch counts
+/// (every dof but the pinned ones). Measured (docs/performance.md, brittle):
+/// the 1 mm graded specimen (60 486 free unknowns), 2636 events in 96 s
+/// direct against more than 900 s iterative; the scaled 5 × 10^4 specimen
+/// (150 000 counted, 148 464 free), 81 events in 89 s against 198 s.
+pub const FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS: usize = 160_000;
 /// Default relative residual of the iterative solve (the one at which the
 /// Marshall force agrees with the direct solve to 1e-9; docs/performance.md).
 pub const DEFAULT_RTOL: f64 = 1e-10;
@@ -356,6 +358,8 @@ mod tests {
         assert!(auto.iterative_for(AUTO_ITERATIVE_MIN_UNKNOWNS));
         let failure = auto.for_failure();
         assert!(!failure.iterative_for(FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS - 1));
+        // The measured 5 × 10^4-particle specimen (3 × 50 000 counted) is direct.
+        assert!(!failure.iterative_for(3 * 50_000));
         assert!(failure.iterative_for(FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS));
         // An explicit kind stays as it is.
         for kind in [SolverKind::Direct, SolverKind::Iterative] {

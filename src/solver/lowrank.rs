@@ -7,6 +7,9 @@
 //!
 //! Each column z_e = K₀⁻¹ g_e is one solve, made once while the element
 //! stays in the set; the capacitance matrix is m × m (m changed elements).
+//! A needed column is solved in one block with those of the changes the
+//! caller expects next, kept as spares (at most 64, the oldest dropped) until
+//! they are needed; a new factorisation starts a new `LowRank`.
 //! The failure path ([`crate::marshall::run`]) damages one element per event,
 //! so an event costs two triangular solves instead of an assembly and a
 //! factorisation; the caller refactorises when m reaches its limit and checks
@@ -133,7 +136,13 @@ impl LowRank {
                 .map(|&i| dense(&changes[i].g))
                 .chain(extra.iter().map(|(_, g)| dense(g)))
                 .collect();
-            let mut cols = solve0(&rhs)?.into_iter();
+            let cols = solve0(&rhs)?;
+            assert_eq!(
+                cols.len(),
+                rhs.len(),
+                "solve0 returns one column per right-hand side"
+            );
+            let mut cols = cols.into_iter();
             for &i in &missing {
                 z[i] = cols.next().unwrap_or_default();
             }
