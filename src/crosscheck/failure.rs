@@ -316,6 +316,12 @@ pub fn specimen_check(
         ))
         .into());
     }
+    // Our curve is small-strain with failure (direct up to a larger size):
+    // its memory as `marshall` counts it.
+    let mut small = sc.clone();
+    small.marshall.geometry = crate::marshall::Geometry::SmallStrain;
+    crate::pipeline::check_memory(&small, crate::pipeline::Stage::Marshall)
+        .map_err(crate::pipeline::PipelineError::from)?;
     let case = super::default_case(sc)?;
     let lengths: Vec<f64> = case.network.elements.iter().map(|e| e.length).collect();
     let r = 0.5e-3 * sc.specimen.diameter_mm;
@@ -329,14 +335,9 @@ pub fn specimen_check(
         .collect();
     let name = format!("{} ({} particles)", sc.name, case.network.nodes.len());
     // Our curve is the small-strain one with failure: `marshall`'s solver.
-    failure_check(
-        &name,
-        case,
-        &strengths,
-        fl.events,
-        sc.solver.for_failure(),
-        schedule,
-    )
+    let solver =
+        crate::marshall::curve_solver(sc.solver, true, crate::marshall::Geometry::SmallStrain);
+    failure_check(&name, case, &strengths, fl.events, solver, schedule)
 }
 
 /// The required relative agreement of the forces: 2 u_p / L̄ (u_p our

@@ -7,8 +7,9 @@
 //! unknowns on — a fixed size, never a timing, so a scenario always takes the
 //! same path and gives the same numbers (docs/performance.md has the
 //! measurements behind the switch). Below it the direct solve is faster and
-//! the paper-size results are those of the direct solver. A run with element
-//! failure switches later ([`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`]).
+//! the paper-size results are those of the direct solver. A small-strain
+//! curve with element failure switches later
+//! ([`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`], `crate::marshall::curve_solver`).
 //!
 //! The iterative solver keeps its hierarchy when the matrix changes
 //! ([`LinearSolver::refactor`]: a new tangent, new stiffnesses, a new contact
@@ -50,8 +51,8 @@ pub const MIN_REUSE_LIMIT: usize = 20;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum SolverKind {
-    /// Direct below [`AUTO_ITERATIVE_MIN_UNKNOWNS`] unknowns (with failure:
-    /// [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`]), iterative from there.
+    /// Direct below [`AUTO_ITERATIVE_MIN_UNKNOWNS`] unknowns (a small-strain
+    /// curve with failure: [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`]), iterative from there.
     #[default]
     Auto,
     /// Sparse Cholesky (faer).
@@ -72,7 +73,8 @@ pub struct SolverConfig {
     pub max_iterations: usize,
     /// From this many unknowns on, `kind: auto` solves iteratively (not a
     /// scenario key: [`AUTO_ITERATIVE_MIN_UNKNOWNS`], or
-    /// [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`] with failure).
+    /// [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`] for a small-strain curve with
+    /// failure, `crate::marshall::curve_solver`).
     #[serde(skip, default = "default_auto_min_unknowns")]
     pub auto_min_unknowns: usize,
 }
