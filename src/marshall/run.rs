@@ -555,6 +555,23 @@ fn first_over(ranked: &[(f64, usize)]) -> Option<usize> {
 /// it and the likeliest next ones ([`System::hint`]).
 const COLUMN_BLOCK: usize = 4;
 
+/// An element's g = ∂(elongation)/∂x split into its free part
+/// (equation, value) and its prescribed part (dof, value).
+fn split(dofs: &Dofs, el: &Element) -> (Entries, Entries) {
+    let (mut g, mut fixed) = (Vec::new(), Vec::new());
+    for (node, sign) in [(el.i, -1.0), (el.j, 1.0)] {
+        for a in 0..3 {
+            let d = 3 * node as usize + a;
+            let v = sign * el.normal[a];
+            match dofs.eq[d] {
+                Some(q) => g.push((q, v)),
+                None => fixed.push((d, v)),
+            }
+        }
+    }
+    (g, fixed)
+}
+
 /// An element whose stiffness differs from the factorised one.
 struct Changed {
     change: Change,
@@ -566,12 +583,10 @@ impl System {
     /// Carry the stiffnesses `k` as low-rank corrections of the factorised
     /// ones when few differ (direct solver only); false when it cannot.
     fn set_low_rank(&mut self, els: &[Element], k: &[f64]) -> Result<bool, SolveError> {
-        if !self.tied.is_empty()
-            || self
-                .solver
-                .as_ref()
-                .is_none_or(|sv| sv.stats().kind != "direct")
-        {
+        let Some(sv) = self.solver.as_mut() else {
+            return Ok(false);
+        };
+        if !self.tied.is_empty() || sv.stats().kind != "direct" {
             return Ok(false);
         }
         #[allow(clippy::float_cmp, reason = "which stiffnesses changed at all")]
@@ -581,7 +596,7 @@ impl System {
         }
         let mut changed = Vec::with_capacity(diff.len());
         for &e in &diff {
-            let (g, fixed) = self.split(&els[e]);
+            let (g, fixed) = split(&self.dofs, &els[e]);
             changed.push(Changed {
                 change: Change {
                     key: e,
@@ -595,7 +610,7 @@ impl System {
             .hint
             .iter()
             .filter(|e| diff.binary_search(e).is_err())
-            .map(|&e| (e, self.split(&els[e]).0))
+            .map(|&e| (e, split(&self.dofs, &els[e]).0))
             .collect();
         let n = self.dofs.n_free;
         let free: Vec<Change> = changed
@@ -603,31 +618,11 @@ impl System {
             .filter(|c| !c.change.g.is_empty())
             .map(|c| c.change.clone())
             .collect();
-        let Some(sv) = self.solver.as_mut() else {
-            return Ok(false);
-        };
         self.low
             .set(free, &likely, COLUMN_BLOCK, n, |b| sv.solve_many(b))?;
         self.changed = changed;
         self.k_eff = k.to_vec();
         Ok(true)
-    }
-
-    /// An element's g = ∂(elongation)/∂x split into its free part
-    /// (equation, value) and its prescribed part (dof, value).
-    fn split(&self, el: &Element) -> (Entries, Entries) {
-        let (mut g, mut fixed) = (Vec::new(), Vec::new());
-        for (node, sign) in [(el.i, -1.0), (el.j, 1.0)] {
-            for a in 0..3 {
-                let d = 3 * node as usize + a;
-                let v = sign * el.normal[a];
-                match self.dofs.eq[d] {
-                    Some(q) => g.push((q, v)),
-                    None => fixed.push((d, v)),
-                }
-            }
-        }
-        (g, fixed)
     }
 
     /// The corrected solution satisfies K x = −b on the free dofs to 1e-11

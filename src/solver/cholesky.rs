@@ -264,6 +264,7 @@ impl SpdSolver {
         );
         (0..self.n).map(|i| x[(i, 0)]).collect()
     }
+
     /// Solve K X = B for the columns of B at once: the factor is read once
     /// for all of them (a block of 4 costs about twice one column here, on
     /// the paper's specimen). One column is [`SpdSolver::solve`] itself.

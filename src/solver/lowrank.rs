@@ -143,8 +143,8 @@ impl LowRank {
                 "solve0 returns one column per right-hand side"
             );
             let mut cols = cols.into_iter();
-            for &i in &missing {
-                z[i] = cols.next().unwrap_or_default();
+            for (&i, col) in missing.iter().zip(&mut cols) {
+                z[i] = col;
             }
             for ((key, g), col) in extra.into_iter().zip(cols) {
                 self.spare.push(Spare {
