@@ -543,8 +543,41 @@ fn solve_in_frames(
 }
 
 /// Most changed elements a direct factorisation carries as low-rank
-/// corrections before it is refactorised ([`crate::solver::lowrank`]).
+/// corrections before it is refactorised ([`crate::solver::lowrank`]),
+/// below [`LARGE_WINDOW_MIN_UNKNOWNS`].
 const MAX_LOW_RANK: usize = 48;
+
+/// From this many free unknowns on, a direct factorisation carries
+/// [`LARGE_MAX_LOW_RANK`] changes and solves its columns in blocks of
+/// [`LARGE_COLUMN_BLOCK`] ([`low_rank_window`]).
+const LARGE_WINDOW_MIN_UNKNOWNS: usize = 20_000;
+
+/// [`MAX_LOW_RANK`] from [`LARGE_WINDOW_MIN_UNKNOWNS`] on.
+const LARGE_MAX_LOW_RANK: usize = 96;
+
+/// [`COLUMN_BLOCK`] from [`LARGE_WINDOW_MIN_UNKNOWNS`] on.
+const LARGE_COLUMN_BLOCK: usize = 16;
+
+/// The low-rank window of a direct factorisation of `n_free` unknowns: (most
+/// changed elements carried before it is refactorised, columns solved in one
+/// block). A fixed rule of the size, never a timing, so a run's result does
+/// not depend on the machine. A factorisation costs more solves the larger
+/// the system (its work grows faster than the factor's size) while a
+/// correction costs one pass over the columns held, so large systems carry
+/// more changes; and a block of columns costs little more than one (the
+/// solve reads the factor once), so they solve more spares with each.
+/// Measured (docs/performance.md "Low-rank window"): (48, 4) at paper size
+/// (2802 unknowns, 72 and 96 no clear gain); on the 1 mm graded specimen
+/// (60 486 unknowns, a factorisation ≈ 18 solves) to 0.3 mm, windows of
+/// 24 / 48 / 96 / 192 / 384 took 116 / 94 / 76 / 83 / 100 s, and blocks of
+/// 4 / 8 / 16 / 32 with the window of 96 took 76 / 76 / 67 / 69 s.
+fn low_rank_window(n_free: usize) -> (usize, usize) {
+    if n_free < LARGE_WINDOW_MIN_UNKNOWNS {
+        (MAX_LOW_RANK, COLUMN_BLOCK)
+    } else {
+        (LARGE_MAX_LOW_RANK, LARGE_COLUMN_BLOCK)
+    }
+}
 
 /// The first of `ranked` elements if it is over its strength (f/f_i > OVER).
 fn first_over(ranked: &[(f64, usize)]) -> Option<usize> {
@@ -552,7 +585,8 @@ fn first_over(ranked: &[(f64, usize)]) -> Option<usize> {
 }
 
 /// Columns solved in one block when a changed element needs its column:
-/// it and the likeliest next ones ([`System::hint`]).
+/// it and the likeliest next ones ([`System::hint`]), below
+/// [`LARGE_WINDOW_MIN_UNKNOWNS`].
 const COLUMN_BLOCK: usize = 4;
 
 /// An element's g = ∂(elongation)/∂x split into its free part
@@ -591,7 +625,8 @@ impl System {
         }
         #[allow(clippy::float_cmp, reason = "which stiffnesses changed at all")]
         let diff: Vec<usize> = (0..els.len()).filter(|&e| k[e] != self.k[e]).collect();
-        if diff.len() > MAX_LOW_RANK {
+        let (window, block) = low_rank_window(self.dofs.n_free);
+        if diff.len() > window {
             return Ok(false);
         }
         let mut changed = Vec::with_capacity(diff.len());
@@ -619,7 +654,7 @@ impl System {
             .map(|c| c.change.clone())
             .collect();
         self.low
-            .set(free, &likely, COLUMN_BLOCK, n, |b| sv.solve_many(b))?;
+            .set(free, &likely, block, n, |b| sv.solve_many(b))?;
         self.changed = changed;
         self.k_eff = k.to_vec();
         Ok(true)
@@ -1064,6 +1099,13 @@ impl Stepper<'_, '_> {
         if let Some(s) = self.sys.as_mut() {
             s.hint = elements;
         }
+    }
+
+    /// Columns the current system solves in one block ([`low_rank_window`]).
+    fn column_block(&self) -> usize {
+        self.sys
+            .as_ref()
+            .map_or(COLUMN_BLOCK, |s| low_rank_window(s.dofs.n_free).1)
     }
 }
 
@@ -1862,7 +1904,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
-            let mut top = dm.ranked(&state.f, COLUMN_BLOCK + 1);
+            let block = st.column_block();
+            let mut top = dm.ranked(&state.f, block + 1);
             while let Some(e) = next {
                 st.hint(top.iter().map(|t| t.1).collect());
                 dm.event(e, curve.u.len(), h, &state.f);
@@ -1872,7 +1915,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                     dissipated += before - after;
                     energy = Some(after);
                 }
-                top = dm.ranked(&state.f, COLUMN_BLOCK + 1);
+                top = dm.ranked(&state.f, block + 1);
                 next = first_over(&top);
             }
             dm.trace.release += dissipated;
@@ -2194,3 +2237,25 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
 
 /// Most Newton iterations of one co-rotational solve.
 const NEWTON_ITERATIONS: usize = 50;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_low_rank_window_is_a_rule_of_the_size() {
+        // Paper size (2802 free unknowns) keeps the window it was measured with.
+        assert_eq!(low_rank_window(2802), (MAX_LOW_RANK, COLUMN_BLOCK));
+        assert_eq!(
+            low_rank_window(LARGE_WINDOW_MIN_UNKNOWNS - 1),
+            (MAX_LOW_RANK, COLUMN_BLOCK)
+        );
+        // The 1 mm graded specimen (60 486) carries more, in larger blocks.
+        assert_eq!(
+            low_rank_window(60_486),
+            (LARGE_MAX_LOW_RANK, LARGE_COLUMN_BLOCK)
+        );
+        // Spares of a block fit in what a LowRank keeps.
+        const { assert!(LARGE_COLUMN_BLOCK < crate::solver::lowrank::MAX_SPARE) };
+    }
+}
