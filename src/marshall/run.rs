@@ -558,6 +558,9 @@ const LARGE_MAX_LOW_RANK: usize = 96;
 /// [`COLUMN_BLOCK`] from [`LARGE_WINDOW_MIN_UNKNOWNS`] on.
 const LARGE_COLUMN_BLOCK: usize = 16;
 
+// The spares of a block (all but the needed column) fit in what a LowRank keeps.
+const _: () = assert!(LARGE_COLUMN_BLOCK < crate::solver::lowrank::MAX_SPARE);
+
 /// The low-rank window of a direct factorisation of `n_free` unknowns: (most
 /// changed elements carried before it is refactorised, columns solved in one
 /// block). A fixed rule of the size, never a timing, so a run's result does
@@ -568,9 +571,10 @@ const LARGE_COLUMN_BLOCK: usize = 16;
 /// solve reads the factor once), so they solve more spares with each.
 /// Measured (docs/performance.md "Low-rank window"): (48, 4) at paper size
 /// (2802 unknowns, 72 and 96 no clear gain); on the 1 mm graded specimen
-/// (60 486 unknowns, a factorisation ≈ 18 solves) to 0.3 mm, windows of
-/// 24 / 48 / 96 / 192 / 384 took 116 / 94 / 76 / 83 / 100 s, and blocks of
-/// 4 / 8 / 16 / 32 with the window of 96 took 76 / 76 / 67 / 69 s.
+/// (60 486 unknowns, a factorisation ≈ 20 solves) to 0.3 mm, windows of
+/// 24 / 48 / 96 / 192 / 384 took 116 / 88–94 / 76 / 83 / 100 s, and blocks of
+/// 4 / 8 / 16 / 32 with the window of 96 took 76 / 76 / 67 / 69 s (one run
+/// each; the 48 / 4 case 88–94 s in three).
 fn low_rank_window(n_free: usize) -> (usize, usize) {
     if n_free < LARGE_WINDOW_MIN_UNKNOWNS {
         (MAX_LOW_RANK, COLUMN_BLOCK)
@@ -1904,8 +1908,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
-            let block = st.column_block();
-            let mut top = dm.ranked(&state.f, block + 1);
+            let mut top = dm.ranked(&state.f, st.column_block() + 1);
             while let Some(e) = next {
                 st.hint(top.iter().map(|t| t.1).collect());
                 dm.event(e, curve.u.len(), h, &state.f);
@@ -1915,7 +1918,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                     dissipated += before - after;
                     energy = Some(after);
                 }
-                top = dm.ranked(&state.f, block + 1);
+                top = dm.ranked(&state.f, st.column_block() + 1);
                 next = first_over(&top);
             }
             dm.trace.release += dissipated;
@@ -2255,7 +2258,9 @@ mod tests {
             low_rank_window(60_486),
             (LARGE_MAX_LOW_RANK, LARGE_COLUMN_BLOCK)
         );
-        // Spares of a block fit in what a LowRank keeps.
-        const { assert!(LARGE_COLUMN_BLOCK < crate::solver::lowrank::MAX_SPARE) };
+        assert_eq!(
+            low_rank_window(LARGE_WINDOW_MIN_UNKNOWNS),
+            (LARGE_MAX_LOW_RANK, LARGE_COLUMN_BLOCK)
+        );
     }
 }

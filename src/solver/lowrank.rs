@@ -48,7 +48,7 @@ struct Spare {
 }
 
 /// Most spare columns held (the oldest go first).
-pub const MAX_SPARE: usize = 64;
+pub(crate) const MAX_SPARE: usize = 64;
 
 impl LowRank {
     /// No change.
