@@ -569,12 +569,9 @@ const _: () = assert!(LARGE_COLUMN_BLOCK < crate::solver::lowrank::MAX_SPARE);
 /// correction costs one pass over the columns held, so large systems carry
 /// more changes; and a block of columns costs little more than one (the
 /// solve reads the factor once), so they solve more spares with each.
-/// Measured (docs/performance.md "Low-rank window"): (48, 4) at paper size
-/// (2802 unknowns, 72 and 96 no clear gain); on the 1 mm graded specimen
-/// (60 486 unknowns, a factorisation ≈ 20 solves) to 0.3 mm, windows of
-/// 24 / 48 / 96 / 192 / 384 took 116 / 88–94 / 76 / 83 / 100 s, and blocks of
-/// 4 / 8 / 16 / 32 with the window of 96 took 76 / 76 / 67 / 69 s (one run
-/// each; the 48 / 4 case 88–94 s in three).
+/// Both settings and the sweep they were chosen from are measured in
+/// docs/performance.md ("Column blocks" at paper size, "Low-rank window" on
+/// the 1 mm graded specimen).
 fn low_rank_window(n_free: usize) -> (usize, usize) {
     if n_free < LARGE_WINDOW_MIN_UNKNOWNS {
         (MAX_LOW_RANK, COLUMN_BLOCK)
