@@ -52,6 +52,7 @@ use crate::network::{Element, Network};
 use crate::solver::amg::rigid_body_modes;
 use crate::solver::element::resisting;
 use crate::solver::lowrank::{Change, Entries, LowRank};
+use crate::solver::par::map_indexed;
 use crate::solver::viscoelastic::{History, Relaxation};
 use crate::solver::{
     Dofs, Frame, LinearSolver, SolveError, SolveStats, SolverConfig, Triplets, assemble,
@@ -580,6 +581,36 @@ fn low_rank_window(n_free: usize) -> (usize, usize) {
     }
 }
 
+/// The `k` largest of `ratio(e)` over e < n (`None` and NaN left out),
+/// (ratio, e), largest first and of equal ones the first e. Each part of
+/// [`crate::solver::par::ranges`] keeps its own first k, then they are merged
+/// (a stable sort keeps the parts' order among equal ratios): the same list
+/// as one sequential pass for any thread count.
+fn top_ratios<F>(n: usize, k: usize, ratio: F) -> Vec<(f64, usize)>
+where
+    F: Fn(usize) -> Option<f64> + Sync,
+{
+    let parts = crate::solver::par::ranges(n);
+    let tops = crate::solver::par::map_parts(&parts, |range| {
+        let mut top: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+        for e in range {
+            let Some(r) = ratio(e).filter(|r| !r.is_nan()) else {
+                continue;
+            };
+            if top.len() < k || top.last().is_some_and(|l| r > l.0) {
+                let at = top.partition_point(|t| t.0 >= r);
+                top.insert(at, (r, e));
+                top.truncate(k);
+            }
+        }
+        top
+    });
+    let mut top: Vec<(f64, usize)> = tops.into_iter().flatten().collect();
+    top.sort_by(|a, b| b.0.total_cmp(&a.0));
+    top.truncate(k);
+    top
+}
+
 /// The first of `ranked` elements if it is over its strength (f/f_i > OVER).
 fn first_over(ranked: &[(f64, usize)]) -> Option<usize> {
     ranked.first().filter(|t| t.0 > OVER).map(|t| t.1)
@@ -670,11 +701,7 @@ impl System {
                 full[d] = xf[*q];
             }
         }
-        let f: Vec<f64> = els
-            .iter()
-            .zip(k)
-            .map(|(e, k)| k * e.elongation(&full))
-            .collect();
+        let f = map_indexed(els.len().min(k.len()), |e| k[e] * els[e].elongation(&full));
         let scale = f.iter().map(|v| v * v).sum::<f64>().sqrt()
             + self
                 .dofs
@@ -931,17 +958,16 @@ fn element_forces(
 ) -> Vec<f64> {
     let els = &p.network.elements;
     match p.formulation {
-        Formulation::Hereditary => (0..els.len())
-            .map(|k| {
+        Formulation::Hereditary => {
+            let relaxation = &p.relaxation;
+            map_indexed(els.len(), |k| {
                 let eps = els[k].elongation(u_new);
-                kappa[k] * hist[k].peek(&p.relaxation, decay, eps)
+                kappa[k] * hist[k].peek(relaxation, decay, eps)
             })
-            .collect(),
-        Formulation::Secant => els
-            .iter()
-            .zip(k_now)
-            .map(|(e, k)| k * e.elongation(u_new))
-            .collect(),
+        }
+        Formulation::Secant => map_indexed(els.len().min(k_now.len()), |e| {
+            k_now[e] * els[e].elongation(u_new)
+        }),
     }
 }
 
@@ -1230,9 +1256,10 @@ impl Stepper<'_, '_> {
         // History part of the element forces (Δε = 0) as a resisting force.
         let b = match p.formulation {
             Formulation::Hereditary => {
-                let g: Vec<f64> = (0..els.len())
-                    .map(|k| self.kappa[k] * hist[k].peek(&p.relaxation, &self.decay, hist[k].eps))
-                    .collect();
+                let (relaxation, kappa, decay) = (&p.relaxation, &self.kappa, &self.decay);
+                let g = map_indexed(els.len(), |k| {
+                    kappa[k] * hist[k].peek(relaxation, decay, hist[k].eps)
+                });
                 resisting(els, &damaged(g), n_nodes)
             }
             Formulation::Secant => vec![0.0; 3 * n_nodes],
@@ -1567,21 +1594,9 @@ impl Damage {
     /// The `k` elements in tension nearest their strength, (f/f_i, element),
     /// nearest first (of equal ones the first): the likeliest next events.
     fn ranked(&self, f: &[f64], k: usize) -> Vec<(f64, usize)> {
-        let mut top: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
-        for (e, (&fe, b)) in f.iter().zip(&self.bonds).enumerate() {
-            if fe > 0.0 {
-                let ratio = fe / b.strength(self.stage[e]);
-                if ratio.is_nan() {
-                    continue;
-                }
-                if top.len() < k || top.last().is_some_and(|l| ratio > l.0) {
-                    let at = top.partition_point(|t| t.0 >= ratio);
-                    top.insert(at, (ratio, e));
-                    top.truncate(k);
-                }
-            }
-        }
-        top
+        top_ratios(f.len().min(self.bonds.len()), k, |e| {
+            (f[e] > 0.0).then(|| f[e] / self.bonds[e].strength(self.stage[e]))
+        })
     }
 
     /// Every element over its strength other than `but`, most critical first.
@@ -2241,6 +2256,22 @@ const NEWTON_ITERATIONS: usize = 50;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_ranking_in_parts_is_the_sequential_one() {
+        // 50 000 ratios with many ties (13 distinct values) and gaps: the
+        // parts' merge gives the list of one sequential pass, ties by index.
+        let n = 50_000;
+        let ratio = |e: usize| (e % 7 != 3).then(|| ((e * 7919) % 13) as f64 * 0.25);
+        assert!(crate::solver::par::ranges(n).len() > 1);
+        for k in [1, 5, 17, 200] {
+            let mut seq: Vec<(f64, usize)> =
+                (0..n).filter_map(|e| ratio(e).map(|r| (r, e))).collect();
+            seq.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            seq.truncate(k);
+            assert_eq!(top_ratios(n, k, ratio), seq, "k = {k}");
+        }
+    }
 
     #[test]
     fn the_low_rank_window_is_a_rule_of_the_size() {

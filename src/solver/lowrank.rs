@@ -219,11 +219,8 @@ impl LowRank {
             return None;
         }
         let mut y = y0.to_vec();
-        for (&i, &gm) in cols.iter().zip(&gamma) {
-            for (yi, zi) in y.iter_mut().zip(&self.z[i]) {
-                *yi += gm * zi;
-            }
-        }
+        let z: Vec<&[f64]> = cols.iter().map(|&i| self.z[i].as_slice()).collect();
+        super::par::add_columns(&mut y, &gamma, &z);
         Some(y)
     }
 
@@ -251,12 +248,10 @@ impl LowRank {
             .collect();
         let mut w: Vec<f64> = (0..m).map(|a| dot(&self.changes[a].g, &y)).collect();
         dense_solve(&mut s, &mut w)?;
-        for (b, zb) in self.z.iter().enumerate() {
-            let wb = w[b];
-            for (yi, zi) in y.iter_mut().zip(zb) {
-                *yi -= wb * zi;
-            }
-        }
+        // y −= w_b z_b as y += (−w_b) z_b: the same rounding.
+        let minus: Vec<f64> = w.iter().map(|v| -v).collect();
+        let z: Vec<&[f64]> = self.z.iter().map(Vec::as_slice).collect();
+        super::par::add_columns(&mut y, &minus, &z);
         y.iter().all(|v| v.is_finite()).then_some(y)
     }
 }

@@ -119,3 +119,92 @@ where
     each(items, |(r, slot)| *slot = Some(f(r)));
     slots.into_iter().flatten().collect()
 }
+
+/// Items (elements, rows) per part of [`ranges`] at least: a pass over fewer
+/// stays on the calling thread (one part), so the paper-size specimen's
+/// passes spawn nothing.
+pub const ITEMS_PER_PART: usize = 4096;
+
+/// Consecutive ranges of about equal length covering `0..n`, of at least
+/// [`ITEMS_PER_PART`] items each and at most [`MAX_CHUNKS`] of them: fixed
+/// by `n` alone, never by the number of threads.
+pub fn ranges(n: usize) -> Vec<Range<usize>> {
+    let c = (n / ITEMS_PER_PART).clamp(1, MAX_CHUNKS);
+    (0..c).map(|k| k * n / c..(k + 1) * n / c).collect()
+}
+
+/// `[f(0), …, f(n − 1)]`, the parts of [`ranges`] in parallel: each value
+/// is `f(i)` itself, so the vector is the sequential one for any thread
+/// count.
+pub fn map_indexed<F>(n: usize, f: F) -> Vec<f64>
+where
+    F: Fn(usize) -> f64 + Sync,
+{
+    let mut out = vec![0.0; n];
+    for_parts(&mut out, ranges(n), |rows, slice| {
+        for (i, o) in rows.zip(slice) {
+            *o = f(i);
+        }
+    });
+    out
+}
+
+/// `y += Σ_b c_b z_b`, column by column in order, the rows in the parts of
+/// [`ranges`] in parallel: every entry gets the same operations in the same order as in
+/// one sequential pass, so the result does not depend on the thread count.
+pub fn add_columns(y: &mut [f64], c: &[f64], z: &[&[f64]]) {
+    let parts = ranges(y.len());
+    for_parts(y, parts, |rows, slice| {
+        for (&cb, zb) in c.iter().zip(z) {
+            for (yi, zi) in slice.iter_mut().zip(zb.get(rows.clone()).unwrap_or(&[])) {
+                *yi += cb * zi;
+            }
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_cover_the_items_by_size_alone() {
+        assert_eq!(ranges(4812), vec![0..4812], "paper size: one part");
+        for n in [0, 1, 4095, 4096, 60_486, 97_719, 10_000_000] {
+            let r = ranges(n);
+            assert!(r.len() <= MAX_CHUNKS);
+            assert_eq!(r.first().map_or(0, |p| p.start), 0);
+            assert_eq!(r.last().map_or(0, |p| p.end), n);
+            assert!(r.windows(2).all(|w| w[0].end == w[1].start));
+        }
+    }
+
+    #[test]
+    fn parallel_passes_are_the_sequential_ones_bit_for_bit() {
+        let n = 60_486;
+        let x: Vec<f64> = (0..n)
+            .map(|i| ((i * 7919) % 1009) as f64 / 7.0 - 70.0)
+            .collect();
+        let f = |i: usize| x[i].sin() * 1e-3 + x[(i + 1) % n];
+        let seq: Vec<f64> = (0..n).map(f).collect();
+        assert_eq!(map_indexed(n, f), seq);
+        let z: Vec<Vec<f64>> = (0..5)
+            .map(|b| (0..n).map(|i| x[(i * (b + 3)) % n] / 3.0).collect())
+            .collect();
+        let c = [0.7, -1.3, 0.0, 1e-9, -2.5];
+        let mut want = x.clone();
+        for (cb, zb) in c.iter().zip(&z) {
+            for (w, zi) in want.iter_mut().zip(zb) {
+                *w += cb * zi;
+            }
+        }
+        let mut got = x.clone();
+        let cols: Vec<&[f64]> = z.iter().map(Vec::as_slice).collect();
+        add_columns(&mut got, &c, &cols);
+        assert!(
+            got.iter()
+                .zip(&want)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+    }
+}
