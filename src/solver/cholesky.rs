@@ -1,12 +1,11 @@
 //! Sparse symmetric positive definite solves with faer's supernodal Cholesky.
 //!
 //! Fill-reducing ordering: approximate minimum degree (faer's default); for
-//! systems of more than [`ND_MIN_UNKNOWNS`] unknowns nested dissection
-//! ([`super::ordering`]) is analysed too and the ordering with the smaller
-//! factor is kept (the strategy of CHOLMOD, which tries METIS after AMD). On
-//! the scaled specimens this keeps AMD up to a few thousand nodes and picks
-//! nested dissection at 10^4 (factor 10 % smaller) and 10^5 nodes (30 %
-//! smaller, numeric factorisation 1.9× faster; docs/performance.md).
+//! systems of more than [`ND_MIN_UNKNOWNS`] unknowns nested dissection by
+//! METIS ([`super::metis`]) and by level structures ([`super::ordering`])
+//! are analysed too and the ordering with the smallest factor is kept (the
+//! strategy of CHOLMOD, which tries METIS after AMD). Measured factors are in
+//! docs/performance.md ("Fill-reducing ordering").
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
@@ -25,6 +24,8 @@ pub enum Ordering {
     Amd,
     /// Nested dissection by level structures.
     NestedDissection,
+    /// Nested dissection by METIS ([`super::metis`]).
+    Metis,
 }
 
 /// Why a system could not be solved.
@@ -155,8 +156,9 @@ fn faer_err(e: impl std::fmt::Debug) -> SolveError {
     SolveError::Faer(format!("{e:?}"))
 }
 
-/// Symbolic analysis under AMD, and under nested dissection for large systems;
-/// the one with fewer factor entries wins (ties: AMD).
+/// Symbolic analysis under AMD, and for large systems under METIS's and the
+/// level-structure nested dissection too; the one with the fewest factor
+/// entries wins (ties: the earlier of AMD, METIS, level structures).
 fn analyse(
     n: usize,
     lower: &[(usize, usize, f64)],
@@ -172,24 +174,33 @@ fn analyse(
     if n <= ND_MIN_UNKNOWNS {
         return Ok((amd, Ordering::Amd));
     }
-    let fwd = super::ordering::nested_dissection(&super::ordering::Graph::from_lower(n, lower));
-    let mut inv = vec![0usize; n];
-    for (k, &v) in fwd.iter().enumerate() {
-        inv[v] = k;
+    let graph = super::ordering::Graph::from_lower(n, lower);
+    let custom = |fwd: &[usize]| {
+        let mut inv = vec![0usize; n];
+        for (k, &v) in fwd.iter().enumerate() {
+            inv[v] = k;
+        }
+        let perm = faer::perm::PermRef::new_checked(fwd, &inv, n);
+        factorize_symbolic_cholesky(
+            m.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Custom(perm),
+            Default::default(),
+        )
+        .map_err(faer_err)
+    };
+    let mut best = (amd, Ordering::Amd);
+    if let Some(fwd) = super::metis::node_nd(&graph) {
+        let metis = custom(&fwd)?;
+        if metis.len_val() < best.0.len_val() {
+            best = (metis, Ordering::Metis);
+        }
     }
-    let perm = faer::perm::PermRef::new_checked(&fwd, &inv, n);
-    let nd = factorize_symbolic_cholesky(
-        m.symbolic(),
-        Side::Lower,
-        SymmetricOrdering::Custom(perm),
-        Default::default(),
-    )
-    .map_err(faer_err)?;
-    Ok(if nd.len_val() < amd.len_val() {
-        (nd, Ordering::NestedDissection)
-    } else {
-        (amd, Ordering::Amd)
-    })
+    let nd = custom(&super::ordering::nested_dissection(&graph))?;
+    if nd.len_val() < best.0.len_val() {
+        best = (nd, Ordering::NestedDissection);
+    }
+    Ok(best)
 }
 
 impl SpdSolver {

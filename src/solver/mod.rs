@@ -1,7 +1,7 @@
 //! Linear algebra of the network: sparse assembly of Eqn (5) blocks and a
 //! sparse supernodal Cholesky (faer) that keeps its symbolic factorisation
 //! for reuse across steps, with an AMD or nested-dissection ordering
-//! ([`ordering`]). faer is built without rayon and called with `Par::Seq`,
+//! ([`metis`], [`ordering`]). faer is built without rayon and called with `Par::Seq`,
 //! so every solve is sequential and bit-reproducible. [`element`] is the
 //! connection element (Eqn 5) the network builds and the solver assembles; the
 //! solver imports nothing from the modules above it (but the range error
@@ -19,6 +19,7 @@ pub mod element;
 pub mod linear;
 pub mod lobpcg;
 pub mod lowrank;
+pub mod metis;
 pub mod ordering;
 pub mod par;
 pub mod pcg;
