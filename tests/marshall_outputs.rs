@@ -5,9 +5,11 @@
 //!
 //! Threads: faer is built without its `rayon` feature (no rayon in
 //! Cargo.lock) and called with `Par::Seq` (src/solver/cholesky.rs); the only
-//! threads are those of the iterative solver's fixed-chunk products and
-//! sweeps (src/solver/par.rs), whose outputs do not depend on the thread
-//! count (`tests/solver_iterative_agrees.rs::outputs_do_not_depend_on_the_thread_count`);
+//! threads are those of src/solver/par.rs: the iterative solver's fixed-chunk
+//! products and sweeps, whose outputs do not depend on the thread count
+//! (`tests/solver_iterative_agrees.rs::outputs_do_not_depend_on_the_thread_count`),
+//! and the failure path's element passes above 4096 items, compared with
+//! their sequential loops bit for bit by the unit tests of src/solver/par.rs;
 //! `threads_only_in_the_fixed_chunk_module` keeps it so. Across CPUs the bytes differ in
 //! the last bits of the forces (faer's run-time SIMD dispatch, docs/model.md
 //! "Determinism"); on one machine they are identical, as tested here.

@@ -606,7 +606,8 @@ where
         top
     });
     let mut top: Vec<(f64, usize)> = tops.into_iter().flatten().collect();
-    top.sort_by(|a, b| b.0.total_cmp(&a.0));
+    // The parts' comparison (NaN is left out, so partial_cmp is total here).
+    top.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap_or(std::cmp::Ordering::Equal));
     top.truncate(k);
     top
 }

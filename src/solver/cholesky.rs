@@ -189,16 +189,17 @@ fn analyse(
         )
         .map_err(faer_err)
     };
+    // A candidate faer cannot analyse is left out (AMD stays).
     let mut best = (amd, Ordering::Amd);
-    if let Some(fwd) = super::metis::node_nd(&graph) {
-        let metis = custom(&fwd)?;
+    if let Some(Ok(metis)) = super::metis::node_nd(&graph).map(|fwd| custom(&fwd)) {
         if metis.len_val() < best.0.len_val() {
             best = (metis, Ordering::Metis);
         }
     }
-    let nd = custom(&super::ordering::nested_dissection(&graph))?;
-    if nd.len_val() < best.0.len_val() {
-        best = (nd, Ordering::NestedDissection);
+    if let Ok(nd) = custom(&super::ordering::nested_dissection(&graph)) {
+        if nd.len_val() < best.0.len_val() {
+            best = (nd, Ordering::NestedDissection);
+        }
     }
     Ok(best)
 }

@@ -2,9 +2,13 @@
 //! with refinement; Karypis & Kumar, *SIAM J. Sci. Comput.* 20(1):359–392,
 //! 1998), the fill-reducing ordering CHOLMOD tries after AMD. One of the
 //! orderings [`super::cholesky`] analyses for large systems; it keeps the
-//! one with the smallest factor. Deterministic: METIS's own random number
-//! generator is seeded with [`SEED`], so the same graph gives the same
-//! ordering on every run and machine.
+//! one with the smallest factor. Deterministic on one platform: METIS's
+//! random numbers come from the C library's `rand`, seeded with [`SEED`] at
+//! each call, so the same graph gives the same ordering on every run with
+//! the same C library (another C library may give another ordering, and so
+//! another rounding of the factor). That generator and the signal handlers
+//! METIS installs during a call are process-wide, so calls are serialised
+//! by a lock.
 //!
 //! The one place of the crate that calls C: the graph is copied into
 //! METIS's 32-bit index arrays (a graph too large for them is `None`, the
@@ -23,6 +27,10 @@ use metis_sys::{
 
 /// Seed of METIS's random number generator.
 pub const SEED: idx_t = 1;
+
+/// Serialises the calls into METIS (its random state and signal handlers
+/// are process-wide).
+static METIS: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// The elimination order (position → vertex) METIS's nested dissection gives
 /// `g`; `None` when the graph does not fit METIS's 32-bit indices or METIS
@@ -46,9 +54,15 @@ pub fn node_nd(g: &Graph) -> Option<Vec<usize>> {
     let mut options: [idx_t; METIS_NOPTIONS as usize] = [0; METIS_NOPTIONS as usize];
     let mut perm: Vec<idx_t> = vec![0; n];
     let mut iperm: Vec<idx_t> = vec![0; n];
+    let _only = METIS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     // SAFETY: `options` has the METIS_NOPTIONS entries METIS fills; xadj has
-    // n + 1 entries and adjncy xadj[n] (a CSR graph without self loops, as
-    // `Graph` is), vwgt may be null, perm and iperm have n entries each.
+    // n + 1 entries and adjncy xadj[n] (a symmetric CSR graph without self
+    // loops or repeats, as `Graph` is; METIS only reads them), vwgt may be
+    // null, perm and iperm have n entries each. The lock above keeps other
+    // threads of this crate out of METIS while it holds the process's
+    // SIGABRT/SIGTERM handlers.
     let status = unsafe {
         METIS_SetDefaultOptions(options.as_mut_ptr());
         options[moptions_et_METIS_OPTION_NUMBERING as usize] = 0;

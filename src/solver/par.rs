@@ -156,7 +156,9 @@ pub fn add_columns(y: &mut [f64], c: &[f64], z: &[&[f64]]) {
     let parts = ranges(y.len());
     for_parts(y, parts, |rows, slice| {
         for (&cb, zb) in c.iter().zip(z) {
-            for (yi, zi) in slice.iter_mut().zip(zb.get(rows.clone()).unwrap_or(&[])) {
+            // A column shorter than y updates its prefix, as a zip would.
+            let end = rows.end.min(zb.len());
+            for (yi, zi) in slice.iter_mut().zip(&zb[rows.start.min(end)..end]) {
                 *yi += cb * zi;
             }
         }
@@ -187,7 +189,13 @@ mod tests {
             .collect();
         let f = |i: usize| x[i].sin() * 1e-3 + x[(i + 1) % n];
         let seq: Vec<f64> = (0..n).map(f).collect();
-        assert_eq!(map_indexed(n, f), seq);
+        let got = map_indexed(n, f);
+        assert!(
+            got.iter()
+                .zip(&seq)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+        assert_eq!(got.len(), n);
         let z: Vec<Vec<f64>> = (0..5)
             .map(|b| (0..n).map(|i| x[(i * (b + 3)) % n] / 3.0).collect())
             .collect();
