@@ -43,6 +43,17 @@ fn failure_gives_a_peak_a_drop_and_the_marshall_values() {
         assert_eq!(o.summary.peak_force_kn, Some(f.peak_force_kn));
         assert_eq!(o.summary.flow_mm, Some(f.flow_mm));
         assert_eq!(f.first_broken.len(), 10);
+        // Elements broken over time, at the damage series' frames (≤ 21):
+        // time and displacement rising, the count never falling, the last
+        // frame the end of the curve.
+        let series = &f.broken_over_time;
+        assert!(series.len() >= 2 && series.len() <= 21, "{law}: {series:?}");
+        for w in series.windows(2) {
+            assert!(w[1][0] > w[0][0] && w[1][1] >= w[0][1] && w[1][2] >= w[0][2]);
+        }
+        let end = series.last().unwrap();
+        assert_eq!(end[2].to_bits(), f64::from(f.broken_elements).to_bits());
+        assert!(rel(end[1], f.end_displacement_mm) < 1e-12);
         let first = bare.curve.failure.as_ref().unwrap().events[0].point as usize;
         assert!(first > 1, "{law}: the first event at point {first}");
         for k in 1..first {
@@ -81,12 +92,21 @@ fn energy_balance_on_the_specimen() {
     // events) equals the elastic energy Σ f²/(2 k s) plus the energy the
     // events released (1e-9); at the end the stored energy equals ½ F u
     // (Clapeyron with the bands' prescribed dofs; 1e-9).
-    for law in ["brittle", "linear_softening"] {
+    // Both event rules (all_over: every element over its strength in one
+    // event, then a re-solve).
+    for (law, rule) in [
+        ("brittle", "most_critical"),
+        ("linear_softening", "most_critical"),
+        ("brittle", "all_over"),
+        ("linear_softening", "all_over"),
+    ] {
         let o = run(&[
             &format!("failure.law={law}"),
+            &format!("failure.events={rule}"),
             "marshall.modulus=table2",
             "failure.stone_contact=false",
         ]);
+        let law = format!("{law}, {rule}");
         let f = o.summary.failure.as_ref().unwrap();
         let balance = f.energy_balance.expect("rate-independent: a balance");
         assert!(balance < 1e-9, "{law}: |W − U − D|/W = {balance}");
@@ -98,7 +118,7 @@ fn energy_balance_on_the_specimen() {
             0.5 * force * u
         );
         assert!(f.dissipated_j.unwrap() > 0.0);
-        if law == "linear_softening" {
+        if law.starts_with("linear_softening") {
             // The events release at least what the broken elements' own
             // laws dissipate (G_f A each), more by the drops' give-back.
             assert!(f.dissipated_j.unwrap() >= f.fracture_energy_of_broken_j.unwrap());
@@ -109,31 +129,55 @@ fn energy_balance_on_the_specimen() {
 #[test]
 fn rate_independent_events_do_not_depend_on_the_step() {
     // Each event is found exactly (the step is cut there): the same peak,
-    // flow, events and breaking order at 95, 190 and 380 steps.
-    let runs: Vec<Outcome> = [95, 190, 380]
-        .iter()
-        .map(|n| {
-            run(&[
-                "failure.law=brittle",
-                "marshall.modulus=table2",
-                "failure.stone_contact=false",
-                &format!("marshall.steps={n}"),
-            ])
-        })
-        .collect();
-    let f0 = runs[0].summary.failure.as_ref().unwrap();
-    for o in &runs[1..] {
-        let f = o.summary.failure.as_ref().unwrap();
-        assert!(
-            rel(f.peak_force_kn, f0.peak_force_kn) < 1e-9,
-            "{} vs {}",
-            f.peak_force_kn,
-            f0.peak_force_kn
-        );
-        assert!(rel(f.flow_mm, f0.flow_mm) < 1e-9);
-        assert_eq!(f.first_broken, f0.first_broken);
-        assert_eq!(f.broken_at_peak, f0.broken_at_peak);
+    // flow, events and breaking order at 95, 190 and 380 steps, with either
+    // event rule (all_over cuts the step at the first crossing too).
+    for rule in ["most_critical", "all_over"] {
+        let runs: Vec<Outcome> = [95, 190, 380]
+            .iter()
+            .map(|n| {
+                run(&[
+                    "failure.law=brittle",
+                    &format!("failure.events={rule}"),
+                    "marshall.modulus=table2",
+                    "failure.stone_contact=false",
+                    &format!("marshall.steps={n}"),
+                ])
+            })
+            .collect();
+        let f0 = runs[0].summary.failure.as_ref().unwrap();
+        for o in &runs[1..] {
+            let f = o.summary.failure.as_ref().unwrap();
+            assert!(
+                rel(f.peak_force_kn, f0.peak_force_kn) < 1e-9,
+                "{rule}: {} vs {}",
+                f.peak_force_kn,
+                f0.peak_force_kn
+            );
+            assert!(rel(f.flow_mm, f0.flow_mm) < 1e-9, "{rule}");
+            assert_eq!(f.first_broken, f0.first_broken, "{rule}");
+            assert_eq!(f.broken_at_peak, f0.broken_at_peak, "{rule}");
+        }
     }
+}
+
+#[test]
+fn stability_is_corrected_for_the_specimen_height() {
+    // MS-2 Table 5.1 (after ASTM D1559): a 101.6 mm specimen of 60.3 mm
+    // height has the ratio 1.09, so stability = 1.09 × the peak; at
+    // 63.5 mm (the canonical specimen) 1.00 (the first test). The ratio is
+    // interpolated linearly between the table's rows (unit test in
+    // src/marshall/summary.rs).
+    let o = run(&[
+        "failure.law=brittle",
+        "specimen.height_mm=60.3",
+        "specimen.particles=961",
+    ]);
+    let f = o.summary.failure.as_ref().unwrap();
+    let ratio = f.height_correlation_ratio.unwrap();
+    assert!((ratio - 1.09).abs() < 1e-12, "{ratio}");
+    assert!(rel(f.stability_kn, ratio * f.peak_force_kn) < 1e-15);
+    assert!(f.stability_kn > f.peak_force_kn);
+    assert!(rel(f.quotient_kn_per_mm, f.stability_kn / f.flow_mm) < 1e-15);
 }
 
 #[test]

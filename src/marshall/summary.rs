@@ -73,6 +73,11 @@ pub struct FailureSummary {
     pub damaged_elements: u32,
     /// Elements broken at the peak.
     pub broken_at_peak: u32,
+    /// Elements broken over time: `[t_s, displacement_mm, broken]` at each
+    /// frame of the damage series (damage_frames.csv: at most
+    /// [`crate::failure::FRAMES`] + 1, evenly spaced in steps, the last the
+    /// end of the curve); curve.csv has the count at every curve point.
+    pub broken_over_time: Vec<[f64; 3]>,
     /// Events (one element advanced one tooth each).
     pub events: usize,
     /// The first (up to) 10 elements to break, in order.
@@ -225,6 +230,18 @@ pub fn add_failure(
         broken_elements: tr.broken.last().copied().unwrap_or(0),
         damaged_elements: tr.damaged.last().copied().unwrap_or(0),
         broken_at_peak: tr.broken.get(k).copied().unwrap_or(0),
+        broken_over_time: tr
+            .frames
+            .iter()
+            .filter_map(|fr| {
+                let p = fr.point;
+                Some([
+                    *c.t.get(p)?,
+                    *c.u.get(p)? * 1e3,
+                    f64::from(*tr.broken.get(p)?),
+                ])
+            })
+            .collect(),
         events: tr.events.len(),
         first_broken: first,
         stone_contacts: [
@@ -309,5 +326,23 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         solver: c.solver.clone(),
         failure: None,
         its: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::correlation_ratio;
+
+    #[test]
+    fn the_height_ratio_follows_ms2_table_5_1() {
+        // Rows of the table exactly, linear between them, none outside.
+        assert_eq!(correlation_ratio(63.5), Some(1.00));
+        assert_eq!(correlation_ratio(25.4), Some(5.56));
+        assert!((correlation_ratio(76.2).unwrap() - 0.76).abs() < 1e-12);
+        assert!((correlation_ratio(60.3).unwrap() - 1.09).abs() < 1e-12);
+        let mid = correlation_ratio(0.5 * (60.3 + 61.9)).unwrap();
+        assert!((mid - 0.5 * (1.09 + 1.04)).abs() < 1e-12, "{mid}");
+        assert_eq!(correlation_ratio(25.3), None);
+        assert_eq!(correlation_ratio(76.3), None);
     }
 }

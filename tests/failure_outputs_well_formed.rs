@@ -1,0 +1,128 @@
+//! The failure outputs of `marshall` (issue 14 item 4, an extension beyond
+//! the paper) parse back and agree with each other and with summary.json:
+//! the damage series damage_000.vtk … (legacy ASCII VTK, one file per
+//! frame, ParaView opens them as one time series) has the network's points
+//! and lines, a displacement vector per point and a damage ω ∈ [0, 1] per
+//! element, as many files as damage_frames.csv has rows, each frame's count
+//! of broken elements (ω > ½: a brittle element keeps the residual fraction
+//! 1e-6 of its stiffness) equal to that row's and to summary.json's
+//! `broken_over_time`; crack.svg is one `<svg>` element with a line per
+//! element, as many red ones as broken elements, and says that count.
+//!
+//! Parameters: the canonical scenario with `failure.law: brittle` (1012
+//! particles, 4812 elements, σ_t = 0.5 MPa, no scatter). Exact counts.
+#![allow(
+    clippy::float_cmp,
+    reason = "counts read back from files are compared exactly"
+)]
+mod common;
+
+use std::process::Command;
+
+/// The numbers of the `n` lines after the line starting with `head` (and
+/// its `LOOKUP_TABLE` line, if it has one).
+fn block(lines: &[&str], head: &str, n: usize) -> Vec<Vec<f64>> {
+    let mut at = lines
+        .iter()
+        .position(|l| l.starts_with(head))
+        .unwrap_or_else(|| panic!("no section {head}"))
+        + 1;
+    if lines[at].starts_with("LOOKUP_TABLE") {
+        at += 1;
+    }
+    lines[at..at + n]
+        .iter()
+        .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn damage_series_and_crack_pattern_parse_back() {
+    let d = std::env::temp_dir().join(format!("asphalt-dem-fail-out-{}", std::process::id()));
+    let o = Command::new(common::bin())
+        .args([
+            "marshall",
+            "--set",
+            "failure.law=brittle",
+            "--out",
+            d.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("summary.json")).unwrap()).unwrap();
+    let fail = &summary["failure"];
+    let series = fail["broken_over_time"].as_array().unwrap();
+    let broken_end = usize::try_from(fail["broken_elements"].as_u64().unwrap()).unwrap();
+
+    // damage_frames.csv: frame, curve_point, t_s, displacement_mm, force_kn, broken_elements.
+    let index = std::fs::read_to_string(d.join("damage_frames.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = index
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), series.len());
+    assert!(rows.len() >= 2 && rows.len() <= 21);
+
+    let (mut n_points, mut n_cells) = (0, 0);
+    for (f, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], f as f64);
+        let text = std::fs::read_to_string(d.join(format!("damage_{f:03}.vtk"))).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "# vtk DataFile Version 3.0");
+        assert_eq!(lines[2], "ASCII");
+        assert_eq!(lines[3], "DATASET UNSTRUCTURED_GRID");
+        let np: usize = lines[4].split_whitespace().nth(1).unwrap().parse().unwrap();
+        let cells_head: Vec<&str> = lines
+            .iter()
+            .find(|l| l.starts_with("CELLS "))
+            .unwrap()
+            .split_whitespace()
+            .collect();
+        let m: usize = cells_head[1].parse().unwrap();
+        assert_eq!(cells_head[2].parse::<usize>().unwrap(), 3 * m);
+        if f == 0 {
+            (n_points, n_cells) = (np, m);
+            assert_eq!((np, m), (1012, 4812));
+        }
+        assert_eq!((np, m), (n_points, n_cells), "frame {f}: the same network");
+        for c in block(&lines, "CELLS ", m) {
+            assert_eq!(c.len(), 3);
+            assert_eq!(c[0], 2.0);
+            assert!(c[1] < np as f64 && c[2] < np as f64);
+        }
+        assert!(block(&lines, "CELL_TYPES", m).iter().all(|t| t == &[3.0]));
+        let u = block(&lines, "VECTORS displacement", np);
+        assert!(
+            u.iter()
+                .all(|v| v.len() == 3 && v.iter().all(|x| x.is_finite()))
+        );
+        let omega: Vec<f64> = block(&lines, "SCALARS damage", m)
+            .iter()
+            .map(|v| v[0])
+            .collect();
+        assert!(omega.iter().all(|w| (0.0..=1.0).contains(w)));
+        let broken = omega.iter().filter(|&&w| w > 0.5).count();
+        assert_eq!(
+            broken as f64, row[5],
+            "frame {f}: broken ω against the index"
+        );
+        let s = series[f].as_array().unwrap();
+        assert_eq!(s[2].as_f64().unwrap(), row[5], "frame {f}: summary series");
+        assert_eq!(s[1].as_f64().unwrap(), row[3], "frame {f}: displacement");
+        if f + 1 == rows.len() {
+            assert_eq!(broken, broken_end, "the last frame is the end of the curve");
+        }
+    }
+
+    let svg = std::fs::read_to_string(d.join("crack.svg")).unwrap();
+    assert!(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""));
+    assert_eq!(svg.matches("<svg").count(), 1);
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<line ").count(), n_cells);
+    assert_eq!(svg.matches("stroke=\"#d62728\"").count(), broken_end);
+    assert!(svg.contains(&format!("red: broken ({broken_end})")));
+    let _ = std::fs::remove_dir_all(&d);
+}
