@@ -94,6 +94,58 @@ pub struct FailureSection {
     pub its: (Summary, Vec<(f64, f64)>),
     /// crack.svg of the brittle Marshall run.
     pub crack_svg: String,
+    /// crack.svg of the indirect tensile test.
+    pub its_crack_svg: String,
+    /// Where the brittle runs' broken elements lie, (Marshall, ITS).
+    pub bands: [CrackBand; 2],
+}
+
+/// How concentrated the broken elements of a run are in the middle third of
+/// the loaded face (|x| < D/6, the heads or strips moving along z at x = 0):
+/// a splitting crack along the loaded diameter puts far more of them there
+/// than the elements' own share.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrackBand {
+    /// Broken elements at the end of the run.
+    pub broken: usize,
+    /// Of them, with their midpoint in the middle third.
+    pub broken_in_band: usize,
+    /// Share of all elements with their midpoint there.
+    pub all_share: f64,
+}
+
+impl CrackBand {
+    /// The band of a finished failure run on `net` (specimen diameter `d`, m).
+    fn of(net: &crate::network::Network, tr: &crate::failure::Trace, teeth: u16, d: f64) -> Self {
+        let mid = |e: &crate::network::Element| {
+            0.5 * (net.nodes[e.i as usize][0] + net.nodes[e.j as usize][0])
+        };
+        let inside = |e: &crate::network::Element| mid(e).abs() < d / 6.0;
+        let mut band = Self {
+            broken: 0,
+            broken_in_band: 0,
+            all_share: 0.0,
+        };
+        let mut all_in = 0usize;
+        for (e, &st) in net.elements.iter().zip(&tr.stage) {
+            all_in += usize::from(inside(e));
+            if st >= teeth {
+                band.broken += 1;
+                band.broken_in_band += usize::from(inside(e));
+            }
+        }
+        band.all_share = all_in as f64 / net.elements.len().max(1) as f64;
+        band
+    }
+}
+
+/// crack.svg of a run's output set.
+fn crack_svg_of(s: &Scenario, o: &crate::marshall::Outcome) -> Result<String, ReportError> {
+    Ok(crate::pipeline::output::files(s, o)?
+        .into_iter()
+        .find(|(n, _)| n == "crack.svg")
+        .map(|(_, b)| String::from_utf8_lossy(&b).into_owned())
+        .unwrap_or_default())
 }
 
 /// One failure run: label, summary, (mm, kN) points.
@@ -124,24 +176,37 @@ fn failure_section(
         .collect();
     let mut marshall = Vec::new();
     let mut crack_svg = String::new();
+    let d = sc.specimen.diameter_mm * 1e-3;
+    let band = |o: &crate::marshall::Outcome| {
+        o.curve.failure.as_ref().map_or(
+            CrackBand {
+                broken: 0,
+                broken_in_band: 0,
+                all_share: 0.0,
+            },
+            |tr| CrackBand::of(&o.built.network, tr, brittle.failure.teeth_count(), d),
+        )
+    };
+    let mut marshall_band = None;
     let softening = with(crate::failure::Law::LinearSoftening);
     for (label, s) in [("brittle", &brittle), ("linear softening", &softening)] {
         let o = crate::pipeline::simulate_on(s, built.clone())?;
         if crack_svg.is_empty() {
-            crack_svg = crate::pipeline::output::files(s, &o)?
-                .into_iter()
-                .find(|(n, _)| n == "crack.svg")
-                .map(|(_, b)| String::from_utf8_lossy(&b).into_owned())
-                .unwrap_or_default();
+            crack_svg = crack_svg_of(s, &o)?;
+            marshall_band = Some(band(&o));
         }
         marshall.push((label, o.summary.clone(), o.curve.points_mm_kn()));
     }
-    let (_, o) = crate::pipeline::simulate_its(&brittle)?;
+    let (its_sc, o) = crate::pipeline::simulate_its(&brittle)?;
+    let its_crack_svg = crack_svg_of(&its_sc, &o)?;
+    let its_band = band(&o);
     Ok(FailureSection {
         ensemble,
         marshall,
         its: (o.summary.clone(), o.curve.points_mm_kn()),
         crack_svg,
+        its_crack_svg,
+        bands: [marshall_band.unwrap_or(its_band), its_band],
     })
 }
 

@@ -57,6 +57,10 @@ pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         "crack_pattern.svg".to_owned(),
         d.failure.crack_svg.clone().into_bytes(),
     ));
+    files.push((
+        "its_crack_pattern.svg".to_owned(),
+        d.failure.its_crack_svg.clone().into_bytes(),
+    ));
     Ok(files)
 }
 

@@ -65,6 +65,7 @@ pub const FILE_NAMES: &[&str] = &[
     "crosscheck_curve.svg",
     "failure_curves.svg",
     "crack_pattern.svg",
+    "its_crack_pattern.svg",
 ];
 
 /// Build the report files (name, bytes) for the cases in `cases_dir`.

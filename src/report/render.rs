@@ -657,7 +657,8 @@ fn failure(md: &mut String, d: &ReportData) {
          (`failure.law`; docs/model.md \"Failure\"). The strength parameters are declared assumptions, not measured and \
          not fitted: σ_t = {} Pa on the elements' Voronoi-consistent areas, G_f = {} J/m² (linear softening, {} teeth), \
          no strength scatter, stone-on-stone contacts {}. Figures: [failure_curves.svg](failure_curves.svg), \
-         [crack_pattern.svg](crack_pattern.svg).",
+         [crack_pattern.svg](crack_pattern.svg) (Marshall, brittle), [its_crack_pattern.svg](its_crack_pattern.svg) \
+         (indirect tensile test, brittle).",
         num(c.tensile_strength_pa),
         num(c.fracture_energy_j_per_m2),
         c.teeth,
@@ -742,11 +743,46 @@ fn failure(md: &mut String, d: &ReportData) {
         "For comparison, the only published value for this mix at hand is the paper's own physical Marshall test (§6): \
          {} kN at {} mm — a force at the standard's flow limit, not a stability. With the assumed strengths the \
          virtual stability (brittle, seed mean) is {} of it: these strengths are not the bridges' real ones, and σ_t \
-         would have to be fitted (a declared calibration) before any stability is claimed. The broken elements lie \
-         along the loaded diameter (crack_pattern.svg), as in a real splitting failure.",
+         would have to be fitted (a declared calibration) before any stability is claimed.",
         crate::numfmt::fmt_num(physical[1]),
         crate::numfmt::fmt_num(physical[0]),
         crate::numfmt::fmt_num((stability / physical[1] * 100.0).round() / 100.0)
+    );
+    let _ = writeln!(md);
+    let pct = |a: usize, b: usize| {
+        crate::numfmt::fmt_num((1000.0 * a as f64 / b.max(1) as f64).round() / 10.0)
+    };
+    // A run's broken elements in the band over the elements' own share there;
+    // from 1.5 on the report calls them concentrated along the loaded diameter.
+    let verdict = |b: &crate::report::compute::CrackBand| {
+        let r = b.broken_in_band as f64 / (b.all_share * b.broken.max(1) as f64);
+        let r_txt = crate::numfmt::fmt_num((100.0 * r).round() / 100.0);
+        if r >= 1.5 {
+            format!(
+                "concentrated along the loaded diameter ({r_txt} times the elements' own share)"
+            )
+        } else {
+            format!(
+                "spread over the face ({r_txt} times the elements' own share, below the 1.5 this report calls concentrated)"
+            )
+        }
+    };
+    let [m, i] = fs.bands;
+    let _ = writeln!(
+        md,
+        "Where the cracks run (brittle, at the end of each curve; crack_pattern.svg, its_crack_pattern.svg): of the \
+         broken elements, {} of {} ({} %) in the Marshall test and {} of {} ({} %) in the indirect tensile test have \
+         their midpoint in the middle third of the loaded face (|x| < D/6, the loading along z at x = 0), which holds \
+         {} % of all elements. The indirect tensile test's are {}; the Marshall test's are {}.",
+        m.broken_in_band,
+        m.broken,
+        pct(m.broken_in_band, m.broken),
+        i.broken_in_band,
+        i.broken,
+        pct(i.broken_in_band, i.broken),
+        crate::numfmt::fmt_num((1000.0 * m.all_share).round() / 10.0),
+        verdict(&i),
+        verdict(&m)
     );
     let _ = writeln!(md);
 }
