@@ -19,7 +19,9 @@
 //!   peak is f_t; the same bar cut into 2, 4, 8 elements (one 1 % weaker)
 //!   localises in the weak one and dissipates G_f A within the stated
 //!   tolerance (the events' extra release, which vanishes with more teeth);
-//! * the energy balance W = stored + dissipated along the whole curve (1e-9).
+//! * the energy balance W = stored + dissipated along the whole curve (1e-9);
+//! * a viscoelastic (Prony) softening bar: its force is s_i times the
+//!   closed-form hereditary force of the undamaged bar at every point (1e-9).
 #![allow(
     clippy::cast_possible_truncation,
     reason = "node ids of a few hundred nodes as u32"
@@ -383,4 +385,78 @@ fn cascade_rule_most_critical_against_all_over() {
     };
     assert_eq!(broken(Events::MostCritical), vec![0, 1]);
     assert_eq!(broken(Events::AllOver), vec![0, 1, 2]);
+}
+
+#[test]
+fn damage_scales_the_hereditary_force_of_a_viscoelastic_bar() {
+    // f = s_i f_ve (docs/model.md "Damage with viscoelasticity"): the
+    // undamaged element's hereditary force keeps its own history, driven by
+    // the elongation whatever the damage, and the tooth factor s_i scales
+    // it. One bar under displacement control has elongation δ = v t, so
+    // f_ve is the closed form of a Prony bar at a constant rate,
+    //   f_ve(t) = κ v [E∞ t + E₁ τ₁ (1 − e^(−t/τ₁))],   κ = k₀/E∞,
+    // (the exponential recursion is exact for a piecewise-linear history).
+    // Parameters: E∞ = 1 MPa, E₁ = 2 MPa, τ₁ = 0.5 s, k₀ = 1e4 N/m,
+    // A = 1e-5 m², σ_t = 1 MPa (f_t = 10 N), G_f = 2000 J/m² (x_f = 4),
+    // 10 teeth, v = 1 mm/s to 6 mm in 60 steps. Asserted at every point:
+    // f/f_ve is one of the teeth's factors s_0 = 1 … s_10 (1e-9), never
+    // rises, is 1 before the first event and the residual once broken.
+    let (e_inf, e1, tau, k0, v) = (1e6, 2e6, 0.5, 1e4, 1e-3);
+    let (net, heads, rollers) = common::bar_chain(1, 5e-3);
+    let mut cfg = config(Law::LinearSoftening, 10);
+    cfg.fracture_energy_j_per_m2 = 2000.0;
+    let failure = Failure {
+        config: cfg,
+        area: vec![1e-5],
+        scatter: vec![1.0],
+        stone_modulus: 0.0,
+        films: 0.0,
+    };
+    let kappa = k0 / e_inf;
+    let k_of = |_: usize, eb: f64| Ok(eb * kappa);
+    let p = Problem {
+        network: &net,
+        heads: &heads,
+        k_of_eb: &k_of,
+        relaxation: Relaxation {
+            e_inf,
+            terms: vec![(e1, tau)],
+        },
+        formulation: Formulation::Hereditary,
+        rate: v,
+        max_u: 6e-3,
+        steps: 60,
+        contact: None,
+        failure: Some(&failure),
+        extra_fixed: rollers,
+        solver: Default::default(),
+    };
+    let c = run_stepping(&p).unwrap();
+    let teeth = asphalt_dem::failure::Teeth::softening(10, 4.0, 1e-9).unwrap();
+    let factors: Vec<f64> = (0..=10).map(|i| teeth.factor(i)).collect();
+    let tr = c.failure.as_ref().unwrap();
+    assert_eq!(tr.events.len(), 10, "every tooth once: {:?}", tr.events);
+    let first = tr.events[0].point as usize;
+    let mut last = 1.0_f64;
+    let mut seen = std::collections::BTreeSet::new();
+    for k in 1..c.t.len() {
+        let t = c.t[k];
+        assert!(rel(c.u[k], v * t) < 1e-12, "point {k}: δ = v t");
+        let f_ve = kappa * v * (e_inf * t + e1 * tau * (-(-t / tau).exp_m1()));
+        let r = c.f_top[k] / f_ve;
+        let tooth = factors
+            .iter()
+            .position(|&s| rel(r, s) < 1e-9)
+            .unwrap_or_else(|| panic!("point {k}: f/f_ve = {r} is no tooth's factor {factors:?}"));
+        assert!(r <= last * (1.0 + 1e-12), "point {k}: the damage healed");
+        if k < first {
+            assert_eq!(tooth, 0, "point {k}: intact before the first event");
+        }
+        seen.insert(tooth);
+        last = r;
+    }
+    // The curve passes through every tooth (measured: s_0 … s_10 all seen,
+    // the first event at point 5 of 61), not intact → broken at once.
+    assert_eq!(seen.len(), 11, "teeth seen {seen:?}");
+    assert!(rel(last, 1e-9) < 1e-9, "broken: the residual, {last}");
 }
