@@ -194,6 +194,20 @@ fn daniels_bundle_peak_and_breaking_order() {
     assert_eq!(order, expected, "bars break weakest first");
 }
 
+/// The failure of one softening bar: A = 1e-5 m², σ_t = 1 MPa (f_t = 10 N),
+/// G_f = 2000 J/m², `teeth` teeth.
+fn softening_bar(teeth: u16) -> Failure {
+    let mut cfg = config(Law::LinearSoftening, teeth);
+    cfg.fracture_energy_j_per_m2 = 2000.0;
+    Failure {
+        config: cfg,
+        area: vec![1e-5],
+        scatter: vec![1.0],
+        stone_modulus: 0.0,
+        films: 0.0,
+    }
+}
+
 #[test]
 fn softening_bar_dissipates_g_f_a() {
     // One bar, k = 1e4 N/m, A = 1e-5 m², f_t = 10 N (δ₀ = 1 mm),
@@ -201,15 +215,7 @@ fn softening_bar_dissipates_g_f_a() {
     // x_f = δ_f/δ₀ must exceed 1, so G_f = 2000 J/m²: δ_f = 4 mm.
     let (net, heads, rollers) = common::bar_chain(1, 5e-3);
     for teeth in [2, 10, 40] {
-        let mut cfg = config(Law::LinearSoftening, teeth);
-        cfg.fracture_energy_j_per_m2 = 2000.0;
-        let failure = Failure {
-            config: cfg,
-            area: vec![1e-5],
-            scatter: vec![1.0],
-            stone_modulus: 0.0,
-            films: 0.0,
-        };
+        let failure = softening_bar(teeth);
         let c = run_case(&net, &heads, rollers.clone(), &[1e4], &failure, 6e-3, 30);
         let tr = c.failure.as_ref().unwrap();
         let (_, fp) = peak(&c);
@@ -403,15 +409,7 @@ fn damage_scales_the_hereditary_force_of_a_viscoelastic_bar() {
     // rises, is 1 before the first event and the residual once broken.
     let (e_inf, e1, tau, k0, v) = (1e6, 2e6, 0.5, 1e4, 1e-3);
     let (net, heads, rollers) = common::bar_chain(1, 5e-3);
-    let mut cfg = config(Law::LinearSoftening, 10);
-    cfg.fracture_energy_j_per_m2 = 2000.0;
-    let failure = Failure {
-        config: cfg,
-        area: vec![1e-5],
-        scatter: vec![1.0],
-        stone_modulus: 0.0,
-        films: 0.0,
-    };
+    let failure = softening_bar(10);
     let kappa = k0 / e_inf;
     let k_of = |_: usize, eb: f64| Ok(eb * kappa);
     let p = Problem {
