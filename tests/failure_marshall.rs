@@ -1,8 +1,12 @@
 //! The Marshall test with element failure (issue 14, an extension beyond
 //! the paper): a peak, a drop after it, stability, flow and quotient; the
 //! linear curve untouched when failure is off; the energy balance on the
-//! specimen; the events' independence of the load step for rate-independent
-//! elements and the peak's convergence with it for the viscoelastic ones.
+//! specimen and the events' independence of the load step for
+//! rate-independent elements, with either event rule (`failure.events`:
+//! most_critical, all_over); the peak's convergence with the step for the
+//! viscoelastic ones; the stability's height correction (MS-2 Table 5.1) on
+//! a 60.3 mm specimen (961 particles: the canonical 1012 × 60.3/63.5, the
+//! same packing density).
 //!
 //! Parameters: the canonical scenario (1012 particles, 4812 elements, bands,
 //! Prony at 60 °C) with `failure.law` brittle or linear_softening at the

@@ -67,6 +67,7 @@ fn damage_series_and_crack_pattern_parse_back() {
     assert!(rows.len() >= 2 && rows.len() <= 21);
 
     let (mut n_points, mut n_cells) = (0, 0);
+    let mut first_points = Vec::new();
     for (f, row) in rows.iter().enumerate() {
         assert_eq!(row[0], f as f64);
         let text = std::fs::read_to_string(d.join(format!("damage_{f:03}.vtk"))).unwrap();
@@ -83,11 +84,22 @@ fn damage_series_and_crack_pattern_parse_back() {
             .collect();
         let m: usize = cells_head[1].parse().unwrap();
         assert_eq!(cells_head[2].parse::<usize>().unwrap(), 3 * m);
+        let points = block(&lines, "POINTS ", np);
+        assert!(
+            points
+                .iter()
+                .all(|p| p.len() == 3 && p.iter().all(|x| x.is_finite()))
+        );
         if f == 0 {
             (n_points, n_cells) = (np, m);
             assert_eq!((np, m), (1012, 4812));
+            first_points = points.clone();
         }
         assert_eq!((np, m), (n_points, n_cells), "frame {f}: the same network");
+        assert_eq!(
+            points, first_points,
+            "frame {f}: the same reference positions"
+        );
         for c in block(&lines, "CELLS ", m) {
             assert_eq!(c.len(), 3);
             assert_eq!(c[0], 2.0);
@@ -116,6 +128,11 @@ fn damage_series_and_crack_pattern_parse_back() {
             assert_eq!(broken, broken_end, "the last frame is the end of the curve");
         }
     }
+
+    assert!(
+        !d.join(format!("damage_{:03}.vtk", rows.len())).exists(),
+        "no frame beyond the index"
+    );
 
     let svg = std::fs::read_to_string(d.join("crack.svg")).unwrap();
     assert!(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""));

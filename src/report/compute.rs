@@ -177,23 +177,23 @@ fn failure_section(
     let mut marshall = Vec::new();
     let mut crack_svg = String::new();
     let d = sc.specimen.diameter_mm * 1e-3;
-    let band = |o: &crate::marshall::Outcome| {
-        o.curve.failure.as_ref().map_or(
-            CrackBand {
-                broken: 0,
-                broken_in_band: 0,
-                all_share: 0.0,
-            },
-            |tr| CrackBand::of(&o.built.network, tr, brittle.failure.teeth_count(), d),
-        )
+    let band_none = || CrackBand {
+        broken: 0,
+        broken_in_band: 0,
+        all_share: 0.0,
     };
-    let mut marshall_band = None;
+    let band = |o: &crate::marshall::Outcome| {
+        o.curve.failure.as_ref().map_or_else(band_none, |tr| {
+            CrackBand::of(&o.built.network, tr, brittle.failure.teeth_count(), d)
+        })
+    };
+    let mut marshall_band = band_none();
     let softening = with(crate::failure::Law::LinearSoftening);
     for (label, s) in [("brittle", &brittle), ("linear softening", &softening)] {
         let o = crate::pipeline::simulate_on(s, built.clone())?;
-        if crack_svg.is_empty() {
+        if label == "brittle" {
             crack_svg = crack_svg_of(s, &o)?;
-            marshall_band = Some(band(&o));
+            marshall_band = band(&o);
         }
         marshall.push((label, o.summary.clone(), o.curve.points_mm_kn()));
     }
@@ -206,7 +206,7 @@ fn failure_section(
         its: (o.summary.clone(), o.curve.points_mm_kn()),
         crack_svg,
         its_crack_svg,
-        bands: [marshall_band.unwrap_or(its_band), its_band],
+        bands: [marshall_band, its_band],
     })
 }
 
