@@ -144,10 +144,8 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
     Ok(out)
 }
 
-/// With failure: the crack pattern (crack.svg), the damage series
-/// (damage_NNN.vtk, a legacy-VTK file series ParaView opens as one
-/// time series) and its index (damage_frames.csv).
-fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<(String, Vec<u8>)> {
+/// The crack pattern (crack.svg) of a run with failure.
+pub fn crack_svg(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> String {
     let net = &o.built.network;
     let c = &o.curve;
     let pairs: Vec<(u32, u32)> = net.elements.iter().map(|e| (e.i, e.j)).collect();
@@ -158,7 +156,7 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
         .iter()
         .map(|&st| u8::from(st > 0) + u8::from(st >= teeth))
         .collect();
-    let svg = io::svg::crack_map(
+    io::svg::crack_map(
         &format!(
             "crack pattern at {} mm ({})",
             crate::numfmt::fmt_num(c.u.last().copied().unwrap_or(0.0) * 1e3),
@@ -171,7 +169,16 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
         &pairs,
         &state,
         sc.specimen.diameter_mm * 1e-3,
-    );
+    )
+}
+
+/// With failure: the crack pattern (crack.svg), the damage series
+/// (damage_NNN.vtk, a legacy-VTK file series ParaView opens as one
+/// time series) and its index (damage_frames.csv).
+fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<(String, Vec<u8>)> {
+    let net = &o.built.network;
+    let c = &o.curve;
+    let svg = crack_svg(sc, o, tr);
     let mut files = vec![("crack.svg".to_owned(), svg.into_bytes())];
     let mut rows = Vec::new();
     for (f, snap) in tr.frames.iter().enumerate() {

@@ -104,7 +104,7 @@ pub struct FailureSection {
 /// the loaded face (|x| < D/6, the heads or strips moving along z at x = 0):
 /// a splitting crack along the loaded diameter puts far more of them there
 /// than the elements' own share.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CrackBand {
     /// Broken elements at the end of the run.
     pub broken: usize,
@@ -121,11 +121,7 @@ impl CrackBand {
             0.5 * (net.nodes[e.i as usize][0] + net.nodes[e.j as usize][0])
         };
         let inside = |e: &crate::network::Element| mid(e).abs() < d / 6.0;
-        let mut band = Self {
-            broken: 0,
-            broken_in_band: 0,
-            all_share: 0.0,
-        };
+        let mut band = Self::default();
         let mut all_in = 0usize;
         for (e, &st) in net.elements.iter().zip(&tr.stage) {
             all_in += usize::from(inside(e));
@@ -137,15 +133,22 @@ impl CrackBand {
         band.all_share = all_in as f64 / net.elements.len().max(1) as f64;
         band
     }
+
+    /// The broken elements' share in the band over all elements' share
+    /// there (1: no concentration); `None` when nothing broke.
+    pub fn concentration(&self) -> Option<f64> {
+        (self.broken > 0 && self.all_share > 0.0)
+            .then(|| self.broken_in_band as f64 / (self.all_share * self.broken as f64))
+    }
 }
 
-/// crack.svg of a run's output set.
-fn crack_svg_of(s: &Scenario, o: &crate::marshall::Outcome) -> Result<String, ReportError> {
-    Ok(crate::pipeline::output::files(s, o)?
-        .into_iter()
-        .find(|(n, _)| n == "crack.svg")
-        .map(|(_, b)| String::from_utf8_lossy(&b).into_owned())
-        .unwrap_or_default())
+/// crack.svg of a run (empty without failure).
+fn crack_svg_of(s: &Scenario, o: &crate::marshall::Outcome) -> String {
+    o.curve
+        .failure
+        .as_ref()
+        .map(|tr| crate::pipeline::output::crack_svg(s, o, tr))
+        .unwrap_or_default()
 }
 
 /// One failure run: label, summary, (mm, kN) points.
@@ -177,28 +180,26 @@ fn failure_section(
     let mut marshall = Vec::new();
     let mut crack_svg = String::new();
     let d = sc.specimen.diameter_mm * 1e-3;
-    let band_none = || CrackBand {
-        broken: 0,
-        broken_in_band: 0,
-        all_share: 0.0,
-    };
     let band = |o: &crate::marshall::Outcome| {
-        o.curve.failure.as_ref().map_or_else(band_none, |tr| {
-            CrackBand::of(&o.built.network, tr, brittle.failure.teeth_count(), d)
-        })
+        o.curve
+            .failure
+            .as_ref()
+            .map_or_else(CrackBand::default, |tr| {
+                CrackBand::of(&o.built.network, tr, brittle.failure.teeth_count(), d)
+            })
     };
-    let mut marshall_band = band_none();
+    let mut marshall_band = CrackBand::default();
     let softening = with(crate::failure::Law::LinearSoftening);
     for (label, s) in [("brittle", &brittle), ("linear softening", &softening)] {
         let o = crate::pipeline::simulate_on(s, built.clone())?;
         if label == "brittle" {
-            crack_svg = crack_svg_of(s, &o)?;
+            crack_svg = crack_svg_of(s, &o);
             marshall_band = band(&o);
         }
         marshall.push((label, o.summary.clone(), o.curve.points_mm_kn()));
     }
     let (its_sc, o) = crate::pipeline::simulate_its(&brittle)?;
-    let its_crack_svg = crack_svg_of(&its_sc, &o)?;
+    let its_crack_svg = crack_svg_of(&its_sc, &o);
     let its_band = band(&o);
     Ok(FailureSection {
         ensemble,

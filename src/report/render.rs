@@ -755,10 +755,9 @@ fn failure(md: &mut String, d: &ReportData) {
     // A run's broken elements in the band over the elements' own share there;
     // from 1.5 on the report calls them concentrated along the loaded diameter.
     let verdict = |b: &crate::report::compute::CrackBand| {
-        if b.broken == 0 || b.all_share <= 0.0 {
+        let Some(r) = b.concentration() else {
             return "not located: no element broke".to_owned();
-        }
-        let r = b.broken_in_band as f64 / (b.all_share * b.broken as f64);
+        };
         let r_txt = crate::numfmt::fmt_num((100.0 * r).round() / 100.0);
         if r >= 1.5 {
             format!(
