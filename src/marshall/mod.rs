@@ -385,11 +385,11 @@ pub fn validate_failure(
     specimen_diameter_mm: f64,
 ) -> Result<(), crate::material::RangeError> {
     failure.validate(cfg.max_displacement_mm, specimen_diameter_mm)?;
-    if failure.enabled() && cfg.boundary == Boundary::RigidHeads {
+    if failure.enabled() && failure.stone_contact && cfg.boundary == Boundary::RigidHeads {
         return Err(crate::material::RangeError::choice(
-            "failure.law",
-            "brittle/linear_softening",
-            "none with marshall.boundary: rigid_heads (the heads' active set cycles once a head's particles lose their bonds; failure runs with bands or strips so far)",
+            "failure.stone_contact",
+            "true",
+            "false with marshall.boundary: rigid_heads (the heads' ties and the stone contacts do not settle together: on the canonical specimen the step 142 of 190 cycled after 400 passes; docs/limitations.md)",
         ));
     }
     if failure.enabled() && failure.stone_contact && cfg.geometry == Geometry::Corotational {

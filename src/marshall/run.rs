@@ -1269,13 +1269,11 @@ impl Stepper<'_, '_> {
         let mut passes = 0;
         // Stone contacts released in this solve stay released in it (an
         // active set that re-engages a pair it has just released can cycle);
-        // a pair left overlapping so is found in the next solve.
-        let mut released = vec![false; self.stones.len()];
+        // a pair left overlapping so is found in the next solve. Kept by the
+        // pair's particles: a search inserts candidates and moves the indices.
+        let mut released: std::collections::BTreeSet<(u32, u32)> =
+            std::collections::BTreeSet::new();
         loop {
-            if released.len() != self.stones.len() {
-                // A search inserted candidates: the indices moved.
-                released = vec![false; self.stones.len()];
-            }
             // Active stone contacts: stiffness k_s and the force at the state
             // the solve starts from (hereditary: increments from `u`;
             // secant: totals, so the force at u = 0).
@@ -1360,16 +1358,16 @@ impl Stepper<'_, '_> {
             // ones that overlap may engage again, up to 4 × MAX_CONTACT_PASSES
             // passes in all (else ContactCycling).
             let mut stones_changed = false;
-            for (m, (c, on)) in self.stones.iter().zip(self.active.iter_mut()).enumerate() {
+            for (c, on) in self.stones.iter().zip(self.active.iter_mut()) {
                 let g = c.gap_at(&u_new);
                 if *on {
                     add_pair_force(&mut r, c, c.k * g);
                     if g > self.gap_tol {
                         *on = false;
-                        released[m] = true;
+                        released.insert((c.i, c.j));
                         stones_changed = true;
                     }
-                } else if g < -self.gap_tol && !released[m] {
+                } else if g < -self.gap_tol && !released.contains(&(c.i, c.j)) {
                     *on = true;
                     stones_changed = true;
                 }
@@ -1406,14 +1404,17 @@ impl Stepper<'_, '_> {
                 );
             if !ties_changed && !stones_changed {
                 // A pair left released that now overlaps may engage again.
-                let overlapping: Vec<usize> = (0..self.stones.len())
-                    .filter(|&m| released[m] && self.stones[m].gap_at(&u_new) < -self.gap_tol)
+                let overlapping: Vec<(u32, u32)> = self
+                    .stones
+                    .iter()
+                    .filter(|c| released.contains(&(c.i, c.j)) && c.gap_at(&u_new) < -self.gap_tol)
+                    .map(|c| (c.i, c.j))
                     .collect();
                 if overlapping.is_empty() {
                     return Ok(State { u: u_new, f, r });
                 }
-                for m in overlapping {
-                    released[m] = false;
+                for key in overlapping {
+                    released.remove(&key);
                 }
             }
             passes += 1;

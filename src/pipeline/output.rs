@@ -49,7 +49,7 @@ pub fn summary_text(o: &Outcome) -> String {
             if f.post_peak_drop {
                 ""
             } else {
-                "; NO post-peak drop before failure.max_displacement_mm: the peak is a lower bound"
+                "; NO drop below failure.stop_fraction of the peak before the curve ended: the peak is a lower bound"
             }
         ),
         None => String::new(),

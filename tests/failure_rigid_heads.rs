@@ -1,0 +1,193 @@
+//! Element failure under the rigid curved heads (issue 14, an extension
+//! beyond the paper; `marshall.boundary: rigid_heads` with `failure.law`).
+//!
+//! Sketch (a section across the specimen's axis):
+//!
+//! ```text
+//!        ╭───── upper head, radius R, moves down at the loading rate ─────╮
+//!      ·  ·  ·   particles enter the head's tie set when their gap closes,
+//!    ·  ·  ·  ·  leave it when the head would pull them (re-solved until the
+//!      ·  ·  ·   set settles), in every solve of an event cascade too
+//!        ╰───── lower head, fixed ─────────────────────────────────────────╯
+//! ```
+//!
+//! With unilateral heads the driven set can change inside a step, so the
+//! events are found at the steps' ends (docs/model.md, Failure) and each
+//! re-solve of a cascade settles the heads' contact set again.
+//!
+//! Parameters: a 200-particle specimen (50 × 30 mm, 950 elements, Prony at
+//! 60 °C as the canonical scenario), heads of radius 25 mm (the specimen's),
+//! ±60°, three seated particles each, 100 steps to 2 mm, brittle or
+//! linear_softening at the section's defaults (σ_t = 0.5 MPa, G_f = 300 J/m²,
+//! 10 teeth), no stone contact (refused with rigid heads: tested below).
+//! Measured (2026-12-21): no slip, brittle: peak 0.187115 kN at 0.400 mm,
+//! 271 events; frictionless: 0.132738 kN at 2.360 mm, 17 events.
+mod common;
+
+use asphalt_dem::marshall::Outcome;
+use asphalt_dem::pipeline::simulate;
+use asphalt_dem::scenario::Scenario;
+
+const SMALL: [&str; 10] = [
+    "specimen.particles=200",
+    "specimen.diameter_mm=50",
+    "specimen.height_mm=30",
+    "network.target_elements=950",
+    "marshall.boundary=rigid_heads",
+    "marshall.head_radius_mm=25",
+    "marshall.seat_contacts=3",
+    "marshall.max_displacement_mm=2",
+    "marshall.stage2_window_mm=[0.5,1.5]",
+    "failure.stone_contact=false",
+];
+
+fn run(extra: &[&str]) -> Outcome {
+    let sets: Vec<String> = SMALL.iter().chain(extra).map(|s| (*s).to_owned()).collect();
+    simulate(&Scenario::load(None, &sets).unwrap()).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+#[test]
+fn rigid_heads_fail_with_a_peak_a_drop_and_the_marshall_values() {
+    // Whether the force falls below failure.stop_fraction of the peak by
+    // failure.max_displacement_mm (10 mm). Not with rough heads and the
+    // softening law: the heads take up ever more particles (16 + 16 tied at
+    // 10 mm, a fifth of the diameter; 3 + 3 at the start) and the force
+    // rises to the end (1.170 kN at 10 mm, measured) — flagged as no drop,
+    // the peak a lower bound (docs/limitations.md).
+    for (contact, law, drop) in [
+        ("no_slip", "brittle", true),
+        ("no_slip", "linear_softening", false),
+        ("frictionless", "brittle", true),
+        ("frictionless", "linear_softening", true),
+    ] {
+        let o = run(&[
+            &format!("marshall.head_contact={contact}"),
+            &format!("failure.law={law}"),
+        ]);
+        let case = format!("{contact}, {law}");
+        let f = o.summary.failure.as_ref().unwrap();
+        assert!(f.stability_kn.is_finite() && f.stability_kn > 0.0, "{case}");
+        assert!(f.flow_mm.is_finite() && f.flow_mm > 0.0, "{case}");
+        assert!(f.quotient_kn_per_mm.is_finite(), "{case}");
+        assert!(f.broken_elements > 0 && f.events > 0, "{case}");
+        assert_eq!(f.post_peak_drop, drop, "{case}: {}", f.end_reason);
+        if drop {
+            assert!(
+                f.end_over_peak < 0.3,
+                "{case}: end/peak {}",
+                f.end_over_peak
+            );
+        } else {
+            assert_eq!(f.end_reason, "failure.max_displacement_mm", "{case}");
+            assert!((f.end_displacement_mm - 10.0).abs() < 1e-9, "{case}");
+        }
+        // The peak is the largest force of the curve.
+        let top = o.curve.f_top.iter().fold(0.0_f64, |m, f| m.max(*f));
+        assert!(rel(f.peak_force_kn, top * 1e-3) < 1e-12, "{case}");
+        // Each head carries what the other does (no slip: every tied dof
+        // is a reaction; frictionless heads are left out, their early
+        // force-free steps compare round-off).
+        if contact == "no_slip" {
+            assert!(o.summary.head_force_mismatch < 1e-9, "{case}");
+        }
+    }
+}
+
+#[test]
+fn without_breaking_the_rigid_heads_curve_is_unchanged() {
+    // σ_t at the top of its range: no element breaks, so the failure
+    // bookkeeping (event search, damage factors 1, its solves) must give
+    // the linear rigid-heads curve step for step.
+    let linear = run(&[]);
+    let strong = run(&["failure.law=brittle", "failure.tensile_strength_pa=1e10"]);
+    assert_eq!(strong.summary.failure.as_ref().unwrap().events, 0);
+    let n = linear.curve.f_top.len();
+    assert!(strong.curve.f_top.len() >= n);
+    for k in 1..n {
+        let (a, b) = (strong.curve.f_top[k], linear.curve.f_top[k]);
+        assert!(rel(a, b) < 1e-12, "step {k}: {a} vs {b}");
+        assert_eq!(
+            strong.curve.contacts[k], linear.curve.contacts[k],
+            "step {k}"
+        );
+    }
+}
+
+#[test]
+fn direct_and_iterative_solves_agree_with_rigid_heads() {
+    // Measured: peaks equal to 2.8e-16 (no slip) and 3.5e-15 (frictionless),
+    // the same 271 / 17 events.
+    for contact in ["no_slip", "frictionless"] {
+        let solve = |kind: &str| {
+            run(&[
+                "failure.law=brittle",
+                &format!("marshall.head_contact={contact}"),
+                &format!("solver.kind={kind}"),
+            ])
+        };
+        let (d, i) = (solve("direct"), solve("iterative"));
+        assert_eq!(d.summary.solver.kind, "direct");
+        assert_eq!(i.summary.solver.kind, "iterative");
+        let (fd, fi) = (
+            d.summary.failure.as_ref().unwrap(),
+            i.summary.failure.as_ref().unwrap(),
+        );
+        assert!(rel(fi.peak_force_kn, fd.peak_force_kn) < 1e-9, "{contact}");
+        let order = |o: &Outcome| -> Vec<u32> {
+            o.curve
+                .failure
+                .as_ref()
+                .unwrap()
+                .events
+                .iter()
+                .map(|e| e.element)
+                .collect()
+        };
+        assert_eq!(order(&d), order(&i), "{contact}: the events");
+    }
+}
+
+#[test]
+fn the_peak_converges_with_the_step() {
+    // Events at the steps' ends: the peak could move with the step.
+    // Measured (no slip, brittle): 50 / 100 / 200 / 400 steps to 2 mm give
+    // 0.187115344978165 kN at 0.400 mm each (differences ≤ 1.4e-15: the
+    // peak sits on a grid point common to all four, just before a cascade,
+    // with the same 34 elements broken). Asserted: 1e-6 against 400 steps.
+    let peak = |n: usize| {
+        run(&["failure.law=brittle", &format!("marshall.steps={n}")])
+            .summary
+            .failure
+            .unwrap()
+    };
+    let fine = peak(400);
+    for n in [50, 100, 200] {
+        let f = peak(n);
+        assert!(
+            rel(f.peak_force_kn, fine.peak_force_kn) < 1e-6,
+            "{n} steps: {} vs {}",
+            f.peak_force_kn,
+            fine.peak_force_kn
+        );
+        assert!((f.flow_mm - fine.flow_mm).abs() < 1e-9, "{n} steps");
+    }
+}
+
+#[test]
+fn stone_contacts_with_rigid_heads_are_refused() {
+    let sets: Vec<String> = SMALL
+        .iter()
+        .map(|s| (*s).replace("failure.stone_contact=false", "failure.stone_contact=true"))
+        .chain(["failure.law=brittle".to_owned()])
+        .collect();
+    let e = Scenario::load(None, &sets)
+        .map_err(|e| e.to_string())
+        .and_then(|s| simulate(&s).map(|_| ()).map_err(|e| e.to_string()))
+        .unwrap_err();
+    assert!(e.contains("failure.stone_contact"), "{e}");
+    assert!(e.contains("rigid_heads"), "{e}");
+}
