@@ -6,7 +6,8 @@
 //! most_critical, all_over); the peak's convergence with the step for the
 //! viscoelastic ones; the stability's height correction (MS-2 Table 5.1) on
 //! a 60.3 mm specimen (961 particles: the canonical 1012 × 60.3/63.5, the
-//! same packing density).
+//! same packing density); the default run with stone contacts (a drop,
+//! no overlap); a curve that comes apart.
 //!
 //! Parameters: the canonical scenario (1012 particles, 4812 elements, bands,
 //! Prony at 60 °C) with `failure.law` brittle or linear_softening at the
@@ -312,14 +313,18 @@ fn asphalt_dem_bin() -> std::path::PathBuf {
 
 #[test]
 fn a_curve_that_comes_apart_ends_without_the_unfinished_step() {
-    // A 200-particle specimen with stone contacts and no post-peak stop:
-    // past marshall.max_displacement_mm (1 mm) its contact set stops
-    // settling (bonds gone, particles on frictionless normal contacts only)
-    // and the curve ends at the last accepted state. The events of the step
-    // that did not settle are undone (brittle: one event per broken
-    // element), and the damage series closes at the curve's last point.
+    // A 200-particle specimen under rough rigid heads, no post-peak stop:
+    // past marshall.max_displacement_mm (1 mm) the heads' tie set stops
+    // settling once the particles under them have lost their bonds (measured:
+    // step 212, 4.22 mm, after 400 passes) and the curve ends at the last
+    // accepted state. The events of the step that did not settle are undone
+    // (brittle: one event per broken element), and the damage series closes
+    // at the curve's last point. (Until e709f59 the stone contacts came apart
+    // so too; kept by the pair, they now run this specimen to 10 mm.)
     let sets = common::small_failure_sets(&[
-        "failure.stone_contact=true",
+        "marshall.boundary=rigid_heads",
+        "marshall.head_radius_mm=25",
+        "failure.stone_contact=false",
         "failure.stop_fraction=0",
         "marshall.max_displacement_mm=1",
         "marshall.steps=50",
@@ -338,4 +343,24 @@ fn a_curve_that_comes_apart_ends_without_the_unfinished_step() {
     let points = o.curve.u.len();
     assert!(tr.events.iter().all(|e| (e.point as usize) < points));
     assert_eq!(tr.frames.last().unwrap().point, points - 1);
+}
+
+#[test]
+fn the_default_run_with_stone_contacts_drops_without_overlap() {
+    // Stone contacts on the canonical specimen (brittle): a pair released
+    // in a solve stays released in it, kept by its particles while a search
+    // inserts candidates (until e709f59 by an index the insertions shifted,
+    // and the run stopped settling at 3.58 mm). Measured: 1.1061 kN at
+    // 0.580 mm, 1365 events, the drop below 30 % by 3.8 mm, overlap at the
+    // end 1.5e-4 mm (22.8 mm without the contacts).
+    let o = run(&["failure.law=brittle", "failure.stone_contact=true"]);
+    let f = o.summary.failure.as_ref().unwrap();
+    assert!(f.post_peak_drop, "{}", f.end_reason);
+    assert!(f.end_reason.contains("stop_fraction"), "{}", f.end_reason);
+    assert!(f.overlap_at_end_mm < 1e-3, "{}", f.overlap_at_end_mm);
+    assert!(
+        f.stability_kn > 1.0 && f.stability_kn < 1.2,
+        "{}",
+        f.stability_kn
+    );
 }
