@@ -58,6 +58,13 @@ fn case(name: &str, sets: &[String]) -> Value {
         "stability_kn": f.stability_kn,
         "flow_mm": f.flow_mm,
         "end_reason": f.end_reason,
+        "solves": o.summary.solver.solves,
+        "iterations": o.summary.solver.iterations,
+        // Seconds of the curve in assembly, factorisation or hierarchy
+        // (re)builds and matrix updates, and the solves themselves.
+        "assembly_s": o.curve.timing[0],
+        "setup_s": o.curve.timing[1],
+        "solve_s": o.curve.timing[2],
         "network_s": t_network,
         "curve_s": t_curve,
         "peak_mib": common::peak_rss_mib(),
