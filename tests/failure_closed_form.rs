@@ -182,14 +182,7 @@ fn daniels_bundle_peak_and_breaking_order() {
     let c = run_case(&net, &heads, vec![], &k, &failure, 1.2e-3, 12);
     let (_, fp) = peak(&c);
     assert!(rel(fp, exact) < 1e-9, "peak {fp} vs Daniels {exact}");
-    let order: Vec<u32> = c
-        .failure
-        .as_ref()
-        .unwrap()
-        .events
-        .iter()
-        .map(|e| e.element)
-        .collect();
+    let order = common::event_elements(&c);
     let expected: Vec<u32> = sorted.iter().map(|&(_, e)| e as u32).collect();
     assert_eq!(order, expected, "bars break weakest first");
 }

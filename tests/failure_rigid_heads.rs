@@ -137,17 +137,11 @@ fn direct_and_iterative_solves_agree_with_rigid_heads() {
             i.summary.failure.as_ref().unwrap(),
         );
         assert!(rel(fi.peak_force_kn, fd.peak_force_kn) < 1e-9, "{contact}");
-        let order = |o: &Outcome| -> Vec<u32> {
-            o.curve
-                .failure
-                .as_ref()
-                .unwrap()
-                .events
-                .iter()
-                .map(|e| e.element)
-                .collect()
-        };
-        assert_eq!(order(&d), order(&i), "{contact}: the events");
+        assert_eq!(
+            common::event_elements(&d.curve),
+            common::event_elements(&i.curve),
+            "{contact}: the events"
+        );
     }
 }
 

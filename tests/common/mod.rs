@@ -360,3 +360,11 @@ pub fn small_failure_sets(extra: &[&str]) -> Vec<String> {
     .map(|s| (*s).to_owned())
     .collect()
 }
+
+/// The elements of a failure curve's events, in their order (empty without failure).
+pub fn event_elements(c: &asphalt_dem::marshall::run::Curve) -> Vec<u32> {
+    c.failure
+        .as_ref()
+        .map(|f| f.events.iter().map(|e| e.element).collect())
+        .unwrap_or_default()
+}
