@@ -192,8 +192,8 @@ fn viscoelastic_peak_converges_with_the_step() {
     // no stone contact): 95 / 190 / 380 / 760 steps to 3.8 mm: 1.10016 /
     // 1.12538 / 1.13977 / 1.13977 kN. Asserted: the differences do not grow
     // and the last is below 1e-3. (With the stone contacts the peak moves
-    // with the step too: 1.1061 / 1.1261 / 1.1387 kN at 190 / 380 / 760 —
-    // docs/limitations.md.)
+    // with the step too: 1.1061 / 1.1261 / 1.1387 kN at 190 / 380 / 760,
+    // measured again 2026-12-21 after e709f59 — docs/model.md, stone contact.)
     let peaks: Vec<f64> = [95, 190, 380, 760]
         .iter()
         .map(|n| {
@@ -316,8 +316,8 @@ fn a_curve_that_comes_apart_ends_without_the_unfinished_step() {
     // A 200-particle specimen under rough rigid heads, no post-peak stop:
     // past marshall.max_displacement_mm (1 mm) the heads' tie set stops
     // settling once the particles under them have lost their bonds (measured:
-    // step 212, 4.22 mm, after 400 passes) and the curve ends at the last
-    // accepted state. The events of the step that did not settle are undone
+    // step 212, to 4.24 mm, after 400 passes) and the curve ends at the last
+    // accepted state (4.22 mm). The events of the step that did not settle are undone
     // (brittle: one event per broken element), and the damage series closes
     // at the curve's last point. (Until e709f59 the stone contacts came apart
     // so too; kept by the pair, they now run this specimen to 10 mm.)

@@ -28,7 +28,7 @@ use asphalt_dem::marshall::Outcome;
 use asphalt_dem::pipeline::simulate;
 use asphalt_dem::scenario::Scenario;
 
-const SMALL: [&str; 10] = [
+const SMALL: [&str; 11] = [
     "specimen.particles=200",
     "specimen.diameter_mm=50",
     "specimen.height_mm=30",
@@ -37,6 +37,7 @@ const SMALL: [&str; 10] = [
     "marshall.head_radius_mm=25",
     "marshall.seat_contacts=3",
     "marshall.max_displacement_mm=2",
+    "marshall.steps=100",
     "marshall.stage2_window_mm=[0.5,1.5]",
     "failure.stone_contact=false",
 ];
@@ -146,12 +147,15 @@ fn direct_and_iterative_solves_agree_with_rigid_heads() {
 }
 
 #[test]
-fn the_peak_converges_with_the_step() {
+fn the_peak_does_not_move_with_the_step() {
     // Events at the steps' ends: the peak could move with the step.
     // Measured (no slip, brittle): 50 / 100 / 200 / 400 steps to 2 mm give
     // 0.187115344978165 kN at 0.400 mm each (differences ≤ 1.4e-15: the
     // peak sits on a grid point common to all four, just before a cascade,
-    // with the same 34 elements broken). Asserted: 1e-6 against 400 steps.
+    // with the same 34 elements broken; the force at a head position
+    // depends, to round-off, only on which elements have broken). Asserted: 1e-12 against
+    // 400 steps. This specimen's peak does not test convergence; the
+    // canonical one's moves with the step (tests/failure_marshall.rs).
     let peak = |n: usize| {
         run(&["failure.law=brittle", &format!("marshall.steps={n}")])
             .summary
@@ -162,7 +166,7 @@ fn the_peak_converges_with_the_step() {
     for n in [50, 100, 200] {
         let f = peak(n);
         assert!(
-            rel(f.peak_force_kn, fine.peak_force_kn) < 1e-6,
+            rel(f.peak_force_kn, fine.peak_force_kn) < 1e-12,
             "{n} steps: {} vs {}",
             f.peak_force_kn,
             fine.peak_force_kn

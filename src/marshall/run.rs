@@ -1403,7 +1403,9 @@ impl Stepper<'_, '_> {
                     floor,
                 );
             if !ties_changed && !stones_changed {
-                // A pair left released that now overlaps may engage again.
+                // A pair left released that now overlaps may engage again
+                // (reached with rigid heads only, which refuse stone contacts
+                // so far: bands return above).
                 let overlapping: Vec<(u32, u32)> = self
                     .stones
                     .iter()

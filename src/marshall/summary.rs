@@ -59,8 +59,9 @@ pub struct FailureSummary {
     /// Force at the end of the curve over the peak.
     pub end_over_peak: f64,
     /// Whether the force fell below `failure.stop_fraction` of the peak after
-    /// it; false: the curve reached `failure.max_displacement_mm` first and
-    /// the "peak" is only the largest force seen (a lower bound).
+    /// it; false: the curve ended first (at `failure.max_displacement_mm`, or
+    /// at a step whose contact set did not settle: `end_reason`) and the
+    /// "peak" is only the largest force seen (a lower bound).
     pub post_peak_drop: bool,
     /// Head displacement at the end of the curve, mm.
     pub end_displacement_mm: f64,
