@@ -793,6 +793,31 @@ pub struct CurveCheck {
     pub seconds: f64,
 }
 
+/// Refuse a scenario whose `marshall.boundary` is not `bands` (the engines'
+/// decks drive the bands' nodes): the error names the boundary given
+/// (`rigid_heads`, `strips`) and allows `bands` `why`.
+///
+/// # Errors
+///
+/// A `CrossError` of the user's input naming `marshall.boundary`.
+pub(crate) fn require_bands(sc: &crate::scenario::Scenario, why: &str) -> Result<(), CrossError> {
+    if sc.marshall.boundary == crate::marshall::Boundary::Bands {
+        return Ok(());
+    }
+    let given = serde_json::to_value(sc.marshall.boundary)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_owned))
+        .unwrap_or_default();
+    Err(
+        crate::marshall::MarshallError::from(crate::material::RangeError::choice(
+            "marshall.boundary",
+            &given,
+            format!("bands {why}"),
+        ))
+        .into(),
+    )
+}
+
 /// Build the curve check: the scenario's network, `marshall.geometry:
 /// corotational` (needs `boundary: bands`) with its formulation and
 /// modulus, `points` steps to `u_mm`.
@@ -807,14 +832,10 @@ pub fn curve_check(
     u_mm: f64,
 ) -> Result<CurveCheck, CrossError> {
     use crate::material::RangeError;
-    if sc.marshall.boundary != crate::marshall::Boundary::Bands {
-        return Err(crate::marshall::MarshallError::from(RangeError::choice(
-            "marshall.boundary",
-            "rigid_heads",
-            "bands with crosscheck --points (the curve is the co-rotational one, which has bands only)",
-        ))
-        .into());
-    }
+    require_bands(
+        sc,
+        "with crosscheck --points (the curve is the co-rotational one, which has bands only)",
+    )?;
     if sc.failure.enabled() {
         return Err(crate::marshall::MarshallError::from(RangeError::choice(
             "failure.law",

@@ -117,9 +117,13 @@ fn specimen_yade() {
 fn the_specimen_check_refuses_rigid_heads() {
     // The engines' decks drive the bands' nodes: a scenario with rigid
     // heads is refused by name, not run on bands without a word.
-    let sets = common::small_failure_sets(&["marshall.boundary=rigid_heads"]);
-    let sc = Scenario::from_yaml("test", "", &sets).unwrap();
-    let e = specimen_check(&sc, Schedule::default()).unwrap_err();
-    assert!(e.is_input(), "{e}");
-    assert!(e.to_string().contains("marshall.boundary"), "{e}");
+    for boundary in ["rigid_heads", "strips"] {
+        let set = format!("marshall.boundary={boundary}");
+        let sets = common::small_failure_sets(&[&set]);
+        let sc = Scenario::from_yaml("test", "", &sets).unwrap();
+        let e = specimen_check(&sc, Schedule::default()).unwrap_err();
+        assert!(e.is_input(), "{e}");
+        let text = e.to_string();
+        assert!(text.contains("marshall.boundary") && text.contains(boundary), "{e}");
+    }
 }

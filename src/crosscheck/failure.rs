@@ -316,14 +316,7 @@ pub fn specimen_check(
         ))
         .into());
     }
-    if sc.marshall.boundary != crate::marshall::Boundary::Bands {
-        return Err(crate::marshall::MarshallError::from(RangeError::choice(
-            "marshall.boundary",
-            "rigid_heads",
-            "bands with crosscheck --failure (the engines' decks drive the bands' nodes)",
-        ))
-        .into());
-    }
+    super::require_bands(sc, "with crosscheck --failure")?;
     // Our curve is small-strain with failure (direct up to a larger size):
     // its memory as `marshall` counts it.
     let mut small = sc.clone();
