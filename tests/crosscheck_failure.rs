@@ -124,6 +124,9 @@ fn the_specimen_check_refuses_rigid_heads() {
         let e = specimen_check(&sc, Schedule::default()).unwrap_err();
         assert!(e.is_input(), "{e}");
         let text = e.to_string();
-        assert!(text.contains("marshall.boundary") && text.contains(boundary), "{e}");
+        assert!(
+            text.contains("marshall.boundary") && text.contains(boundary),
+            "{e}"
+        );
     }
 }
