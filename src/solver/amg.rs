@@ -6,7 +6,8 @@
 //! * **near-null space** B: the six rigid-body modes of the free nodes
 //!   ([`rigid_body_modes`]: three translations, three rotations about the
 //!   centroid), restricted to each node's free dofs;
-//! * **aggregation** of the node graph (every block coupling counts, θ = 0)
+//! * **aggregation** of the strong node graph (a coupling counts unless it
+//!   is below [`STRENGTH_THETA`] of the strongest at either block)
 //!   in three passes (Vaněk et al. §3: roots with all neighbours free take
 //!   them; leftovers join a neighbouring aggregate; the rest form their own),
 //!   roots visited in a fixed scattered order, aggregates numbered by their
@@ -319,30 +320,90 @@ fn row_blocks(block_ptr: &[usize], n: usize) -> Vec<u32> {
     b
 }
 
-/// Neighbour lists of the block graph (self excluded), in ascending order.
+/// Couplings weaker than this fraction of the strongest coupling at either
+/// of their two blocks do not join aggregates ([`block_graph`]).
+///
+/// Set between the two stiffness scales a network can hold: its intact
+/// elements and the broken elements of a failure run, which keep
+/// `failure.residual_fraction` (1e-6 by default) of their stiffness. Left in
+/// (θ = 0), a broken coupling puts the two sides of a crack into one
+/// aggregate, so the coarse space lacks the rigid motion of a part held only
+/// by broken elements (docs/performance.md). An intact coupling this weak
+/// only moves an aggregate border: the preconditioner stays a valid one.
+pub const STRENGTH_THETA: f64 = 1e-4;
+
+/// Neighbour lists of the strong block graph (self excluded), in ascending
+/// order: blocks b ≠ c are neighbours when ‖A_bc‖_F ≥ θ · max(m_b, m_c),
+/// m_b = max over c of ‖A_bc‖_F and θ = [`STRENGTH_THETA`] (symmetric, as A
+/// is). The classical criterion ‖A_bc‖ ≥ θ √(‖A_bb‖ ‖A_cc‖) would keep the
+/// couplings of a particle whose elements are all broken (they are strong
+/// against its own tiny diagonal); this one drops them, so such a particle
+/// forms its own aggregate.
 fn block_graph(a: &Csr, block_ptr: &[usize], blk: &[u32]) -> (Vec<usize>, Vec<u32>) {
     let nb = block_ptr.len() - 1;
     let mut mark = vec![u32::MAX; nb];
+    let mut slot = vec![0usize; nb];
     let mut ptr = Vec::with_capacity(nb + 1);
     ptr.push(0);
     let mut adj = Vec::new();
-    let mut row: Vec<u32> = Vec::new();
+    let mut norm2: Vec<f64> = Vec::new();
+    let mut row: Vec<(u32, f64)> = Vec::new();
     for b in 0..nb {
         row.clear();
         for r in block_ptr[b]..block_ptr[b + 1] {
             for k in a.ptr[r]..a.ptr[r + 1] {
                 let c = blk[a.col[k] as usize];
-                if c as usize != b && mark[c as usize] != b as u32 {
-                    mark[c as usize] = b as u32;
-                    row.push(c);
+                if c as usize == b {
+                    continue;
                 }
+                if mark[c as usize] != b as u32 {
+                    mark[c as usize] = b as u32;
+                    slot[c as usize] = row.len();
+                    row.push((c, 0.0));
+                }
+                row[slot[c as usize]].1 += a.val[k] * a.val[k];
             }
         }
-        row.sort_unstable();
-        adj.extend_from_slice(&row);
+        row.sort_unstable_by_key(|&(c, _)| c);
+        adj.extend(row.iter().map(|&(c, _)| c));
+        norm2.extend(row.iter().map(|&(_, v)| v));
         ptr.push(adj.len());
     }
-    (ptr, adj)
+    // Squared norms throughout: θ² against the squared maxima.
+    let strongest: Vec<f64> = (0..nb)
+        .map(|b| {
+            norm2[ptr[b]..ptr[b + 1]]
+                .iter()
+                .copied()
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let theta2 = STRENGTH_THETA * STRENGTH_THETA;
+    let mut sptr = Vec::with_capacity(nb + 1);
+    sptr.push(0);
+    let mut sadj = Vec::with_capacity(adj.len());
+    // Decided once per pair, on the row of its lower block, so the graph is
+    // symmetric whatever the rounding of the two sums.
+    let strong =
+        |b: usize, k: usize| norm2[k] >= theta2 * strongest[b].max(strongest[adj[k] as usize]);
+    for b in 0..nb {
+        for k in ptr[b]..ptr[b + 1] {
+            let c = adj[k] as usize;
+            let keep = if b < c {
+                strong(b, k)
+            } else {
+                let row_c = &adj[ptr[c]..ptr[c + 1]];
+                row_c
+                    .binary_search(&(b as u32))
+                    .map_or_else(|_| strong(b, k), |i| strong(c, ptr[c] + i))
+            };
+            if keep {
+                sadj.push(adj[k]);
+            }
+        }
+        sptr.push(sadj.len());
+    }
+    (sptr, sadj)
 }
 
 /// Standard aggregation (three passes, module doc). Returns the aggregate of
@@ -810,5 +871,32 @@ mod tests {
                 assert!((s - nn.modes[r * MODES + m]).abs() < 1e-13);
             }
         }
+    }
+
+    #[test]
+    fn the_strong_graph_drops_broken_couplings() {
+        // A chain of four one-dof blocks 0-1-2-3, springs k01 = 1, k12 = 1e-6
+        // (broken), k23 = 0.5: the broken spring does not join aggregates, the
+        // intact ones do, and the graph stays symmetric.
+        let k = [1.0, 1e-6, 0.5];
+        let mut lower = Vec::new();
+        let mut diag = [0.0; 4];
+        for (e, &ke) in k.iter().enumerate() {
+            lower.push((e + 1, e, -ke));
+            diag[e] += ke;
+            diag[e + 1] += ke;
+        }
+        for (i, d) in diag.iter().enumerate() {
+            lower.push((i, i, *d));
+        }
+        let a = Csr::from_lower(4, &lower);
+        let block_ptr = vec![0, 1, 2, 3, 4];
+        let blk = row_blocks(&block_ptr, 4);
+        let (ptr, adj) = block_graph(&a, &block_ptr, &blk);
+        let nbrs = |b: usize| adj[ptr[b]..ptr[b + 1]].to_vec();
+        assert_eq!(nbrs(0), vec![1]);
+        assert_eq!(nbrs(1), vec![0]);
+        assert_eq!(nbrs(2), vec![3]);
+        assert_eq!(nbrs(3), vec![2]);
     }
 }

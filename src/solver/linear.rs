@@ -16,9 +16,14 @@
 //! set) and rebuilds it only when a solve needs more than
 //! [`REBUILD_FACTOR`] times the iterations it needed when it was built —
 //! a decision on iteration counts, so still deterministic.
+//!
+//! On a curve with element failure the iterative solves also deflate a few
+//! approximate lowest eigenvectors of the damaged network, refined after each
+//! solve from its first search directions ([`super::deflation`]).
 
 use super::amg::{self, Amg, NearNull, Permutation};
 use super::cholesky::SpdSolver;
+use super::deflation::Deflation;
 use super::sparse::Csr;
 use super::{SolveError, pcg};
 use serde::{Deserialize, Serialize};
@@ -46,6 +51,16 @@ pub const DEFAULT_MAX_ITERATIONS: usize = 500;
 pub const REBUILD_FACTOR: usize = 2;
 /// Iterations a reused hierarchy may always take before it is rebuilt.
 pub const MIN_REUSE_LIMIT: usize = 20;
+/// Vectors the iterative solves of a curve with failure deflate
+/// ([`super::deflation`]): the damaged specimen's global low-energy modes,
+/// which the hierarchy does not represent. Measured on the paper's specimen
+/// (brittle, `all_over`, `solver.kind: iterative`, docs/performance.md): with
+/// 20 vectors refined by [`DEFLATION_DIRECTIONS`] directions a solve (and the
+/// strength filter of `super::amg::STRENGTH_THETA`) the curve's 609 solves
+/// take 35 883 iterations instead of 70 687, 59.0 s instead of 77.4 s.
+pub const FAILURE_DEFLATION_VECTORS: usize = 20;
+/// Search directions of each solve kept to refine the deflation vectors.
+pub const DEFLATION_DIRECTIONS: usize = 10;
 
 /// Which linear solver (scenario `solver.kind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -77,6 +92,12 @@ pub struct SolverConfig {
     /// failure, `crate::marshall::curve_solver`).
     #[serde(skip, default = "default_auto_min_unknowns")]
     pub auto_min_unknowns: usize,
+    /// Lowest-eigenvector estimates deflated from the iterative solves and
+    /// refined by each ([`super::deflation`]); 0 for none. Not a scenario
+    /// key: [`FAILURE_DEFLATION_VECTORS`] on a curve with failure
+    /// ([`SolverConfig::for_failure`]), 0 elsewhere.
+    #[serde(skip)]
+    pub deflation: usize,
 }
 
 fn default_auto_min_unknowns() -> usize {
@@ -90,6 +111,7 @@ impl Default for SolverConfig {
             rtol: DEFAULT_RTOL,
             max_iterations: DEFAULT_MAX_ITERATIONS,
             auto_min_unknowns: AUTO_ITERATIVE_MIN_UNKNOWNS,
+            deflation: 0,
         }
     }
 }
@@ -105,11 +127,13 @@ impl SolverConfig {
     }
 
     /// The configuration of the solves of a run with element failure:
-    /// `auto` switches at [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`].
+    /// `auto` switches at [`FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS`], and the
+    /// iterative solves deflate [`FAILURE_DEFLATION_VECTORS`] vectors.
     #[must_use]
     pub fn for_failure(self) -> Self {
         Self {
             auto_min_unknowns: FAILURE_AUTO_ITERATIVE_MIN_UNKNOWNS,
+            deflation: FAILURE_DEFLATION_VECTORS,
             ..self
         }
     }
@@ -194,6 +218,10 @@ enum Inner {
         pending: Option<Csr>,
         /// Iterations of the first non-trivial solve with the current hierarchy.
         baseline: Option<usize>,
+        /// Approximate lowest eigenvectors (order of `perm`) deflated from the
+        /// solves ([`super::deflation`]), refined after each solve from its
+        /// first search directions; empty unless `cfg.deflation` > 0.
+        deflation: Vec<Vec<f64>>,
     },
 }
 
@@ -231,6 +259,7 @@ impl LinearSolver {
                 amg,
                 pending: None,
                 baseline: None,
+                deflation: Vec::new(),
             }
         } else {
             stats.kind = "direct";
@@ -270,7 +299,7 @@ impl LinearSolver {
     pub fn solve(&mut self, b: &[f64], x0: Option<&[f64]>) -> Result<Vec<f64>, SolveError> {
         self.stats.solves += 1;
         let cfg = self.cfg;
-        let (perm, near_null, amg, pending, baseline) = match &mut self.inner {
+        let (perm, near_null, amg, pending, baseline, deflation) = match &mut self.inner {
             Inner::Direct(s) => return Ok(s.solve(b)),
             Inner::Iterative {
                 perm,
@@ -278,22 +307,41 @@ impl LinearSolver {
                 amg,
                 pending,
                 baseline,
-            } => (perm, near_null, amg, pending, baseline),
+                deflation,
+            } => (perm, near_null, amg, pending, baseline, deflation),
         };
         let b = &perm.forward(b);
         let x0 = x0.map(|x| perm.forward(x));
         let x0 = x0.as_deref();
-        let run = |amg: &Amg, a: &Csr, limit: usize| {
-            pcg::solve(a, &|r| amg.apply(r), b, x0, cfg.rtol, limit)
+        let keep = if cfg.deflation > 0 {
+            DEFLATION_DIRECTIONS
+        } else {
+            0
+        };
+        let run = |amg: &Amg, w: &[Vec<f64>], a: &Csr, limit: usize| {
+            let d = Deflation::new(a, w);
+            let sol = match &d {
+                Some(d) => pcg::solve_keeping(
+                    a,
+                    &|r| d.apply(r, &|s| amg.apply(s)),
+                    b,
+                    x0,
+                    cfg.rtol,
+                    limit,
+                    keep,
+                ),
+                None => pcg::solve_keeping(a, &|r| amg.apply(r), b, x0, cfg.rtol, limit, keep),
+            };
+            sol.map(|s| (s, d))
         };
         let sol = match pending.take() {
-            None => run(amg, amg.fine(), cfg.max_iterations)?,
+            None => run(amg, deflation, amg.fine(), cfg.max_iterations)?,
             Some(a) => {
                 let limit = baseline
                     .map_or(MIN_REUSE_LIMIT, |base| REBUILD_FACTOR * base + 5)
                     .max(MIN_REUSE_LIMIT)
                     .min(cfg.max_iterations);
-                match run(amg, &a, limit) {
+                match run(amg, deflation, &a, limit) {
                     Ok(s) => {
                         *pending = Some(a);
                         s
@@ -304,12 +352,19 @@ impl LinearSolver {
                         *baseline = None;
                         self.stats.setups += 1;
                         self.stats.iterations += limit;
-                        run(amg, amg.fine(), cfg.max_iterations)?
+                        run(amg, deflation, amg.fine(), cfg.max_iterations)?
                     }
                     Err(e) => return Err(e),
                 }
             }
         };
+        let (sol, used) = sol;
+        if cfg.deflation > 0 && !sol.directions.is_empty() {
+            let (w, aw) = used
+                .as_ref()
+                .map_or((&[][..], &[][..]), |d| (d.w(), d.aw()));
+            *deflation = super::deflation::recycle(w, aw, &sol.directions, cfg.deflation);
+        }
         // A trivial solve (b = 0) sets no baseline.
         if baseline.is_none() && sol.iterations > 0 {
             *baseline = Some(sol.iterations);

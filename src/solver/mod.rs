@@ -15,6 +15,7 @@ pub mod amg;
 pub mod assembly;
 pub mod cholesky;
 pub mod corotational;
+pub mod deflation;
 pub mod element;
 pub mod linear;
 pub mod lobpcg;

@@ -20,6 +20,9 @@ pub struct Solution {
     pub iterations: usize,
     /// Final true relative residual ‖b − A x‖ / ‖b‖ (0 for b = 0).
     pub residual: f64,
+    /// The first search directions and their images, (p, A p), as many as
+    /// [`solve_keeping`] was asked for (the Krylov space deflation recycles).
+    pub directions: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Solve A x = b from `x0` (zero when `None`) with the preconditioner `m`.
@@ -38,7 +41,26 @@ pub fn solve(
     rtol: f64,
     max_iterations: usize,
 ) -> Result<Solution, SolveError> {
+    solve_keeping(a, m, b, x0, rtol, max_iterations, 0)
+}
+
+/// As [`solve`], keeping the first `keep` search directions and their images
+/// in [`Solution::directions`].
+///
+/// # Errors
+///
+/// As [`solve`].
+pub fn solve_keeping(
+    a: &Csr,
+    m: &dyn Fn(&[f64]) -> Vec<f64>,
+    b: &[f64],
+    x0: Option<&[f64]>,
+    rtol: f64,
+    max_iterations: usize,
+    keep: usize,
+) -> Result<Solution, SolveError> {
     let n = a.rows;
+    let mut directions = Vec::new();
     let nb = norm(b);
     if !nb.is_finite() {
         return Err(SolveError::NotConverged {
@@ -52,6 +74,7 @@ pub fn solve(
             x: vec![0.0; n],
             iterations: 0,
             residual: 0.0,
+            directions,
         });
     }
     let mut x = x0.map_or_else(|| vec![0.0; n], <[f64]>::to_vec);
@@ -91,6 +114,9 @@ pub fn solve(
                     n,
                 });
             }
+            if directions.len() < keep {
+                directions.push((p.clone(), ap.clone()));
+            }
             let alpha = rz / pap;
             for i in 0..n {
                 x[i] += alpha * p[i];
@@ -121,5 +147,6 @@ pub fn solve(
         x,
         iterations,
         residual: rel,
+        directions,
     })
 }
