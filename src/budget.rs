@@ -131,6 +131,16 @@ pub fn network_multigrid_bytes(nodes: f64) -> f64 {
     nodes * 3.0 * 31.0 * 12.0 * 1.8
 }
 
+/// Bytes of the deflation of the iterative solves of a curve with failure
+/// (`crate::solver::deflation`) for a network of `nodes` nodes, `k` vectors
+/// and `keep` kept directions: at most 6k + 4·keep vectors of 3 unknowns a
+/// node are alive at once (the basis, its copy and images in the solve's
+/// deflation, the kept directions and their images, the Rayleigh–Ritz basis
+/// and images, the new basis), ≈ 3.8 kB a node for 20 and 10.
+pub fn deflation_bytes(nodes: f64, k: usize, keep: usize) -> f64 {
+    nodes * 3.0 * 8.0 * (6 * k + 4 * keep) as f64
+}
+
 /// Lower bound of one network build beyond its factor: Delaunay
 /// tetrahedra (~6.5 per node, 4 ids + flags), edges and elements, bytes.
 pub fn network_build_bytes(nodes: f64) -> f64 {

@@ -129,8 +129,17 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
         Stage::Network => sc.solver,
     };
     let (solver_bytes, solver_what) = if solver.iterative_for(unknowns(n)) {
+        let deflation = if solver.deflation > 0 {
+            crate::budget::deflation_bytes(
+                n,
+                solver.deflation,
+                crate::solver::linear::DEFLATION_DIRECTIONS,
+            )
+        } else {
+            0.0
+        };
         (
-            crate::budget::network_multigrid_bytes(n),
+            crate::budget::network_multigrid_bytes(n) + deflation,
             "the network and the multigrid hierarchy of its stiffness",
         )
     } else {

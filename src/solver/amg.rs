@@ -192,7 +192,8 @@ pub struct Permutation {
 }
 
 impl Permutation {
-    /// Reverse Cuthill–McKee order of the block graph of `a` (each block kept
+    /// Reverse Cuthill–McKee order of the strong block graph of `a`
+    /// ([`block_graph`]; each block kept
     /// whole and in its internal order): neighbours stay close in memory,
     /// which the sparse products and sweeps of a large system need (the
     /// specimen's own node order has no such locality). Components in order
@@ -329,7 +330,10 @@ fn row_blocks(block_ptr: &[usize], n: usize) -> Vec<u32> {
 /// (θ = 0), a broken coupling puts the two sides of a crack into one
 /// aggregate, so the coarse space lacks the rigid motion of a part held only
 /// by broken elements (docs/performance.md). An intact coupling this weak
-/// only moves an aggregate border: the preconditioner stays a valid one.
+/// only moves an aggregate border: the preconditioner stays a valid one. With
+/// `failure.residual_fraction` above θ the filter keeps the broken couplings
+/// too. Applied on every level (a coarse operator's fill entries below θ are
+/// dropped as well) and in the reverse Cuthill–McKee order.
 pub const STRENGTH_THETA: f64 = 1e-4;
 
 /// Neighbour lists of the strong block graph (self excluded), in ascending
