@@ -17,9 +17,10 @@
 //! [`REBUILD_FACTOR`] times the iterations it needed when it was built —
 //! a decision on iteration counts, so still deterministic.
 //!
-//! On a curve with element failure the iterative solves also deflate a few
-//! approximate lowest eigenvectors of the damaged network, refined after each
-//! solve from its first search directions ([`super::deflation`]).
+//! On a curve with element failure the iterative solves also deflate, from
+//! the hierarchy's first rebuild on, a few approximate lowest eigenvectors of
+//! the damaged network, refined after each solve from its first search
+//! directions ([`super::deflation`]).
 
 use super::amg::{self, Amg, NearNull, Permutation};
 use super::cholesky::SpdSolver;
@@ -55,9 +56,9 @@ pub const MIN_REUSE_LIMIT: usize = 20;
 /// ([`super::deflation`]): the damaged specimen's global low-energy modes,
 /// which the hierarchy does not represent. Measured on the paper's specimen
 /// (brittle, `all_over`, `solver.kind: iterative`, docs/performance.md): with
-/// 20 vectors refined by [`DEFLATION_DIRECTIONS`] directions a solve (and the
-/// strength filter of `super::amg::STRENGTH_THETA`) the curve's 609 solves
-/// take 35 883 iterations instead of 70 687, 59.0 s instead of 77.4 s.
+/// 20 vectors refined by [`DEFLATION_DIRECTIONS`] directions a solve from the
+/// first rebuild on (and the strength filter of `super::amg::STRENGTH_THETA`)
+/// the curve's 609 solves take 36 085 iterations instead of 70 687.
 pub const FAILURE_DEFLATION_VECTORS: usize = 20;
 /// Search directions of each solve kept to refine the deflation vectors.
 pub const DEFLATION_DIRECTIONS: usize = 10;
@@ -220,7 +221,8 @@ enum Inner {
         baseline: Option<usize>,
         /// Approximate lowest eigenvectors (order of `perm`) deflated from the
         /// solves ([`super::deflation`]), refined after each solve from its
-        /// first search directions; empty unless `cfg.deflation` > 0.
+        /// first search directions; empty unless `cfg.deflation` > 0 and the
+        /// hierarchy has been rebuilt once.
         deflation: Vec<Vec<f64>>,
     },
 }
@@ -313,12 +315,20 @@ impl LinearSolver {
         let b = &perm.forward(b);
         let x0 = x0.map(|x| perm.forward(x));
         let x0 = x0.as_deref();
-        let keep = if cfg.deflation > 0 {
+        // Deflation starts with the first rebuild: while the hierarchy built
+        // on the undamaged network still serves, the damage has not yet made
+        // the low modes that would pay for it (docs/performance.md).
+        let keep_after_rebuild = if cfg.deflation > 0 {
             DEFLATION_DIRECTIONS
         } else {
             0
         };
-        let run = |amg: &Amg, w: &[Vec<f64>], a: &Csr, limit: usize| {
+        let keep = if self.stats.setups > 1 {
+            keep_after_rebuild
+        } else {
+            0
+        };
+        let run = |amg: &Amg, w: &[Vec<f64>], a: &Csr, limit: usize, keep: usize| {
             let d = Deflation::new(a, w);
             let sol = match &d {
                 Some(d) => pcg::solve_keeping(
@@ -335,13 +345,13 @@ impl LinearSolver {
             sol.map(|s| (s, d))
         };
         let sol = match pending.take() {
-            None => run(amg, deflation, amg.fine(), cfg.max_iterations)?,
+            None => run(amg, deflation, amg.fine(), cfg.max_iterations, keep)?,
             Some(a) => {
                 let limit = baseline
                     .map_or(MIN_REUSE_LIMIT, |base| REBUILD_FACTOR * base + 5)
                     .max(MIN_REUSE_LIMIT)
                     .min(cfg.max_iterations);
-                match run(amg, deflation, &a, limit) {
+                match run(amg, deflation, &a, limit, keep) {
                     Ok(s) => {
                         *pending = Some(a);
                         s
@@ -352,7 +362,13 @@ impl LinearSolver {
                         *baseline = None;
                         self.stats.setups += 1;
                         self.stats.iterations += limit;
-                        run(amg, deflation, amg.fine(), cfg.max_iterations)?
+                        run(
+                            amg,
+                            deflation,
+                            amg.fine(),
+                            cfg.max_iterations,
+                            keep_after_rebuild,
+                        )?
                     }
                     Err(e) => return Err(e),
                 }
