@@ -70,16 +70,6 @@ impl Deflation {
         &self.aw
     }
 
-    /// Columns.
-    pub fn len(&self) -> usize {
-        self.w.len()
-    }
-
-    /// Whether there are none (never, by construction).
-    pub fn is_empty(&self) -> bool {
-        self.w.is_empty()
-    }
-
     /// z = M_BNN⁻¹ r with the preconditioner `m` (module doc): c = E⁻¹ Wᵀ r,
     /// y = M⁻¹ (r − A W c), z = y − W E⁻¹ (A W)ᵀ y + W c.
     pub fn apply(&self, r: &[f64], m: &dyn Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
