@@ -271,10 +271,12 @@ pub fn memory_bytes(
         }
     };
     let grid = cells::cell_count([-r, -0.5 * h, -r], [r, 0.5 * h, r], cell_side);
+    let cell = cells::CELL_BYTES as f64;
     let cells = if grid <= cells::DENSE_CELLS as f64 {
-        24.0 * grid
+        cell * grid
     } else {
-        64.0 * n
+        // At most one occupied cell a particle: its key and the map's slot too.
+        (cell + 40.0) * n
     };
     48.0 * n + cells
 }

@@ -10,6 +10,14 @@
 //! than D to any other; s adapts after each sweep toward 30–50 % acceptance.
 //! The density (≈ 37 % for the paper's 1012 spheres of 7.1 mm) is well below
 //! hard-sphere freezing (49 %), so the result is a random, liquid-like packing.
+//!
+//! **Numbering.** Up to [`SPATIAL_ORDER_MIN_PARTICLES`] particles (the paper's
+//! specimen and every one the tests pin) the particles are numbered in draw
+//! order, so a sweep visits them at random places. Above it they are numbered
+//! in the lattice's scan order (z, y, x), so a sweep walks through space and
+//! finds the cells it queries in the cache (docs/performance.md: 10^5
+//! particles in about half the time). Both are valid Metropolis sweeps (a
+//! fixed visiting order), from the same draws; the resulting packings differ.
 
 #![allow(
     clippy::cast_possible_truncation,
@@ -56,8 +64,15 @@ pub fn each_lattice_site(
     }
 }
 
+/// Above this many particles they are numbered in the lattice's scan order,
+/// not in draw order (module doc, Numbering): where the cell list outgrows
+/// the processor's level-2 cache (64 B a cell, 1.8 cells a particle:
+/// 2.3 MB at 2 × 10^4 particles).
+pub const SPATIAL_ORDER_MIN_PARTICLES: usize = 20_000;
+
 /// `n` sites drawn without replacement from the admissible lattice sites by
-/// a partial Fisher–Yates shuffle on stream `pick`, in draw order, with the
+/// a partial Fisher–Yates shuffle on stream `pick`, in draw order (above
+/// [`SPATIAL_ORDER_MIN_PARTICLES`]: in scan order), with the
 /// number of sites: the same draw as shuffling the list of all sites, but holding
 /// only the `n` chosen sites (two passes over the lattice, O(n) memory), so
 /// a few particles in a very large cylinder need no memory for its lattice.
@@ -68,6 +83,7 @@ fn choose_sites(
     n: usize,
     pick: &mut Random,
 ) -> (Vec<[f64; 3]>, usize) {
+    let spatial = n > SPATIAL_ORDER_MIN_PARTICLES;
     let mut len = 0usize;
     each_lattice_site(cyl, d, c, |_| len += 1);
     if len < n {
@@ -84,6 +100,10 @@ fn choose_sites(
         moved.insert(i, at_j);
         moved.insert(j, at_i);
         chosen.push(at_j);
+    }
+    if spatial {
+        // Number the chosen sites in scan order (module doc, Numbering).
+        chosen.sort_unstable();
     }
     // Second pass: fetch the chosen lattice indices.
     let mut slot: std::collections::HashMap<usize, usize> =
@@ -208,4 +228,54 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, d: f64) -> Result<Specimen, Spe
         centres: sites,
         radii: vec![r; n],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Cylinder, Random, SPATIAL_ORDER_MIN_PARTICLES, Stream, choose_sites};
+    use crate::specimen::Containment;
+
+    /// The same draws choose the same sites whatever their numbering; above
+    /// the threshold they come in the lattice's scan order.
+    #[test]
+    fn large_packings_number_their_sites_in_scan_order() {
+        let cyl = Cylinder {
+            radius: 0.5,
+            height: 0.3,
+        };
+        let d = 0.01;
+        let mut all = Vec::new();
+        super::each_lattice_site(cyl, d, Containment::Whole, |p| all.push(p));
+        let bits = |p: &[f64; 3]| p.map(f64::to_bits);
+        let at: std::collections::HashMap<[u64; 3], usize> =
+            all.iter().enumerate().map(|(k, p)| (bits(p), k)).collect();
+        let scan = |p: &[f64; 3]| at[&bits(p)];
+        let pick = |n: usize| {
+            let mut r = Random::new(7, Stream::LatticeChoice);
+            choose_sites(cyl, d, Containment::Whole, n, &mut r).0
+        };
+        let small: Vec<usize> = pick(SPATIAL_ORDER_MIN_PARTICLES).iter().map(scan).collect();
+        assert!(
+            small.windows(2).any(|w| w[0] > w[1]),
+            "at the threshold: draw order"
+        );
+        let large: Vec<usize> = pick(SPATIAL_ORDER_MIN_PARTICLES + 1)
+            .iter()
+            .map(scan)
+            .collect();
+        assert!(
+            large.windows(2).all(|w| w[0] < w[1]),
+            "above it: scan order"
+        );
+        // The partial Fisher–Yates of the draw-order numbering, sorted: the same sites.
+        let mut r = Random::new(7, Stream::LatticeChoice);
+        let mut idx: Vec<usize> = (0..all.len()).collect();
+        for i in 0..large.len() {
+            let j = i + r.below((all.len() - i) as u64) as usize;
+            idx.swap(i, j);
+        }
+        let mut drawn = idx[..large.len()].to_vec();
+        drawn.sort_unstable();
+        assert_eq!(drawn, large);
+    }
 }
