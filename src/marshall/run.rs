@@ -253,14 +253,19 @@ pub fn run(p: &Problem) -> Result<Curve, MarshallError> {
         if s.dofs.n_free > 0 {
             match solver.as_mut() {
                 None => {
-                    *solver = Some(LinearSolver::new(s.dofs.n_free, &lower, &p.solver, || {
-                        rigid_body_modes(&s.dofs.eq, s.dofs.n_free, &p.network.nodes)
-                    })?);
+                    *solver = Some(LinearSolver::from_triplets(
+                        s.dofs.n_free,
+                        lower,
+                        &p.solver,
+                        || rigid_body_modes(&s.dofs.eq, s.dofs.n_free, &p.network.nodes),
+                    )?);
                 }
-                Some(sv) => sv.refactor(&lower)?,
+                Some(sv) => {
+                    sv.refactor(&lower)?;
+                    drop(lower);
+                }
             }
         }
-        drop(lower);
         curve.timing[1] += t0.elapsed().as_secs_f64();
         let mut rhs = vec![0.0; s.dofs.n_free];
         for &(q, d, v) in &coupling {

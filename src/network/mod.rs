@@ -265,6 +265,10 @@ pub fn build(
     };
     let edges = tri.edges();
     let selected = select::select(cfg, &sp.centres, &sp.radii, &edges)?;
+    // Only their counts are needed from here on: free them before the
+    // rigidity check (0.4 GB at 10^6 nodes).
+    let (tets, edge_count) = (tri.tets.len(), edges.len());
+    drop((tri, edges));
     let uniform_k = crate::contact::element_stiffness(base)?.k_total;
     let mut elements = Vec::with_capacity(selected.len());
     let mut pairs = Vec::new();
@@ -289,13 +293,7 @@ pub fn build(
         radii: sp.radii.clone(),
         elements,
     };
-    let st = stats::stats(
-        &network,
-        tri.tets.len(),
-        edges.len(),
-        sp.volume_fraction(),
-        &rig,
-    );
+    let st = stats::stats(&network, tets, edge_count, sp.volume_fraction(), &rig);
     Ok(Built {
         network,
         stats: st,

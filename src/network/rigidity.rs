@@ -274,6 +274,7 @@ pub fn spectral(
     let dofs = Dofs::new(&fixed);
     let unit = unit_elements(elements);
     let (mut lower, _) = assemble(&unit, &dofs);
+    drop(unit);
     if cfg.iterative_for(dofs.n_free) {
         return lobpcg_check(nodes, &dofs, lower, constrained);
     }

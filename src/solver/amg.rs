@@ -608,13 +608,13 @@ fn spectral_radius(a: &Csr, inv_diag: &[f64]) -> f64 {
 
 /// P = T − ω D⁻¹ (A T) (the pattern of A T contains that of T).
 fn smooth(a: &Csr, t: &Csr, inv_diag: &[f64], omega: f64) -> Csr {
-    let at = a.matmul(t);
-    let mut p = at.clone();
+    // A T, overwritten entry by entry with P (each entry is read once, first).
+    let mut p = a.matmul(t);
     for r in 0..p.rows {
         let s = -omega * inv_diag[r];
         let mut q = t.ptr[r];
         for k in p.ptr[r]..p.ptr[r + 1] {
-            let mut v = s * at.val[k];
+            let mut v = s * p.val[k];
             while q < t.ptr[r + 1] && t.col[q] < p.col[k] {
                 q += 1;
             }
@@ -668,8 +668,15 @@ impl Amg {
             }
             let rho = spectral_radius(&a, &inv_diag);
             let p = smooth(&a, &t, &inv_diag, 4.0 / (3.0 * rho));
+            drop(t);
             let r = p.transpose();
-            let ac = r.matmul(&a.matmul(&p)).symmetrised();
+            // Each temporary freed as soon as it is used: at 10^6 nodes A P
+            // alone is ~2 GB, and it was alive while R A P was symmetrised.
+            let ap = a.matmul(&p);
+            let rap = r.matmul(&ap);
+            drop(ap);
+            let ac = rap.symmetrised();
+            drop(rap);
             total_nnz += ac.nnz() as f64;
             sizes.push(ac.rows);
             let gs = GsChunks::new(&a, &inv_diag);

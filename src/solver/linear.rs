@@ -247,28 +247,66 @@ impl LinearSolver {
         cfg: &SolverConfig,
         near_null: impl FnOnce() -> NearNull,
     ) -> Result<Self, SolveError> {
-        let mut stats = SolveStats {
+        if cfg.iterative_for(n) {
+            return Self::iterative(n, Csr::from_lower(n, lower), cfg, near_null);
+        }
+        Ok(Self {
+            inner: Inner::Direct(SpdSolver::new(n, lower)?),
+            cfg: *cfg,
+            stats: SolveStats {
+                kind: "direct",
+                unknowns: n,
+                setups: 1,
+                ..SolveStats::default()
+            },
+        })
+    }
+
+    /// [`LinearSolver::new`] taking the triplets: on the iterative path they
+    /// are freed once the matrix is built, before its hierarchy (at 10^6
+    /// nodes 2.4 GB of the peak).
+    ///
+    /// # Errors
+    ///
+    /// As [`LinearSolver::new`].
+    pub fn from_triplets(
+        n: usize,
+        lower: super::Triplets,
+        cfg: &SolverConfig,
+        near_null: impl FnOnce() -> NearNull,
+    ) -> Result<Self, SolveError> {
+        if cfg.iterative_for(n) {
+            let a = Csr::from_lower(n, &lower);
+            drop(lower);
+            Self::iterative(n, a, cfg, near_null)
+        } else {
+            Self::new(n, &lower, cfg, near_null)
+        }
+    }
+
+    /// The iterative solver of the matrix `a` (n × n, both triangles).
+    fn iterative(
+        n: usize,
+        a: Csr,
+        cfg: &SolverConfig,
+        near_null: impl FnOnce() -> NearNull,
+    ) -> Result<Self, SolveError> {
+        let stats = SolveStats {
             unknowns: n,
             setups: 1,
+            kind: "iterative",
             ..SolveStats::default()
         };
-        let inner = if cfg.iterative_for(n) {
-            stats.kind = "iterative";
-            let (perm, near_null, amg) = amg::ordered(Csr::from_lower(n, lower), &near_null())?;
-            Inner::Iterative {
+        let (perm, near_null, amg) = amg::ordered(a, &near_null())?;
+        Ok(Self {
+            inner: Inner::Iterative {
                 perm,
                 near_null,
                 amg,
                 pending: None,
                 baseline: None,
                 deflation: Vec::new(),
-            }
-        } else {
-            stats.kind = "direct";
-            Inner::Direct(SpdSolver::new(n, lower)?)
-        };
-        Ok(Self {
-            inner,
+            },
             cfg: *cfg,
             stats,
         })
