@@ -31,8 +31,8 @@ pub struct Cells {
     free: Vec<u32>,
 }
 
-/// Largest grid stored densely (256 MB of empty cells).
-pub const DENSE_CELLS: usize = 1 << 22;
+/// Largest grid stored densely (128 MiB of empty cells).
+pub const DENSE_CELLS: usize = 1 << 21;
 
 /// Spheres a cell holds in place; more go to its spill list.
 pub const INLINE: usize = 2;
@@ -63,8 +63,13 @@ impl Default for Cell {
     }
 }
 
-/// Bytes of one stored cell (the memory check of the packing).
+/// Bytes of one stored cell of the dense grid (the memory check of the packing).
 pub const CELL_BYTES: usize = std::mem::size_of::<Cell>();
+
+/// Bytes of one occupied cell of the sparse grid: its key and cell (padded
+/// to the cell's alignment), the map's control byte, at the map's largest
+/// load of 7/8.
+pub const SPARSE_CELL_BYTES: usize = (std::mem::size_of::<([usize; 3], Cell)>() + 1) * 8 / 7;
 
 enum Store {
     Dense(Vec<Cell>),
@@ -192,6 +197,13 @@ impl Cells {
                 cell.at[k] = cell.at[n - 1];
             }
         }
+        // A sparse grid keeps only occupied cells (its memory follows the
+        // particles, not the sweeps' paths).
+        if cell.len == 0
+            && let Store::Sparse(m) = &mut self.heads
+        {
+            m.remove(&c);
+        }
     }
 
     /// `f` on each sphere of `cell`; true when `f` returned true (and stopped there).
@@ -309,5 +321,27 @@ mod tests {
         // An early stop reports true.
         assert!(c.any_near([0.5; 3], |id, _| id == 0));
         assert!(!c.any_near([0.5; 3], |id, _| id == 1));
+        // INLINE spheres are left, so the pool entry is free; more reuse it.
+        assert_eq!((left.len(), c.free.len()), (INLINE, 1));
+        for again in [5, 6, 7] {
+            c.insert(again, at(again));
+        }
+        assert_eq!(ids(&c), vec![0, 2, 5, 6, 7]);
+        assert!(c.free.is_empty());
+        assert_eq!(c.pool.len(), 1, "one pool entry, reused");
+    }
+
+    #[test]
+    fn a_sparse_grid_forgets_empty_cells() {
+        let mut c = Cells::new([0.0; 3], [1.0; 3], 1e-3);
+        c.insert(0, [0.5; 3]);
+        c.insert(1, [0.25; 3]);
+        c.remove(0, [0.5; 3]);
+        let super::Store::Sparse(m) = &c.heads else {
+            panic!("a sparse grid");
+        };
+        assert_eq!(m.len(), 1);
+        assert!(!c.any_near([0.5; 3], |_, _| true));
+        assert!(c.any_near([0.25; 3], |id, _| id == 1));
     }
 }

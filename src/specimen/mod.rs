@@ -271,12 +271,11 @@ pub fn memory_bytes(
         }
     };
     let grid = cells::cell_count([-r, -0.5 * h, -r], [r, 0.5 * h, r], cell_side);
-    let cell = cells::CELL_BYTES as f64;
     let cells = if grid <= cells::DENSE_CELLS as f64 {
-        cell * grid
+        cells::CELL_BYTES as f64 * grid
     } else {
-        // At most one occupied cell a particle: its key and the map's slot too.
-        (cell + 40.0) * n
+        // At most one occupied cell a particle.
+        cells::SPARSE_CELL_BYTES as f64 * n
     };
     48.0 * n + cells
 }
