@@ -14,19 +14,22 @@
 //! names the nodes that move.
 //!
 //! Large networks (from `solver.kind`'s switch, [`crate::solver::linear`]):
-//! the same 3-2-1-constrained unit-stiffness matrix K_c, but its
-//! [`SPECTRAL_PAIRS`] smallest eigenpairs by LOBPCG
+//! the same 3-2-1-constrained unit-stiffness matrix K_c, but its smallest
+//! eigenpair ([`SPECTRAL_PAIRS`] = 1) by LOBPCG
 //! ([`crate::solver::lobpcg`]) preconditioned by smoothed-aggregation AMG
 //! of K_c + 1e-8 max(K_ii) I (the shift keeps the hierarchy's coarse
-//! factorisation defined when K_c is singular, i.e. for a mechanism), each
-//! pair converged to ‖K_c x − θ x‖ ≤ [`EIGEN_RESIDUAL_TOL`] · max(K_ii), a
-//! hundredth of the zero threshold. Every Ritz value below
+//! factorisation defined when K_c is singular, i.e. for a mechanism),
+//! converged to ‖K_c x − θ x‖ ≤ [`EIGEN_RESIDUAL_TOL`] · max(K_ii), a
+//! hundredth of the zero threshold. A Ritz value below
 //! ZERO_MODE_TOL · max(K_ii) is a zero mode beyond the six rigid-body ones;
-//! the nodes of a mechanism are those that move most in the first such mode.
-//! The Ritz values bound the eigenvalues from above (Courant–Fischer), so a
+//! the nodes of a mechanism are those that move most in it.
+//! The Ritz value bounds λ_min from above (Courant–Fischer), so a
 //! zero mode found is certain; that none was missed rests, as with inverse
-//! iteration, on the start block (fixed pseudo-random vectors) having a
-//! component along it.
+//! iteration, on the start vector (fixed pseudo-random) having a
+//! component along it. One pair decides as much as several (K_c is
+//! positive definite iff λ_min > 0) and costs half as much per iteration;
+//! the block of two used before took 39 iterations at 10^5 nodes against
+//! 43 for one, 9.2 s against 6.4 s (docs/performance.md).
 
 #![allow(
     clippy::cast_possible_truncation,
@@ -41,8 +44,8 @@ use serde::Serialize;
 
 /// Relative size of λ_min below which the network counts as a mechanism.
 pub const ZERO_MODE_TOL: f64 = 1e-10;
-/// Eigenpairs the spectral check of large networks computes.
-pub const SPECTRAL_PAIRS: usize = 2;
+/// Eigenpairs the spectral check of large networks computes (the smallest).
+pub const SPECTRAL_PAIRS: usize = 1;
 /// Largest eigen-residual ‖K_c x − θ x‖ / max(K_ii) of the spectral check.
 pub const EIGEN_RESIDUAL_TOL: f64 = 1e-12;
 /// Most LOBPCG iterations of the spectral check.
