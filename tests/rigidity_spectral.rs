@@ -1,5 +1,5 @@
 //! Issue 12, item 3: the rigidity check of large networks is a spectral check
-//! (LOBPCG for the smallest eigenpairs of the 3-2-1-constrained unit
+//! (LOBPCG for the smallest eigenpair of the 3-2-1-constrained unit
 //! stiffness, preconditioned by smoothed-aggregation AMG; module doc of
 //! `network::rigidity`), not a count of elements per node. It must find
 //!
