@@ -26,10 +26,13 @@
 //! The Ritz value bounds λ_min from above (Courant–Fischer), so a
 //! zero mode found is certain; that none was missed rests, as with inverse
 //! iteration, on the start vector (fixed pseudo-random) having a
-//! component along it. One pair decides as much as several (K_c is
-//! positive definite iff λ_min > 0) and costs half as much per iteration;
-//! the block of two used before took 39 iterations at 10^5 nodes against
-//! 43 for one, 9.2 s against 6.4 s (docs/performance.md).
+//! component along it. One pair decides the question (K_c is positive
+//! definite iff λ_min > 0) at half the cost of two per iteration; a block
+//! of two guards a little better against a start poor in the lowest mode
+//! settling on the second (with one, the tests still find a floating node
+//! and a hinge at 10^3 and 10^5 nodes). The block of two used before took
+//! 39 iterations at 10^5 nodes against 43 for one, 9.2 s against 6.4 s
+//! (docs/performance.md).
 
 #![allow(
     clippy::cast_possible_truncation,
@@ -60,7 +63,8 @@ pub struct RigidityReport {
     pub lambda_min_ratio: f64,
     /// The six constrained (node, axis) pairs.
     pub constrained: Vec<(u32, u8)>,
-    /// Spectral check (large networks): the smallest Ritz values / max(K_ii).
+    /// Spectral check (large networks): the smallest Ritz value / max(K_ii)
+    /// (one entry; two before 2026-12-24).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ritz_ratios: Option<Vec<f64>>,
     /// Spectral check: the largest eigen-residual / max(K_ii).
