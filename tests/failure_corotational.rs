@@ -24,6 +24,10 @@
 //!   indefinite on larger specimens; the solve goes on with the tensile
 //!   geometric part only: tests/marshall_fast_path.rs), with the direct and
 //!   the iterative solver alike (same events, stability to 1e-6);
+//! * stone-on-stone contacts with the gap of the current positions: a
+//!   three-particle chain closed along its axis follows the series/parallel
+//!   closed form (1e-9); on the 200-particle specimen they keep the
+//!   particles apart to the post-peak stop (largest overlap < 1e-3 mm);
 //! * a Newton solve that runs out of iterations is an error, never a result;
 //!   the curve cross-check (elastic springs in the engines) refuses failure.
 #![allow(
@@ -227,20 +231,108 @@ fn curve_crosscheck_refuses_failure() {
 }
 
 #[test]
-fn corotational_failure_refuses_stone_contacts() {
-    let sets: Vec<String> = [
-        "failure.law=brittle",
+fn corotational_stone_contact_engages_when_the_gap_closes() {
+    // Three particles (r = 1 mm) on a vertical line: 0 held at z = 0, 1 on
+    // rollers at 5 mm, 2 driven down from 7.1 mm (gap 1–2 of 0.1 mm; 0–1
+    // is 3 mm apart, outside the 0.5 mm candidate margin). Bonds 0–1 and
+    // 1–2 of k = 1e4 N/m in series: 1–2 closes by u/2, so the surfaces meet
+    // at u* = 0.2 mm; then 1–2 is k + k_s in parallel (k_s = E π r²/(2r),
+    // E = 30 GPa) in series with 0–1:
+    //   F = k u / 2                                   (u ≤ u*),
+    //   F = k u* / 2 + (u − u*) k (k + k_s)/(2k + k_s) (u > u*).
+    // Along the axis the co-rotational path has no geometric terms: 1e-9 at
+    // every step (0.01 mm steps), compression breaks nothing.
+    let nodes = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 5e-3], [0.0, 0.0, 7.1e-3]];
+    let radii = vec![1e-3; 3];
+    let net = asphalt_dem::network::Network {
+        elements: vec![
+            Element::new(0, 1, &nodes, &radii, 1.0),
+            Element::new(1, 2, &nodes, &radii, 1.0),
+        ],
+        nodes,
+        radii,
+    };
+    let heads = asphalt_dem::marshall::loading::Heads {
+        top: vec![2],
+        bottom: vec![0],
+    };
+    let e = 3e10;
+    let failure = Failure {
+        config: FailureConfig {
+            law: Law::Brittle,
+            tensile_strength_pa: 1e6,
+            residual_fraction: 1e-9,
+            stone_contact: true,
+            max_displacement_mm: 0.4,
+            ..FailureConfig::default()
+        },
+        area: vec![1e-5; 2],
+        scatter: vec![1.0; 2],
+        stone_modulus: e,
+        films: 0.0,
+    };
+    let k = 1e4;
+    let k_of = |_e: usize, eb: f64| Ok(eb * k);
+    let p = Problem {
+        network: &net,
+        heads: &heads,
+        k_of_eb: &k_of,
+        relaxation: Relaxation {
+            e_inf: 1.0,
+            terms: vec![],
+        },
+        formulation: Formulation::Hereditary,
+        rate: 1e-3,
+        max_u: 0.4e-3,
+        steps: 40,
+        contact: None,
+        failure: Some(&failure),
+        extra_fixed: vec![3, 4],
+        solver: Default::default(),
+    };
+    let c = run_corotational(&p).unwrap();
+    let k_s = e * std::f64::consts::PI * 1e-3 / 2.0;
+    let u_star = 0.2e-3;
+    for (u, f) in c.u.iter().zip(&c.f_top).skip(1) {
+        let exact = if *u > u_star * (1.0 + 1e-9) {
+            k * u_star / 2.0 + (u - u_star) * k * (k + k_s) / (2.0 * k + k_s)
+        } else {
+            k * u / 2.0
+        };
+        assert!(rel(*f, exact) < 1e-9, "u = {u}: {f} vs {exact}");
+    }
+    assert_eq!(c.u.len(), 41, "to 0.4 mm");
+    let tr = c.failure.as_ref().unwrap();
+    assert!(tr.events.is_empty(), "compression breaks nothing");
+    assert_eq!(*tr.stones.last().unwrap(), 1);
+    assert_eq!(tr.stones[20], 0, "not yet engaged at u*");
+}
+
+#[test]
+fn corotational_stone_contacts_keep_the_particles_apart() {
+    // The small specimen at the paper's strengths to the post-peak stop,
+    // co-rotational (measured 2026-12-24): without stone contacts the
+    // particles pass through each other (2.08 mm overlap at the end); with
+    // them the largest overlap of any accepted state is 2.2e-4 mm and
+    // 1.6e-4 mm at the end (the contacts' elastic indentation; the
+    // small-strain path leaves 2.8 mm on this specimen, its normals being
+    // the initial centre lines: docs/limitations.md), the curve still drops.
+    let without = pipeline::simulate(&specimen(&["marshall.geometry=corotational"])).unwrap();
+    let fw = without.summary.failure.as_ref().unwrap();
+    assert!(fw.overlap_at_end_mm > 1.0, "{}", fw.overlap_at_end_mm);
+    let with = pipeline::simulate(&specimen(&[
         "marshall.geometry=corotational",
         "failure.stone_contact=true",
-    ]
-    .iter()
-    .map(|s| (*s).to_owned())
-    .collect();
-    // Every scenario error is input (exit 2); this one names the key.
-    let e = Scenario::from_yaml("test", "", &sets).unwrap_err();
-    assert!(
-        matches!(e, asphalt_dem::scenario::ScenarioError::Range(_)),
-        "{e}"
+    ]))
+    .unwrap();
+    let f = with.summary.failure.as_ref().unwrap();
+    eprintln!(
+        "stability {} kN, flow {} mm, {} events, overlap max {} mm, at the end {} mm",
+        f.stability_kn, f.flow_mm, f.events, f.max_stone_overlap_mm, f.overlap_at_end_mm
     );
-    assert!(e.to_string().contains("failure.stone_contact"), "{e}");
+    assert!(f.post_peak_drop, "{}", f.end_reason);
+    assert!(f.max_stone_overlap_mm < 1e-3, "{}", f.max_stone_overlap_mm);
+    assert!(f.overlap_at_end_mm < 1e-3, "{}", f.overlap_at_end_mm);
+    let tr = with.curve.failure.as_ref().unwrap();
+    assert!(tr.stones.iter().any(|&n| n > 0), "contacts engaged");
 }

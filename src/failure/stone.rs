@@ -190,3 +190,152 @@ pub fn largest_overlap(
         .map(|c| -c.gap_at(u))
         .fold(0.0, f64::max)
 }
+
+/// Largest overlap (−g, m; 0 if none) of any two particles at the current
+/// positions `nodes` + `u`: g = |x_j − x_i| − R_i − R_j − s, every pair
+/// (the co-rotational path's gap, [`Current`]).
+pub fn largest_current_overlap(nodes: &[[f64; 3]], radii: &[f64], u: &[f64], films: f64) -> f64 {
+    pairs_within(nodes, radii, Some(u), films, 0.0)
+        .iter()
+        .map(|t| -t.4)
+        .fold(0.0, f64::max)
+}
+
+/// The stone contacts of the co-rotational path (large displacement): the
+/// candidates and the linear law of the module doc with the gap of the
+/// current positions, g = |x_j + u_j − x_i − u_i| − (R_i + R_j + s), and the
+/// force f = k_s g along the current centre line while active — a
+/// compression-only spring of rest length R_i + R_j + s
+/// ([`Current::spring`]), which the co-rotational solve takes as it takes a
+/// connection element (with its geometric stiffness).
+///
+/// The search is the one of the module doc on the current positions: every
+/// pair outside the candidates had a gap above the margin m at the state of
+/// the last search, and a centre distance changes by at most the sum of the
+/// two displacements since, so while no node has moved m/2 none can have met.
+#[derive(Debug, Clone)]
+pub struct Current {
+    /// Candidates, sorted by (i, j).
+    pub stones: Vec<Stone>,
+    /// Which are active.
+    pub active: Vec<bool>,
+    /// The displacements of the last search.
+    reference: Vec<f64>,
+    films: f64,
+    margin: f64,
+    modulus: f64,
+}
+
+impl Current {
+    /// The candidates of the undeformed specimen ([`candidates`]), none active.
+    pub fn new(nodes: &[[f64; 3]], radii: &[f64], films: f64, margin: f64, modulus: f64) -> Self {
+        let stones = candidates(nodes, radii, films, margin, modulus);
+        Self {
+            active: vec![false; stones.len()],
+            stones,
+            reference: vec![0.0; 3 * nodes.len()],
+            films,
+            margin,
+            modulus,
+        }
+    }
+
+    /// Current gap of candidate `k` under `u`, m.
+    pub fn gap(&self, nodes: &[[f64; 3]], k: usize, u: &[f64]) -> f64 {
+        let c = &self.stones[k];
+        let (i, j) = (c.i as usize, c.j as usize);
+        let d: f64 = (0..3)
+            .map(|a| ((nodes[j][a] + u[3 * j + a]) - (nodes[i][a] + u[3 * i + a])).powi(2))
+            .sum();
+        d.sqrt() - (c.length - c.gap)
+    }
+
+    /// Candidate `k` as a co-rotational spring: rest length R_i + R_j + s,
+    /// stiffness k_s while active and 0 otherwise (so the matrix keeps its
+    /// pattern while the active set changes).
+    pub fn spring(&self, k: usize) -> crate::solver::element::Element {
+        let c = &self.stones[k];
+        crate::solver::element::Element {
+            length: c.length - c.gap,
+            gap: 0.0,
+            k_n: if self.active[k] { c.k } else { 0.0 },
+            ..c.element()
+        }
+    }
+
+    /// Every candidate as a spring ([`Current::spring`]).
+    pub fn springs(&self) -> impl Iterator<Item = crate::solver::element::Element> + '_ {
+        (0..self.stones.len()).map(|k| self.spring(k))
+    }
+
+    /// Active candidates.
+    pub fn n_active(&self) -> u32 {
+        self.active.iter().filter(|a| **a).count() as u32
+    }
+
+    /// Keep the candidates complete at `u` (the struct doc): when a node has
+    /// moved m/2 since the last search, search again and add the pairs
+    /// within m that are missing, active if closed (g < −`tol`). Returns
+    /// (any added — the matrix pattern changes —, any added closed — the
+    /// state must be solved again).
+    pub fn refresh(
+        &mut self,
+        nodes: &[[f64; 3]],
+        radii: &[f64],
+        u: &[f64],
+        tol: f64,
+    ) -> (bool, bool) {
+        let moved = u
+            .chunks(3)
+            .zip(self.reference.chunks(3))
+            .map(|(a, b)| {
+                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            })
+            .fold(0.0_f64, f64::max);
+        if 2.0 * moved < self.margin {
+            return (false, false);
+        }
+        let (mut added, mut closed) = (false, false);
+        for (i, j, .., g) in pairs_within(nodes, radii, Some(u), self.films, self.margin) {
+            let Err(at) = self.stones.binary_search_by_key(&(i, j), |o| (o.i, o.j)) else {
+                continue;
+            };
+            self.stones
+                .insert(at, stone(nodes, radii, i, j, self.films, self.modulus));
+            self.active.insert(at, g < -tol);
+            added = true;
+            closed |= g < -tol;
+        }
+        self.reference = u.to_vec();
+        (added, closed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_current_gap_is_blind_to_a_rigid_rotation() {
+        // Two particles (r = 1 mm) 2.1 mm apart along x, turned rigidly by
+        // 60° about y: the current gap stays 0.1 mm (1e-12); the small-strain
+        // gap g₀ + n·(u_j − u_i) reads a closure of L (1 − cos 60°) = 1.05 mm,
+        // an overlap of 0.95 mm that is not there.
+        let nodes = [[0.0, 0.0, 0.0], [2.1e-3, 0.0, 0.0]];
+        let radii = [1e-3, 1e-3];
+        let c = Current::new(&nodes, &radii, 0.0, 0.5e-3, 3e10);
+        assert_eq!(c.stones.len(), 1);
+        let t = std::f64::consts::PI / 3.0;
+        let u = [
+            0.0,
+            0.0,
+            0.0,
+            2.1e-3 * (t.cos() - 1.0),
+            0.0,
+            -2.1e-3 * t.sin(),
+        ];
+        assert!((c.gap(&nodes, 0, &u) - 0.1e-3).abs() < 1e-15);
+        assert!((c.stones[0].gap_at(&u) + 0.95e-3).abs() < 1e-15);
+        assert!((largest_current_overlap(&nodes, &radii, &u, 0.0)).abs() < 1e-15);
+    }
+}

@@ -392,13 +392,6 @@ pub fn validate_failure(
             "false with marshall.boundary: rigid_heads (the heads' ties and the stone contacts do not settle together: on the canonical specimen the step 142 of 190 cycled after 400 passes; docs/limitations.md)",
         ));
     }
-    if failure.enabled() && failure.stone_contact && cfg.geometry == Geometry::Corotational {
-        return Err(crate::material::RangeError::choice(
-            "failure.stone_contact",
-            "true",
-            "false with marshall.geometry: corotational (the stone contacts are small-strain)",
-        ));
-    }
     Ok(())
 }
 

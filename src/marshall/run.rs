@@ -1563,7 +1563,9 @@ impl Damage {
 
     /// The trace of the finished curve (`points` curve points, final state
     /// `u`; `ended`: why it ended early, if it did — then the series gets
-    /// its closing snapshot here).
+    /// its closing snapshot here; `current`: the overlap at the end from the
+    /// current positions, as the co-rotational path sees it, else from the
+    /// small-strain gap).
     fn finish(
         mut self,
         fl: &Failure,
@@ -1571,6 +1573,7 @@ impl Damage {
         points: usize,
         u: &[f64],
         ended: Option<String>,
+        current: bool,
     ) -> Trace {
         if ended.is_some()
             && self
@@ -1582,13 +1585,22 @@ impl Damage {
             self.snapshot(points - 1, u);
         }
         self.trace.ended = ended;
-        self.trace.overlap_at_end = crate::failure::stone::largest_overlap(
-            &p.network.nodes,
-            &p.network.radii,
-            u,
-            fl.films,
-            fl.stone_modulus,
-        );
+        self.trace.overlap_at_end = if current {
+            crate::failure::stone::largest_current_overlap(
+                &p.network.nodes,
+                &p.network.radii,
+                u,
+                fl.films,
+            )
+        } else {
+            crate::failure::stone::largest_overlap(
+                &p.network.nodes,
+                &p.network.radii,
+                u,
+                fl.films,
+                fl.stone_modulus,
+            )
+        };
         self.trace.omega = self.omega();
         self.trace.stage = self.stage;
         self.trace
@@ -1992,7 +2004,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         b.finish_and_clear();
     }
     if let (Some(dm), Some(fl)) = (damage, p.failure) {
-        curve.failure = Some(dm.finish(fl, p, curve.u.len(), &u, ended));
+        curve.failure = Some(dm.finish(fl, p, curve.u.len(), &u, ended, false));
     }
     curve.set_displacement(&u);
     Ok(curve)
@@ -2112,6 +2124,20 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     let last = last_step(p, du);
     let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
     let mut linear: Option<LinearSolver> = None;
+    // Stone-on-stone contacts with the current positions' gap
+    // ([`crate::failure::stone::Current`]), appended to the springs.
+    let mut contacts = p.failure.filter(|fl| fl.config.stone_contact).map(|fl| {
+        crate::failure::stone::Current::new(
+            &p.network.nodes,
+            &p.network.radii,
+            fl.films,
+            fl.config.contact_margin_mm * 1e-3,
+            fl.stone_modulus,
+        )
+    });
+    let gap_tol = 1e-9 * du;
+    // Statistics of the linear solvers a candidate search replaced.
+    let mut replaced = SolveStats::default();
     let mut peak = 0.0_f64;
     let mut ended: Option<String> = None;
     for n in 1..=last {
@@ -2149,47 +2175,133 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         }
         // The tolerance from the undamaged springs (the same through the events).
         let tol = 1e-12 * kels.iter().map(|e| e.k_n).fold(0.0, f64::max) * p.max_u;
-        let mut newton = |from: &[f64], sd: Option<&[f64]>| {
+        let newton = |from: &[f64],
+                      sd: Option<&[f64]>,
+                      cs: Option<&crate::failure::stone::Current>,
+                      linear: &mut Option<LinearSolver>| {
             let damaged: Vec<Element>;
-            let springs = match sd {
-                None => &kels,
+            let mut springs = match sd {
+                None => std::borrow::Cow::Borrowed(&kels[..]),
                 Some(sd) => {
                     let k: Vec<f64> = kels.iter().zip(sd).map(|(e, s)| e.k_n * s).collect();
                     damaged = with_k(&kels, &k);
-                    &damaged
+                    std::borrow::Cow::Borrowed(&damaged[..])
                 }
             };
+            if let Some(cs) = cs {
+                springs.to_mut().extend(cs.springs());
+            }
             crate::solver::corotational::solve(
                 &p.network.nodes,
-                springs,
+                &springs,
                 &prescribed,
                 from,
                 tol,
-                NEWTON_ITERATIONS,
+                if cs.is_some() {
+                    NEWTON_ITERATIONS_WITH_CONTACTS
+                } else {
+                    NEWTON_ITERATIONS
+                },
                 &p.solver,
-                &mut linear,
+                linear,
             )
-        };
-        // Past marshall.max_displacement_mm with failure, a step whose
-        // Newton solve fails (no stable state: the specimen has come apart)
-        // ends the curve at the last accepted state, without its events.
-        let comes_apart = |e: &SolveError| {
-            n > p.steps
-                && matches!(
-                    e,
-                    SolveError::NotPositiveDefinite { .. } | SolveError::NewtonNotConverged { .. }
-                )
         };
         let newton_error = |source| MarshallError::Newton {
             step: n,
             steps: p.steps,
             source,
         };
+        // Equilibrium with the stone contacts' active set settled: every
+        // closed pair engages, every pulled one leaves and stays released
+        // until the passes settle; then the released ones that overlap may
+        // engage again (as [`Stepper::solve`] does with rigid heads), up to
+        // 4 × MAX_CONTACT_PASSES passes (else ContactCycling).
+        let mut settle =
+            |from: &[f64],
+             sd: Option<&[f64]>,
+             contacts: &mut Option<crate::failure::stone::Current>,
+             linear: &mut Option<LinearSolver>|
+             -> Result<crate::solver::corotational::Equilibrium, MarshallError> {
+                let Some(cs) = contacts.as_mut() else {
+                    return newton(from, sd, None, linear).map_err(newton_error);
+                };
+                let nodes = &p.network.nodes;
+                let mut released: std::collections::BTreeSet<(u32, u32)> =
+                    std::collections::BTreeSet::new();
+                let mut from = from.to_vec();
+                let mut passes = 0;
+                loop {
+                    let eq = newton(&from, sd, Some(cs), linear).map_err(newton_error)?;
+                    let mut changed = false;
+                    for k in 0..cs.stones.len() {
+                        let g = cs.gap(nodes, k, &eq.u);
+                        let key = (cs.stones[k].i, cs.stones[k].j);
+                        if cs.active[k] && g > gap_tol {
+                            cs.active[k] = false;
+                            released.insert(key);
+                            changed = true;
+                        } else if !cs.active[k] && g < -gap_tol && !released.contains(&key) {
+                            cs.active[k] = true;
+                            changed = true;
+                        }
+                    }
+                    let (added, closed) = cs.refresh(nodes, &p.network.radii, &eq.u, gap_tol);
+                    if added {
+                        // A new matrix pattern: a new linear solver; and the
+                        // forces of `eq` are of the candidates before (solved
+                        // again, at once if none of the new ones is closed).
+                        if let Some(old) = linear.take() {
+                            replaced.merge(old.stats());
+                        }
+                        changed = true;
+                    }
+                    if !changed && !closed {
+                        // Then the released pairs that overlap may engage again
+                        // (up to 4 × MAX_CONTACT_PASSES passes in all).
+                        let before = released.len();
+                        released.retain(|key| {
+                            let k = cs
+                                .stones
+                                .binary_search_by_key(key, |o| (o.i, o.j))
+                                .unwrap_or(usize::MAX);
+                            k == usize::MAX || cs.gap(nodes, k, &eq.u) >= -gap_tol
+                        });
+                        if released.len() == before {
+                            return Ok(eq);
+                        }
+                    }
+                    passes += 1;
+                    if passes >= 4 * MAX_CONTACT_PASSES {
+                        return Err(MarshallError::ContactCycling { step: n, passes });
+                    }
+                    from = eq.u;
+                }
+            };
+        // Past marshall.max_displacement_mm with failure, a step whose
+        // Newton solve fails (no stable state: the specimen has come apart)
+        // or whose stone contacts do not settle ends the curve at the last
+        // accepted state, without its events.
+        let comes_apart = |e: &MarshallError| {
+            n > p.steps
+                && matches!(
+                    e,
+                    MarshallError::Newton {
+                        source: SolveError::NotPositiveDefinite { .. }
+                            | SolveError::NewtonNotConverged { .. },
+                        ..
+                    } | MarshallError::ContactCycling { .. }
+                )
+        };
         let before = damage
             .as_ref()
             .filter(|_| n > p.steps)
             .map(Damage::checkpoint);
-        let first = newton(&trial, damage.as_ref().map(|d| d.s.as_slice()));
+        let first = settle(
+            &trial,
+            damage.as_ref().map(|d| d.s.as_slice()),
+            &mut contacts,
+            &mut linear,
+        );
         let outcome = match (damage.as_mut(), first) {
             // Events at this head displacement until none is over its strength.
             (Some(dm), Ok(mut state)) => loop {
@@ -2197,7 +2309,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                     break Ok(state);
                 };
                 dm.event(e, curve.u.len(), un, &state.force);
-                match newton(&state.u, Some(&dm.s)) {
+                match settle(&state.u, Some(&dm.s), &mut contacts, &mut linear) {
                     Ok(next) => state = next,
                     Err(err) => break Err(err),
                 }
@@ -2210,10 +2322,10 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 if let (Some(dm), Some(c)) = (damage.as_mut(), before) {
                     dm.rollback(c);
                 }
-                ended = Some(format!("{} (the specimen has come apart)", newton_error(e)));
+                ended = Some(format!("{e} (the specimen has come apart)"));
                 break;
             }
-            Err(e) => return Err(newton_error(e)),
+            Err(e) => return Err(e),
         };
         if record {
             curve
@@ -2228,7 +2340,17 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 hist[k].step(&p.relaxation, &decay, l - e.length);
             }
         }
-        let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, &u, els, &eq.force);
+        // The head reactions: the connection elements' forces and the
+        // stone contacts' (after them in `eq.force`).
+        let with_contacts: Vec<Element>;
+        let all: &[Element] = match &contacts {
+            None => els,
+            Some(cs) => {
+                with_contacts = els.iter().copied().chain(cs.springs()).collect();
+                &with_contacts
+            }
+        };
+        let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, &u, all, &eq.force);
         let f_now: f64 = s.top_dof.iter().map(|&d| fz[d / 3]).sum();
         curve.push(
             t,
@@ -2238,7 +2360,18 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             curve.contacts[0],
         );
         if let (Some(fl), Some(dm)) = (p.failure, damage.as_mut()) {
-            dm.record(0);
+            dm.record(
+                contacts
+                    .as_ref()
+                    .map_or(0, crate::failure::stone::Current::n_active),
+            );
+            if let Some(cs) = &contacts {
+                // Overlap of any candidate, engaged or left released.
+                for k in 0..cs.stones.len() {
+                    dm.trace.max_overlap =
+                        dm.trace.max_overlap.max(-cs.gap(&p.network.nodes, k, &u));
+                }
+            }
             peak = peak.max(f_now);
             if dm.end_of_step(fl, n, p.steps, last, peak, f_now, curve.u.len(), &u) {
                 break;
@@ -2248,12 +2381,13 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    curve.solver = replaced;
     if let Some(sv) = &linear {
-        curve.solver = sv.stats().clone();
+        curve.solver.merge(sv.stats());
     }
     curve.head_nodes = [p.heads.top.clone(), p.heads.bottom.clone()];
     if let (Some(dm), Some(fl)) = (damage, p.failure) {
-        curve.failure = Some(dm.finish(fl, p, curve.u.len(), &u, ended));
+        curve.failure = Some(dm.finish(fl, p, curve.u.len(), &u, ended, true));
     }
     curve.set_displacement(&u);
     Ok(curve)
@@ -2261,6 +2395,13 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
 
 /// Most Newton iterations of one co-rotational solve.
 const NEWTON_ITERATIONS: usize = 50;
+/// The same with stone contacts: compressed contacts (2300 × an element's
+/// stiffness) make the consistent tangent indefinite after failure, and the
+/// solve's tensile-only tangent then converges linearly (factor ≈ 0.4 an
+/// iteration, or oscillating at ≈ 0.5 every two): measured 2026-12-24 on the
+/// canonical specimen (brittle, `all_over`), 79 iterations at most, 50 not
+/// enough in step 123.
+const NEWTON_ITERATIONS_WITH_CONTACTS: usize = 200;
 
 #[cfg(test)]
 mod tests {
