@@ -335,4 +335,19 @@ fn corotational_stone_contacts_keep_the_particles_apart() {
     assert!(f.overlap_at_end_mm < 1e-3, "{}", f.overlap_at_end_mm);
     let tr = with.curve.failure.as_ref().unwrap();
     assert!(tr.stones.iter().any(|&n| n > 0), "contacts engaged");
+    // The iterative solver (Newton corrections to 1e-8 with contacts): the
+    // same events, stability to 1e-6 (measured 4.4e-15).
+    let it = pipeline::simulate(&specimen(&[
+        "marshall.geometry=corotational",
+        "failure.stone_contact=true",
+        "solver.kind=iterative",
+    ]))
+    .unwrap();
+    let fi = it.summary.failure.as_ref().unwrap();
+    assert_eq!(
+        events(&with),
+        events(&it),
+        "the same events with both solvers"
+    );
+    assert!(rel(fi.stability_kn, f.stability_kn) < 1e-6);
 }

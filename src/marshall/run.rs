@@ -2136,6 +2136,17 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         )
     });
     let gap_tol = 1e-9 * du;
+    // With stone contacts an iterative Newton correction is solved to
+    // NEWTON_CONTACT_RTOL at the tightest (an inexact Newton step; the
+    // Newton tolerance on the forces is unchanged).
+    let newton_solver = if contacts.is_some() {
+        SolverConfig {
+            rtol: p.solver.rtol.max(NEWTON_CONTACT_RTOL),
+            ..p.solver
+        }
+    } else {
+        p.solver
+    };
     // Statistics of the linear solvers a candidate search replaced.
     let mut replaced = SolveStats::default();
     let mut peak = 0.0_f64;
@@ -2202,7 +2213,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 } else {
                     NEWTON_ITERATIONS
                 },
-                &p.solver,
+                &newton_solver,
                 linear,
             )
         };
@@ -2402,6 +2413,14 @@ const NEWTON_ITERATIONS: usize = 50;
 /// canonical specimen (brittle, `all_over`), 79 iterations at most, 50 not
 /// enough in step 123.
 const NEWTON_ITERATIONS_WITH_CONTACTS: usize = 200;
+/// Relative residual of an iterative Newton correction with stone contacts
+/// (when `solver.rtol` is tighter): next to broken elements (1e-6 of their
+/// stiffness) the contacts (2300 × an element's) put the tangent's
+/// conditioning beyond what PCG reaches at 1e-10 — measured 2026-12-24 on the
+/// 200-particle specimen, 4.1e-10 after 500 iterations in step 156 — while a
+/// correction solved to 1e-8 still lets Newton reach its force tolerance
+/// (an inexact Newton step: each iteration cuts the residual by ≈ this factor).
+const NEWTON_CONTACT_RTOL: f64 = 1e-8;
 
 #[cfg(test)]
 mod tests {
