@@ -5,7 +5,8 @@
 //!   event rules (`failure.events`: most_critical, all_over): the curve's
 //!   own time (network built before the clock starts) and the whole run;
 //! * with `-- --corotational`: the paper's specimen on the co-rotational
-//!   path (`marshall.geometry: corotational`), brittle and softening;
+//!   path (`marshall.geometry: corotational`), brittle and softening, without
+//!   and with stone contacts (`failure.stone_contact`);
 //! * with `-- --graded`: the 1 mm graded preset (`scenarios/graded-ac16.yaml`,
 //!   ~2 × 10^4 particles), brittle, both rules;
 //! * with `-- --large`: the canonical specimen scaled to 10^4 and 10^5
@@ -58,6 +59,7 @@ fn case(name: &str, sets: &[String]) -> Value {
         "stability_kn": f.stability_kn,
         "flow_mm": f.flow_mm,
         "end_reason": f.end_reason,
+        "overlap_mm": f.overlap_at_end_mm,
         "solves": o.summary.solver.solves,
         "iterations": o.summary.solver.iterations,
         // Seconds of the curve in assembly, factorisation or hierarchy
@@ -108,14 +110,14 @@ fn spawn(name: &str, sets: &[String], limit: Duration) -> Value {
 fn row(v: &Value) {
     if let Some(e) = v.get("error") {
         println!(
-            "| {} | — | — | — | — | — | — | — | — | {} |",
+            "| {} | — | — | — | — | — | — | — | — | — | {} |",
             v["case"].as_str().unwrap_or("?"),
             e.as_str().unwrap_or("?")
         );
         return;
     }
     println!(
-        "| {} | {} | {} | {} | {} | {} | {:.4} | {:.2} | {:.1} | {:.1} | {:.1} | {:.0} |",
+        "| {} | {} | {} | {} | {} | {} | {:.4} | {:.2} | {:.1e} | {:.1} | {:.1} | {:.1} | {:.0} |",
         v["case"].as_str().unwrap_or("?"),
         v["particles"],
         v["elements"],
@@ -124,6 +126,7 @@ fn row(v: &Value) {
         v["setups"],
         v["stability_kn"].as_f64().unwrap_or(f64::NAN),
         v["flow_mm"].as_f64().unwrap_or(f64::NAN),
+        v["overlap_mm"].as_f64().unwrap_or(f64::NAN),
         v["network_s"].as_f64().unwrap_or(f64::NAN),
         v["curve_s"].as_f64().unwrap_or(f64::NAN),
         v["wall_s"].as_f64().unwrap_or(f64::NAN),
@@ -163,14 +166,20 @@ fn main() {
         }
     }
     if args.iter().any(|a| a == "--corotational") {
-        for law in ["brittle", "linear_softening"] {
-            cases.push((
-                format!("paper-{law}-most_critical-corotational"),
-                s(&[
-                    &format!("failure.law={law}"),
-                    "marshall.geometry=corotational",
-                ]),
-            ));
+        for stones in [false, true] {
+            for law in ["brittle", "linear_softening"] {
+                cases.push((
+                    format!(
+                        "paper-{law}-most_critical-corotational{}",
+                        if stones { "-stone_contacts" } else { "" }
+                    ),
+                    s(&[
+                        &format!("failure.law={law}"),
+                        "marshall.geometry=corotational",
+                        &format!("failure.stone_contact={stones}"),
+                    ]),
+                ));
+            }
         }
     }
     if args.iter().any(|a| a == "--graded") {
@@ -197,9 +206,9 @@ fn main() {
     }
     println!("machine: {}", common::machine());
     println!(
-        "| case | particles | elements | solver | events | factorisations | stability kN | flow mm | network s | curve s | whole s | peak MiB |"
+        "| case | particles | elements | solver | events | factorisations | stability kN | flow mm | overlap at the end mm | network s | curve s | whole s | peak MiB |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, sets) in &cases {
         let v = spawn(name, sets, limit);
         row(&v);
