@@ -110,7 +110,7 @@ fn spawn(name: &str, sets: &[String], limit: Duration) -> Value {
 fn row(v: &Value) {
     if let Some(e) = v.get("error") {
         println!(
-            "| {} | — | — | — | — | — | — | — | — | — | {} |",
+            "| {} | — | — | — | — | — | — | — | — | — | — | — | {} |",
             v["case"].as_str().unwrap_or("?"),
             e.as_str().unwrap_or("?")
         );

@@ -234,16 +234,28 @@ fn curve_crosscheck_refuses_failure() {
 fn corotational_stone_contact_engages_when_the_gap_closes() {
     // Three particles (r = 1 mm) on a vertical line: 0 held at z = 0, 1 on
     // rollers at 5 mm, 2 driven down from 7.1 mm (gap 1–2 of 0.1 mm; 0–1
-    // is 3 mm apart, outside the 0.5 mm candidate margin). Bonds 0–1 and
-    // 1–2 of k = 1e4 N/m in series: 1–2 closes by u/2, so the surfaces meet
-    // at u* = 0.2 mm; then 1–2 is k + k_s in parallel (k_s = E π r²/(2r),
-    // E = 30 GPa) in series with 0–1:
+    // is 3 mm apart). Bonds 0–1 and 1–2 of k = 1e4 N/m in series: 1–2
+    // closes by u/2, so the surfaces meet at u* = 0.2 mm; then 1–2 is
+    // k + k_s in parallel (k_s = E π r²/(2r), E = 30 GPa) in series with 0–1:
     //   F = k u / 2                                   (u ≤ u*),
     //   F = k u* / 2 + (u − u*) k (k + k_s)/(2k + k_s) (u > u*).
+    // A fourth particle, held, sits level with 2 at 2.03 mm (gap 0.03 mm):
+    // with a candidate margin of 0.05 mm the pair 2–3 is the only initial
+    // candidate and only opens, and 1–2 joins the candidates by a search as
+    // it comes within the margin (at u = 0.1 mm), inserted before 2–3.
     // Along the axis the co-rotational path has no geometric terms: 1e-9 at
     // every step (0.01 mm steps), compression breaks nothing.
-    let nodes = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 5e-3], [0.0, 0.0, 7.1e-3]];
-    let radii = vec![1e-3; 3];
+    //
+    //        ● 2 ● 3 (held)      ↓ 2 driven
+    //        ● 1 (rollers)
+    //        ● 0 (held)
+    let nodes = vec![
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 5e-3],
+        [0.0, 0.0, 7.1e-3],
+        [2.03e-3, 0.0, 7.1e-3],
+    ];
+    let radii = vec![1e-3; 4];
     let net = asphalt_dem::network::Network {
         elements: vec![
             Element::new(0, 1, &nodes, &radii, 1.0),
@@ -263,6 +275,7 @@ fn corotational_stone_contact_engages_when_the_gap_closes() {
             tensile_strength_pa: 1e6,
             residual_fraction: 1e-9,
             stone_contact: true,
+            contact_margin_mm: 0.05,
             max_displacement_mm: 0.4,
             ..FailureConfig::default()
         },
@@ -287,7 +300,7 @@ fn corotational_stone_contact_engages_when_the_gap_closes() {
         steps: 40,
         contact: None,
         failure: Some(&failure),
-        extra_fixed: vec![3, 4],
+        extra_fixed: vec![3, 4, 9, 10, 11],
         solver: Default::default(),
     };
     let c = run_corotational(&p).unwrap();
@@ -343,6 +356,7 @@ fn corotational_stone_contacts_keep_the_particles_apart() {
         "solver.kind=iterative",
     ]))
     .unwrap();
+    assert_eq!(it.summary.solver.kind, "iterative");
     let fi = it.summary.failure.as_ref().unwrap();
     assert_eq!(
         events(&with),

@@ -2267,18 +2267,20 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                         changed = true;
                     }
                     if !changed && !closed {
-                        // Then the released pairs that overlap may engage again
+                        // Then the released pairs that overlap engage again
                         // (up to 4 × MAX_CONTACT_PASSES passes in all).
-                        let before = released.len();
-                        released.retain(|key| {
-                            let k = cs
-                                .stones
-                                .binary_search_by_key(key, |o| (o.i, o.j))
-                                .unwrap_or(usize::MAX);
-                            k == usize::MAX || cs.gap(nodes, k, &eq.u) >= -gap_tol
-                        });
-                        if released.len() == before {
+                        let again: Vec<usize> = (0..cs.stones.len())
+                            .filter(|&k| {
+                                released.contains(&(cs.stones[k].i, cs.stones[k].j))
+                                    && cs.gap(nodes, k, &eq.u) < -gap_tol
+                            })
+                            .collect();
+                        if again.is_empty() {
                             return Ok(eq);
+                        }
+                        for k in again {
+                            released.remove(&(cs.stones[k].i, cs.stones[k].j));
+                            cs.active[k] = true;
                         }
                     }
                     passes += 1;
@@ -2333,7 +2335,12 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 if let (Some(dm), Some(c)) = (damage.as_mut(), before) {
                     dm.rollback(c);
                 }
-                ended = Some(format!("{e} (the specimen has come apart)"));
+                ended = Some(match e {
+                    MarshallError::ContactCycling { .. } => format!(
+                        "{e} (taken as the end of the curve: the specimen has come apart, or its stone contacts cycle)"
+                    ),
+                    _ => format!("{e} (the specimen has come apart)"),
+                });
                 break;
             }
             Err(e) => return Err(e),

@@ -88,8 +88,10 @@ pub struct FailureSummary {
     /// Largest overlap of a stone-contact candidate over the curve, mm (0
     /// without stone contacts).
     pub max_stone_overlap_mm: f64,
-    /// Largest overlap of two particles at the end of the curve (small-strain
-    /// gap g₀ − s + n·(u_j − u_i) < 0), mm: with stone contacts of the order
+    /// Largest overlap of two particles at the end of the curve, mm (the
+    /// small-strain gap g₀ − s + n·(u_j − u_i) < 0 on the small-strain paths,
+    /// the current positions' |x_j − x_i| − R_i − R_j − s < 0 on the
+    /// co-rotational one): with stone contacts of the order
     /// of force / k_s; without them particles pass through each other once
     /// their bonds have failed, and this says by how much.
     pub overlap_at_end_mm: f64,
