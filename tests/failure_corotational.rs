@@ -56,6 +56,35 @@ fn peak(f: &[f64]) -> (usize, f64) {
         .unwrap()
 }
 
+/// A rate-independent (E∞ = 1, no Prony terms) problem on bands: `to` is
+/// (final head displacement m, steps), `fixed` the further held dofs.
+fn elastic_problem<'a>(
+    net: &'a asphalt_dem::network::Network,
+    heads: &'a asphalt_dem::marshall::loading::Heads,
+    k_of: &'a dyn Fn(usize, f64) -> Result<f64, asphalt_dem::marshall::MarshallError>,
+    failure: &'a Failure,
+    to: (f64, usize),
+    fixed: Vec<usize>,
+) -> Problem<'a> {
+    Problem {
+        network: net,
+        heads,
+        k_of_eb: k_of,
+        relaxation: Relaxation {
+            e_inf: 1.0,
+            terms: vec![],
+        },
+        formulation: Formulation::Hereditary,
+        rate: 1e-3,
+        max_u: to.0,
+        steps: to.1,
+        contact: None,
+        failure: Some(failure),
+        extra_fixed: fixed,
+        solver: Default::default(),
+    }
+}
+
 #[test]
 fn corotational_brittle_chain_peaks_at_its_weakest_element() {
     // 8 vertical bars of 5 mm, k = 1e4 N/m, A = 1e-5 m², σ_t = 1 MPa:
@@ -78,23 +107,7 @@ fn corotational_brittle_chain_peaks_at_its_weakest_element() {
         films: 0.0,
     };
     let k_of = |_e: usize, eb: f64| Ok(eb * 1e4);
-    let p = Problem {
-        network: &net,
-        heads: &heads,
-        k_of_eb: &k_of,
-        relaxation: Relaxation {
-            e_inf: 1.0,
-            terms: vec![],
-        },
-        formulation: Formulation::Hereditary,
-        rate: 1e-3,
-        max_u: 10e-3,
-        steps: 100,
-        contact: None,
-        failure: Some(&failure),
-        extra_fixed: rollers,
-        solver: Default::default(),
-    };
+    let p = elastic_problem(&net, &heads, &k_of, &failure, (10e-3, 100), rollers);
     let c = run_corotational(&p).unwrap();
     let (kp, fp) = peak(&c.f_top);
     assert!(rel(fp, 9.0) < 1e-9, "peak {fp} N");
@@ -286,23 +299,14 @@ fn corotational_stone_contact_engages_when_the_gap_closes() {
     };
     let k = 1e4;
     let k_of = |_e: usize, eb: f64| Ok(eb * k);
-    let p = Problem {
-        network: &net,
-        heads: &heads,
-        k_of_eb: &k_of,
-        relaxation: Relaxation {
-            e_inf: 1.0,
-            terms: vec![],
-        },
-        formulation: Formulation::Hereditary,
-        rate: 1e-3,
-        max_u: 0.4e-3,
-        steps: 40,
-        contact: None,
-        failure: Some(&failure),
-        extra_fixed: vec![3, 4, 9, 10, 11],
-        solver: Default::default(),
-    };
+    let p = elastic_problem(
+        &net,
+        &heads,
+        &k_of,
+        &failure,
+        (0.4e-3, 40),
+        vec![3, 4, 9, 10, 11],
+    );
     let c = run_corotational(&p).unwrap();
     let k_s = e * std::f64::consts::PI * 1e-3 / 2.0;
     let u_star = 0.2e-3;

@@ -191,6 +191,17 @@ pub fn largest_overlap(
         .fold(0.0, f64::max)
 }
 
+/// Largest distance any node has moved from `reference` to `u` (3 per node), m:
+/// a search is due when it reaches half the candidate margin.
+pub fn largest_move(u: &[f64], reference: &[f64]) -> f64 {
+    u.chunks(3)
+        .zip(reference.chunks(3))
+        .map(|(a, b)| {
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        })
+        .fold(0.0_f64, f64::max)
+}
+
 /// Largest overlap (−g, m; 0 if none) of any two particles at the current
 /// positions `nodes` + `u`: g = |x_j − x_i| − R_i − R_j − s, every pair
 /// (the co-rotational path's gap, [`Current`]).
@@ -285,14 +296,7 @@ impl Current {
         u: &[f64],
         tol: f64,
     ) -> (bool, bool) {
-        let moved = u
-            .chunks(3)
-            .zip(self.reference.chunks(3))
-            .map(|(a, b)| {
-                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-            })
-            .fold(0.0_f64, f64::max);
-        if 2.0 * moved < self.margin {
+        if 2.0 * largest_move(u, &self.reference) < self.margin {
             return (false, false);
         }
         let (mut added, mut closed) = (false, false);

@@ -1180,14 +1180,7 @@ impl Stepper<'_, '_> {
             return false;
         }
         let m = fl.config.contact_margin_mm * 1e-3;
-        let moved = u
-            .chunks(3)
-            .zip(self.stone_ref.chunks(3))
-            .map(|(a, b)| {
-                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-            })
-            .fold(0.0_f64, f64::max);
-        if 2.0 * moved < m {
+        if 2.0 * crate::failure::stone::largest_move(u, &self.stone_ref) < m {
             return false;
         }
         let net = self.p.network;
