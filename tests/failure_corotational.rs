@@ -353,7 +353,7 @@ fn corotational_stone_contacts_keep_the_particles_apart() {
     let tr = with.curve.failure.as_ref().unwrap();
     assert!(tr.stones.iter().any(|&n| n > 0), "contacts engaged");
     // The iterative solver (Newton corrections to 1e-8 with contacts): the
-    // same events, stability to 1e-6 (measured 4.4e-15).
+    // same events, stability to 1e-6 (measured 4.7e-13).
     let it = pipeline::simulate(&specimen(&[
         "marshall.geometry=corotational",
         "failure.stone_contact=true",
