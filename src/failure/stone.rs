@@ -254,11 +254,7 @@ impl Current {
     /// Current gap of candidate `k` under `u`, m.
     pub fn gap(&self, nodes: &[[f64; 3]], k: usize, u: &[f64]) -> f64 {
         let c = &self.stones[k];
-        let (i, j) = (c.i as usize, c.j as usize);
-        let d: f64 = (0..3)
-            .map(|a| ((nodes[j][a] + u[3 * j + a]) - (nodes[i][a] + u[3 * i + a])).powi(2))
-            .sum();
-        d.sqrt() - (c.length - c.gap)
+        crate::solver::corotational::geometry(nodes, u, &c.element()).1 - (c.length - c.gap)
     }
 
     /// Candidate `k` as a co-rotational spring: rest length R_i + R_j + s,

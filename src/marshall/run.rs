@@ -2183,13 +2183,13 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                       sd: Option<&[f64]>,
                       cs: Option<&crate::failure::stone::Current>,
                       linear: &mut Option<LinearSolver>| {
-            let damaged: Vec<Element>;
+            // The springs as they are, or damaged (and with the contacts
+            // appended: one copy either way).
             let mut springs = match sd {
                 None => std::borrow::Cow::Borrowed(&kels[..]),
                 Some(sd) => {
                     let k: Vec<f64> = kels.iter().zip(sd).map(|(e, s)| e.k_n * s).collect();
-                    damaged = with_k(&kels, &k);
-                    std::borrow::Cow::Borrowed(&damaged[..])
+                    std::borrow::Cow::Owned(with_k(&kels, &k))
                 }
             };
             if let Some(cs) = cs {
