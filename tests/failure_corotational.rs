@@ -369,3 +369,47 @@ fn corotational_stone_contacts_keep_the_particles_apart() {
     );
     assert!(rel(fi.stability_kn, f.stability_kn) < 1e-6);
 }
+
+#[test]
+fn corotational_energy_balance_converges_with_the_step() {
+    // Rate-independent elements (marshall.modulus: table2) on the
+    // co-rotational path, with and without stone contacts: the work W of the
+    // head (trapezoids from each step's start to its state before the
+    // events) against the elastic energy U of elements and engaged contacts
+    // plus the release D of the events (U's drop at the fixed head
+    // displacement). Between events the response is nonlinear (geometry,
+    // contacts closing inside a step), so the trapezoids' error is of
+    // second order in the step: measured 2026-12-24, |W − U − D|/W =
+    // 1.18e-5 / 2.98e-6 / 7.47e-7 without contacts and 2.16e-4 / 5.16e-5 /
+    // 1.32e-5 with them at 100 / 200 / 400 steps (ratios 3.9–4.2).
+    // Tolerance: < 1e-4 at 200 steps, and halving the step cuts it by > 3.
+    for contacts in ["false", "true"] {
+        let balance = |steps: &str| {
+            let o = pipeline::simulate(&specimen(&[
+                "marshall.geometry=corotational",
+                "marshall.modulus=table2",
+                &format!("failure.stone_contact={contacts}"),
+                &format!("marshall.steps={steps}"),
+            ]))
+            .unwrap();
+            let f = o.summary.failure.unwrap();
+            assert!(f.dissipated_j.unwrap() > 0.0 && f.stored_j.unwrap() > 0.0);
+            f.energy_balance.expect("rate-independent: a balance")
+        };
+        let (coarse, fine) = (balance("100"), balance("200"));
+        eprintln!(
+            "contacts {contacts}: |W − U − D|/W = {coarse:.3e} at 100 steps, {fine:.3e} at 200 (ratio {:.2})",
+            coarse / fine
+        );
+        assert!(fine < 1e-4, "contacts {contacts}: {fine}");
+        assert!(
+            coarse / fine > 3.0,
+            "contacts {contacts}: {coarse} → {fine}"
+        );
+    }
+    // Time-dependent elements (the default modulus): no balance is formed.
+    let o = pipeline::simulate(&specimen(&["marshall.geometry=corotational"])).unwrap();
+    let f = o.summary.failure.unwrap();
+    assert!(f.energy_balance.is_none() && f.stored_j.is_none());
+    assert!(f.external_work_j > 0.0);
+}

@@ -424,12 +424,18 @@ pub struct Trace {
     /// Final damage ω = 1 − s of each element.
     pub omega: Vec<f64>,
     /// Energy released by the events up to each point, J (rate-independent
-    /// elements with bands only; empty otherwise).
+    /// elements with bands, on the small-strain path without stone contacts
+    /// and on the co-rotational path; empty otherwise).
     pub dissipated: Vec<f64>,
     /// Elastic energy Σ f²/(2 k s) at each point, J (same condition).
     pub stored: Vec<f64>,
     /// Running total of the released energy, J.
     pub release: f64,
+    /// External work ∫ F du up to the end, J, when the run forms it itself:
+    /// the co-rotational path, whose curve has only each step's state after
+    /// its events, sums trapezoids to the state before them (`None`: the
+    /// curve's own trapezoids are that work — the small-strain paths).
+    pub work: Option<f64>,
     /// Why the curve ended early, if it did (past `marshall.max_displacement_mm`).
     pub ended: Option<String>,
     /// Snapshots for the ParaView series (at most [`FRAMES`] + 1, evenly

@@ -1684,6 +1684,12 @@ impl Damage {
     }
 }
 
+/// Elements whose stiffness does not change with time (every relaxation
+/// term of zero modulus): the only ones whose energy balance is formed.
+fn rate_independent(p: &Problem) -> bool {
+    p.relaxation.terms.iter().all(|&(e, _)| e == 0.0)
+}
+
 /// Elastic energy Σ f²/(2 k s) of a rate-independent state, J.
 fn stored(f: &[f64], k_now: &[f64], s: &[f64]) -> f64 {
     f.iter()
@@ -1772,9 +1778,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // Exact events: rate-independent elements and a fixed set of
             // driven nodes (with rigid heads the contact set may change
             // within a cut step, so the events are found at the steps' ends).
-            let exact = p.contact.is_none()
-                && !fl.config.stone_contact
-                && p.relaxation.terms.iter().all(|&(e, _)| e == 0.0);
+            let exact = p.contact.is_none() && !fl.config.stone_contact && rate_independent(p);
             Some(Damage::new(fl, &k_ref, exact)?)
         }
     };
@@ -2114,6 +2118,17 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         .failure
         .map(|fl| Damage::new(fl, &k_ref, false))
         .transpose()?;
+    // The energy balance (rate-independent elements): the elastic energy
+    // of elements and contacts at each point, the release of the events
+    // (its drop at the fixed head displacement of a step) and the work,
+    // trapezoids from each step's start to its state before the events.
+    let balance = damage.is_some() && rate_independent(p);
+    if let Some(dm) = damage.as_mut().filter(|_| balance) {
+        dm.trace.stored.push(0.0);
+        dm.trace.dissipated.push(0.0);
+    }
+    let mut work = 0.0;
+    let mut f_prev = 0.0;
     let last = last_step(p, du);
     let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
     let mut linear: Option<LinearSolver> = None;
@@ -2140,6 +2155,24 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     } else {
         p.solver
     };
+    // The heads' reactions (upper, lower) of a state: the connection
+    // elements' forces and the stone contacts' (after them in `force`).
+    let head_forces =
+        |u: &[f64], force: &[f64], contacts: Option<&crate::failure::stone::Current>| {
+            let with_contacts: Vec<Element>;
+            let all: &[Element] = match contacts {
+                None => els,
+                Some(cs) => {
+                    with_contacts = els.iter().copied().chain(cs.springs()).collect();
+                    &with_contacts
+                }
+            };
+            let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, u, all, force);
+            (
+                s.top_dof.iter().map(|&d| fz[d / 3]).sum::<f64>(),
+                -s.bottom_dof.iter().map(|&d| fz[d / 3]).sum::<f64>(),
+            )
+        };
     // Statistics of the linear solvers a candidate search replaced.
     let mut replaced = SolveStats::default();
     let mut peak = 0.0_f64;
@@ -2308,18 +2341,32 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             &mut contacts,
             &mut linear,
         );
+        // The step's work and release (kept when the step is).
+        let mut step_work = 0.0;
+        let mut step_release = 0.0;
         let outcome = match (damage.as_mut(), first) {
             // Events at this head displacement until none is over its strength.
-            (Some(dm), Ok(mut state)) => loop {
-                let Some(e) = dm.critical(&state.force) else {
-                    break Ok(state);
-                };
-                dm.event(e, curve.u.len(), un, &state.force);
-                match settle(&state.u, Some(&dm.s), &mut contacts, &mut linear) {
-                    Ok(next) => state = next,
-                    Err(err) => break Err(err),
+            (Some(dm), Ok(mut state)) => {
+                step_work =
+                    0.5 * (f_prev + head_forces(&state.u, &state.force, contacts.as_ref()).0) * du;
+                let mut energy =
+                    balance.then(|| elastic_energy(&kels, &dm.s, contacts.as_ref(), &state.force));
+                loop {
+                    let Some(e) = dm.critical(&state.force) else {
+                        break Ok(state);
+                    };
+                    dm.event(e, curve.u.len(), un, &state.force);
+                    match settle(&state.u, Some(&dm.s), &mut contacts, &mut linear) {
+                        Ok(next) => state = next,
+                        Err(err) => break Err(err),
+                    }
+                    if let Some(before) = energy {
+                        let after = elastic_energy(&kels, &dm.s, contacts.as_ref(), &state.force);
+                        step_release += before - after;
+                        energy = Some(after);
+                    }
                 }
-            },
+            }
             (_, first) => first,
         };
         let eq = match outcome {
@@ -2351,31 +2398,24 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 hist[k].step(&p.relaxation, &decay, l - e.length);
             }
         }
-        // The head reactions: the connection elements' forces and the
-        // stone contacts' (after them in `eq.force`).
-        let with_contacts: Vec<Element>;
-        let all: &[Element] = match &contacts {
-            None => els,
-            Some(cs) => {
-                with_contacts = els.iter().copied().chain(cs.springs()).collect();
-                &with_contacts
-            }
-        };
-        let fz = crate::solver::corotational::node_forces_z(&p.network.nodes, &u, all, &eq.force);
-        let f_now: f64 = s.top_dof.iter().map(|&d| fz[d / 3]).sum();
-        curve.push(
-            t,
-            un,
-            f_now,
-            -s.bottom_dof.iter().map(|&d| fz[d / 3]).sum::<f64>(),
-            curve.contacts[0],
-        );
+        let (f_now, f_bottom) = head_forces(&u, &eq.force, contacts.as_ref());
+        curve.push(t, un, f_now, f_bottom, curve.contacts[0]);
         if let (Some(fl), Some(dm)) = (p.failure, damage.as_mut()) {
             dm.record(
                 contacts
                     .as_ref()
                     .map_or(0, crate::failure::stone::Current::n_active),
             );
+            work += step_work;
+            dm.trace.work = Some(work);
+            if balance {
+                dm.trace.release += step_release;
+                dm.trace
+                    .stored
+                    .push(elastic_energy(&kels, &dm.s, contacts.as_ref(), &eq.force));
+                dm.trace.dissipated.push(dm.trace.release);
+            }
+            f_prev = f_now;
             if let Some(cs) = &contacts {
                 // Overlap of any candidate, engaged or left released.
                 for k in 0..cs.stones.len() {
@@ -2402,6 +2442,33 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     }
     curve.set_displacement(&u);
     Ok(curve)
+}
+
+/// Elastic energy of a co-rotational state, J: Σ s k ε²/2 = Σ f²/(2 k s) of
+/// the elements (`kels` undamaged, `sd` their factors s) and Σ f²/(2 k_s)
+/// of the engaged stone contacts (after the elements in `force`; a
+/// released one has k = 0 and no force).
+fn elastic_energy(
+    kels: &[Element],
+    sd: &[f64],
+    contacts: Option<&crate::failure::stone::Current>,
+    force: &[f64],
+) -> f64 {
+    let n = kels.len();
+    let elements: f64 = kels
+        .iter()
+        .zip(sd)
+        .zip(&force[..n])
+        .map(|((e, s), f)| 0.5 * f * f / (e.k_n * s))
+        .sum();
+    let stones: f64 = contacts.map_or(0.0, |cs| {
+        cs.springs()
+            .zip(&force[n..])
+            .filter(|(c, _)| c.k_n > 0.0)
+            .map(|(c, f)| 0.5 * f * f / c.k_n)
+            .sum()
+    });
+    elements + stones
 }
 
 /// Most Newton iterations of one co-rotational solve.

@@ -95,9 +95,11 @@ pub struct FailureSummary {
     /// of force / k_s; without them particles pass through each other once
     /// their bonds have failed, and this says by how much.
     pub overlap_at_end_mm: f64,
-    /// External work ∫ F du along the curve, J.
+    /// External work ∫ F du along the curve, J (co-rotational: trapezoids to
+    /// each step's state before its events).
     pub external_work_j: f64,
-    /// Elastic energy at the end, J (rate-independent elements with bands; else `null`).
+    /// Elastic energy at the end, J (rate-independent elements with bands,
+    /// with stone contacts on the co-rotational path only; else `null`).
     pub stored_j: Option<f64>,
     /// Energy released by the events, J (same condition).
     pub dissipated_j: Option<f64>,
@@ -192,7 +194,7 @@ pub fn add_failure(
             first.push(ev.element);
         }
     }
-    let w = external_work(c);
+    let w = tr.work.unwrap_or_else(|| external_work(c));
     let (stored, dissipated) = (tr.stored.last().copied(), tr.dissipated.last().copied());
     let balance = match (stored, dissipated) {
         (Some(a), Some(b)) if w > 0.0 => Some((w - a - b).abs() / w),
