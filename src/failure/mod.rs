@@ -427,15 +427,18 @@ pub struct Trace {
     /// elements with bands, on the small-strain path without stone contacts
     /// and on the co-rotational path; empty otherwise).
     pub dissipated: Vec<f64>,
-    /// Elastic energy Σ f²/(2 k s) at each point, J (same condition).
+    /// Elastic energy Σ f²/(2 k s) at each point, plus Σ f²/(2 k_s) of the
+    /// engaged stone contacts on the co-rotational path, J (same condition).
     pub stored: Vec<f64>,
     /// Running total of the released energy, J.
     pub release: f64,
-    /// External work ∫ F du up to the end, J, when the run forms it itself:
-    /// the co-rotational path, whose curve has only each step's state after
-    /// its events, sums trapezoids to the state before them (`None`: the
-    /// curve's own trapezoids are that work — the small-strain paths).
-    pub work: Option<f64>,
+    /// Work the curve's trapezoids miss, J: where the events are found at
+    /// the steps' ends (co-rotational, rigid heads, stone contacts,
+    /// time-dependent elements) the curve keeps each step's state after its
+    /// events, and the head's work ran to the state before them:
+    /// Σ ½ (F_before − F_after) Δh over those steps. 0 where the step is cut
+    /// at each event (the curve then has both states).
+    pub late_work: f64,
     /// Why the curve ended early, if it did (past `marshall.max_displacement_mm`).
     pub ended: Option<String>,
     /// Snapshots for the ParaView series (at most [`FRAMES`] + 1, evenly

@@ -1454,7 +1454,10 @@ struct Damage {
     bonds: Vec<Bond>,
     stage: Vec<u16>,
     s: Vec<f64>,
-    /// Rate-independent elements: the events are found exactly (the step is cut).
+    /// Rate-independent elements on the small-strain path with a fixed set
+    /// of driven nodes and no stone contacts: the events are found exactly
+    /// (the step is cut) and [`accept`] keeps the energy trace (the
+    /// co-rotational path keeps its own).
     exact: bool,
     /// `failure.events: all_over`: an event advances every element over its strength.
     all_over: bool,
@@ -1681,6 +1684,16 @@ impl Damage {
             broken += u32::from(st >= self.bonds[e].teeth.n);
         }
         (broken, damaged)
+    }
+}
+
+/// The upper head's force of a solved state (as [`accept`] records it).
+fn top_force(p: &Problem, st: &Stepper, state: &State) -> f64 {
+    if state.r.is_empty() {
+        let r = resisting(&p.network.elements, &state.f, p.network.nodes.len());
+        st.head_forces(&r).0
+    } else {
+        st.head_forces(&state.r).0
     }
 }
 
@@ -1936,6 +1949,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // element (all_over: with every other one over its strength),
             // re-solved, until none is over its strength.
             let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
+            // Found at the step's end: the force before the events, for
+            // the late work (Trace::late_work).
+            let f_before = (!dm.exact).then(|| top_force(p, &st, &state));
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
             let mut top = dm.ranked(&state.f, st.column_block() + 1);
@@ -1964,6 +1980,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 &k_now,
                 Some(dm),
             );
+            if let Some(fb) = f_before {
+                dm.trace.late_work += 0.5 * (fb - curve.f_top.last().copied().unwrap_or(0.0)) * du;
+            }
             if !dm.exact || h >= un {
                 break;
             }
@@ -2119,16 +2138,14 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         .map(|fl| Damage::new(fl, &k_ref, false))
         .transpose()?;
     // The energy balance (rate-independent elements): the elastic energy
-    // of elements and contacts at each point, the release of the events
-    // (its drop at the fixed head displacement of a step) and the work,
-    // trapezoids from each step's start to its state before the events.
+    // of elements and contacts at each point and the release of the events
+    // (its drop at the fixed head displacement of a step); the work is the
+    // curve's trapezoids and the late work (Trace::late_work).
     let balance = damage.is_some() && rate_independent(p);
     if let Some(dm) = damage.as_mut().filter(|_| balance) {
         dm.trace.stored.push(0.0);
         dm.trace.dissipated.push(0.0);
     }
-    let mut work = 0.0;
-    let mut f_prev = 0.0;
     let last = last_step(p, du);
     let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
     let mut linear: Option<LinearSolver> = None;
@@ -2341,27 +2358,37 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
             &mut contacts,
             &mut linear,
         );
-        // The step's work and release (kept when the step is).
-        let mut step_work = 0.0;
+        // The step's upper-head force before its events (when it has any),
+        // and its release and elastic energy at the end (rate-independent);
+        // kept when the step is.
+        let mut f_before: Option<f64> = None;
         let mut step_release = 0.0;
+        let mut energy: Option<f64> = None;
+        let k_undamaged: Vec<f64> = if balance {
+            kels.iter().map(|e| e.k_n).collect()
+        } else {
+            Vec::new()
+        };
         let outcome = match (damage.as_mut(), first) {
             // Events at this head displacement until none is over its strength.
             (Some(dm), Ok(mut state)) => {
-                step_work =
-                    0.5 * (f_prev + head_forces(&state.u, &state.force, contacts.as_ref()).0) * du;
-                let mut energy =
-                    balance.then(|| elastic_energy(&kels, &dm.s, contacts.as_ref(), &state.force));
+                energy = balance
+                    .then(|| elastic_energy(&k_undamaged, &dm.s, contacts.as_ref(), &state.force));
                 loop {
                     let Some(e) = dm.critical(&state.force) else {
                         break Ok(state);
                     };
+                    if f_before.is_none() {
+                        f_before = Some(head_forces(&state.u, &state.force, contacts.as_ref()).0);
+                    }
                     dm.event(e, curve.u.len(), un, &state.force);
                     match settle(&state.u, Some(&dm.s), &mut contacts, &mut linear) {
                         Ok(next) => state = next,
                         Err(err) => break Err(err),
                     }
                     if let Some(before) = energy {
-                        let after = elastic_energy(&kels, &dm.s, contacts.as_ref(), &state.force);
+                        let after =
+                            elastic_energy(&k_undamaged, &dm.s, contacts.as_ref(), &state.force);
                         step_release += before - after;
                         energy = Some(after);
                     }
@@ -2406,16 +2433,12 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                     .as_ref()
                     .map_or(0, crate::failure::stone::Current::n_active),
             );
-            work += step_work;
-            dm.trace.work = Some(work);
-            if balance {
+            dm.trace.late_work += 0.5 * (f_before.unwrap_or(f_now) - f_now) * du;
+            if let Some(end) = energy {
                 dm.trace.release += step_release;
-                dm.trace
-                    .stored
-                    .push(elastic_energy(&kels, &dm.s, contacts.as_ref(), &eq.force));
+                dm.trace.stored.push(end);
                 dm.trace.dissipated.push(dm.trace.release);
             }
-            f_prev = f_now;
             if let Some(cs) = &contacts {
                 // Overlap of any candidate, engaged or left released.
                 for k in 0..cs.stones.len() {
@@ -2445,22 +2468,17 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
 }
 
 /// Elastic energy of a co-rotational state, J: Σ s k ε²/2 = Σ f²/(2 k s) of
-/// the elements (`kels` undamaged, `sd` their factors s) and Σ f²/(2 k_s)
-/// of the engaged stone contacts (after the elements in `force`; a
-/// released one has k = 0 and no force).
+/// the elements (`k` undamaged, `sd` their factors s; [`stored`]) and
+/// Σ f²/(2 k_s) of the engaged stone contacts (after the elements in
+/// `force`; a released one has k = 0 and no force).
 fn elastic_energy(
-    kels: &[Element],
+    k: &[f64],
     sd: &[f64],
     contacts: Option<&crate::failure::stone::Current>,
     force: &[f64],
 ) -> f64 {
-    let n = kels.len();
-    let elements: f64 = kels
-        .iter()
-        .zip(sd)
-        .zip(&force[..n])
-        .map(|((e, s), f)| 0.5 * f * f / (e.k_n * s))
-        .sum();
+    let n = k.len();
+    let elements = stored(&force[..n], k, sd);
     let stones: f64 = contacts.map_or(0.0, |cs| {
         cs.springs()
             .zip(&force[n..])

@@ -95,11 +95,13 @@ pub struct FailureSummary {
     /// of force / k_s; without them particles pass through each other once
     /// their bonds have failed, and this says by how much.
     pub overlap_at_end_mm: f64,
-    /// External work ∫ F du along the curve, J (co-rotational: trapezoids to
-    /// each step's state before its events).
+    /// External work ∫ F du along the path, J: the curve's trapezoids, to
+    /// each step's state before its events where they are found at the
+    /// steps' ends ([`crate::failure::Trace::late_work`]).
     pub external_work_j: f64,
-    /// Elastic energy at the end, J (rate-independent elements with bands,
-    /// with stone contacts on the co-rotational path only; else `null`).
+    /// Elastic energy at the end, J (rate-independent elements with bands:
+    /// small strain without stone contacts, co-rotational with or without
+    /// them; else `null`).
     pub stored_j: Option<f64>,
     /// Energy released by the events, J (same condition).
     pub dissipated_j: Option<f64>,
@@ -194,7 +196,7 @@ pub fn add_failure(
             first.push(ev.element);
         }
     }
-    let w = tr.work.unwrap_or_else(|| external_work(c));
+    let w = external_work(c) + tr.late_work;
     let (stored, dissipated) = (tr.stored.last().copied(), tr.dissipated.last().copied());
     let balance = match (stored, dissipated) {
         (Some(a), Some(b)) if w > 0.0 => Some((w - a - b).abs() / w),
