@@ -160,6 +160,14 @@ pub enum ScenarioError {
     /// A value outside its range.
     #[error(transparent)]
     Range(#[from] RangeError),
+    /// A value outside its range, with where the value came from.
+    #[error("{source} ({origin})")]
+    RangeAt {
+        /// "set by --set K=V", "set in FILE line N", "the built-in canonical value".
+        origin: String,
+        /// The range error.
+        source: RangeError,
+    },
     /// The specimen section is inconsistent.
     #[error(transparent)]
     Specimen(#[from] crate::specimen::SpecimenError),
@@ -208,8 +216,19 @@ impl Scenario {
                 message: e.into_inner().to_string(),
             }
         })?;
-        sc.resolve()?;
-        sc.validate()?;
+        // A value out of range is blamed on where it came from.
+        let located = |e: ScenarioError| match e {
+            ScenarioError::Range(r) => match value_origin(origin, text, &user, sets, &r.field) {
+                Some(at) => ScenarioError::RangeAt {
+                    origin: at,
+                    source: r,
+                },
+                None => ScenarioError::Range(r),
+            },
+            e => e,
+        };
+        sc.resolve().map_err(located)?;
+        sc.validate().map_err(located)?;
         Ok(sc)
     }
 
@@ -628,6 +647,52 @@ fn reject_tags(v: &serde_yaml::Value, at: &str) -> Result<(), (String, String)> 
     }
 }
 
+/// Where the value of the range error's `key` came from, in words: the
+/// last `--set` that touches it, the user's file (with the key's line when
+/// it can be found), or the canonical scenario; `None` when `key` is not a
+/// scenario key (a derived parameter's name).
+fn value_origin(
+    origin: &str,
+    text: &str,
+    user: &serde_yaml::Value,
+    sets: &[String],
+    key: &str,
+) -> Option<String> {
+    let plain = plain_parts(key);
+    let blame = blame_origin(origin, text, user, sets, Some(key));
+    if blame.starts_with("--set ") {
+        Some(format!("set by {blame}"))
+    } else if lookup(user, &plain) {
+        Some(format!("set in {blame}"))
+    } else if lookup(
+        &parse_text("built-in canonical", CANONICAL_YAML).ok()?,
+        &plain,
+    ) {
+        Some("the built-in canonical value".to_owned())
+    } else {
+        None
+    }
+}
+
+/// The parts of a dotted key without their `[i]` indices.
+fn plain_parts(key: &str) -> Vec<&str> {
+    key.split('.')
+        .map(|p| p.split('[').next().unwrap_or(p))
+        .collect()
+}
+
+/// Whether the key path `plain` is in `value`.
+fn lookup(value: &serde_yaml::Value, plain: &[&str]) -> bool {
+    let mut cur = value;
+    for p in plain {
+        match cur.get(*p) {
+            Some(v) => cur = v,
+            None => return false,
+        }
+    }
+    true
+}
+
 /// Where the value at `key` came from: the last `--set` that touches it, the
 /// user's file (with the line of the key when it can be found), or the
 /// built-in canonical scenario.
@@ -641,18 +706,11 @@ fn blame_origin(
     let Some(key) = key else {
         return origin.to_owned();
     };
-    let plain: Vec<&str> = key
-        .split('.')
-        .map(|p| p.split('[').next().unwrap_or(p))
-        .collect();
+    let plain = plain_parts(key);
     let dotted = plain.join(".");
     for s in sets.iter().rev() {
         let k = s.split_once('=').map(|(k, _)| k.trim()).unwrap_or("");
-        let k: String = k
-            .split('.')
-            .map(|p| p.split('[').next().unwrap_or(p))
-            .collect::<Vec<_>>()
-            .join(".");
+        let k = plain_parts(k).join(".");
         let k = k.as_str();
         if dotted == k
             || dotted.starts_with(&format!("{k}."))
@@ -661,18 +719,7 @@ fn blame_origin(
             return format!("--set {s}");
         }
     }
-    let mut cur = user;
-    let mut present = true;
-    for p in &plain {
-        match cur.get(*p) {
-            Some(v) => cur = v,
-            None => {
-                present = false;
-                break;
-            }
-        }
-    }
-    if !present {
+    if !lookup(user, &plain) {
         return origin.to_owned();
     }
     match key_line(text, &plain) {
@@ -687,8 +734,20 @@ fn key_line(text: &str, parts: &[&str]) -> Option<usize> {
     let mut from = 0;
     let mut indent: Option<usize> = None;
     let lines: Vec<&str> = text.lines().collect();
-    let mut found = None;
+    let mut found: Option<usize> = None;
+    // What follows the previous part on its line (flow style: `a: {b: 1}`).
+    let mut rest = "";
     for p in parts {
+        if found.is_some() {
+            let at = [format!("{{{p}:"), format!(" {p}:")]
+                .iter()
+                .filter_map(|pat| rest.find(pat.as_str()).map(|k| k + pat.len()))
+                .min();
+            if let Some(k) = at {
+                rest = &rest[k..];
+                continue;
+            }
+        }
         found = None;
         for (i, l) in lines.iter().enumerate().skip(from) {
             let body = l.trim_start();
@@ -699,13 +758,19 @@ fn key_line(text: &str, parts: &[&str]) -> Option<usize> {
                     break;
                 }
             }
-            if body.starts_with(&format!("{p}:"))
-                || body.contains(&format!("{{{p}:"))
-                || body.contains(&format!(" {p}:"))
-            {
+            let at = [format!("{p}:"), format!("{{{p}:"), format!(" {p}:")]
+                .iter()
+                .enumerate()
+                .filter_map(|(n, pat)| match n {
+                    0 => body.starts_with(pat.as_str()).then_some(pat.len()),
+                    _ => body.find(pat.as_str()).map(|k| k + pat.len()),
+                })
+                .min();
+            if let Some(k) = at {
                 found = Some(i);
                 from = i + 1;
                 indent = Some(ind);
+                rest = &body[k..];
                 break;
             }
         }
