@@ -180,8 +180,10 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
-    /// Validate a scenario and print it resolved (every key, after defaults
-    /// and --set) as YAML; writes nothing.
+    /// Validate a scenario as `marshall` runs it (every key, the packed
+    /// specimen and its network, the heads, the failure law against every
+    /// element) and print it resolved (every key, after defaults and --set)
+    /// as YAML; writes nothing.
     Validate {
         #[command(flatten)]
         sc: ScenarioArgs,
@@ -702,8 +704,10 @@ fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
 
 fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     let s = load(sc)?;
-    // What `marshall` would need: the memory of its specimen, network and curve.
-    pipeline::check_memory(&s, pipeline::Stage::Marshall)?;
+    // What `marshall` would stop at before its first solve: the memory of
+    // its specimen, network and curve, the packing and its network, the
+    // heads, the failure law against every element.
+    pipeline::check(&s)?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
     Ok(())

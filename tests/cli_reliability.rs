@@ -351,6 +351,90 @@ fn every_command_validates_the_whole_scenario() {
 }
 
 #[test]
+fn validate_rejects_what_the_run_would_reject() {
+    // Rules that need the packed specimen and its network (found by a new
+    // user: validate used to pass them and marshall then exit 2), and
+    // switches that would do nothing or cannot hold.
+    let d = tmpdir("validate-run");
+    for (sets, words) in [
+        (
+            vec!["specimen.particles=200"],
+            vec!["network.target_elements", "allowed range"],
+        ),
+        (
+            vec![
+                "failure.law=linear_softening",
+                "failure.fracture_energy_j_per_m2=1e-6",
+            ],
+            vec!["failure.fracture_energy_j_per_m2", ">="],
+        ),
+        (
+            vec!["failure.stone_contact=true"],
+            vec!["failure.stone_contact", "failure.law"],
+        ),
+    ] {
+        for cmd in ["validate", "marshall"] {
+            let mut args = vec![cmd];
+            for s in &sets {
+                args.extend(["--set", s]);
+            }
+            if cmd == "marshall" {
+                args.extend(["--out", d.to_str().unwrap()]);
+            }
+            rejects(&args, &words, Some(&d));
+        }
+    }
+    // The its strips with stone contacts: refused before anything is written.
+    rejects(
+        &[
+            "its",
+            "--set",
+            "failure.law=brittle",
+            "--set",
+            "failure.stone_contact=true",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &["failure.stone_contact", "strips"],
+        Some(&d),
+    );
+}
+
+#[test]
+fn range_errors_say_where_the_value_came_from() {
+    // The README's promise: the key, with its file line or its --set.
+    let d = tmpdir("range-origin");
+    std::fs::create_dir_all(&d).unwrap();
+    for (name, text, line) in [
+        ("block.yaml", "particle:\n  poisson_ratio: 0.5\n", "line 2"),
+        ("flow.yaml", "particle: {poisson_ratio: 0.5}\n", "line 1"),
+        (
+            "wrapped.yaml",
+            "particle: {youngs_modulus_pa: 3e10,\n  poisson_ratio: 0.5}\n",
+            "line 2",
+        ),
+    ] {
+        let f = d.join(name);
+        std::fs::write(&f, text).unwrap();
+        let r = rejects(
+            &["validate", "--scenario", f.to_str().unwrap()],
+            &["particle.poisson_ratio", "allowed range", line],
+            None,
+        );
+        assert!(r.stderr.contains(name), "{name}: {}", r.stderr);
+    }
+    rejects(
+        &["validate", "--set", "particle.poisson_ratio=0.5"],
+        &[
+            "particle.poisson_ratio",
+            "set by --set particle.poisson_ratio=0.5",
+        ],
+        None,
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn cold_run_is_not_the_hot_answer() {
     // −70 °C used to give the 60 °C force (10.99 kN) through cancellation.
     let d = tmpdir("cold");

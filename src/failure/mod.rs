@@ -133,6 +133,15 @@ impl FailureConfig {
     ) -> Result<(), crate::material::RangeError> {
         use crate::material::{RangeError, require_in};
         if !self.enabled() {
+            if self.stone_contact {
+                // A switch that would do nothing: the contacts engage once
+                // bonds fail, and with no law none does.
+                return Err(RangeError::choice(
+                    "failure.stone_contact",
+                    "true",
+                    "false with failure.law: none (stone contacts act once bonds fail; set failure.law: brittle or linear_softening to use them)",
+                ));
+            }
             return Ok(());
         }
         require_in(

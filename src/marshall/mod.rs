@@ -392,6 +392,13 @@ pub fn validate_failure(
             "false with marshall.boundary: rigid_heads (the heads' ties and the stone contacts do not settle together: on the canonical specimen the step 142 of 190 cycled after 400 passes; docs/limitations.md)",
         ));
     }
+    if failure.enabled() && failure.stone_contact && cfg.boundary == Boundary::Strips {
+        return Err(crate::material::RangeError::choice(
+            "failure.stone_contact",
+            "true",
+            "false with loading strips (the its command; marshall.boundary: strips): the strips drive few nodes and the small-strain contacts do not hold there: measured 2026-12-24, a 200-particle specimen's pairs overlapped by up to 91 mm, the canonical one ran over 11 min; the co-rotational path, whose contacts do hold, has no strips; docs/limitations.md",
+        ));
+    }
     Ok(())
 }
 
@@ -449,6 +456,55 @@ pub fn simulate(
     built: Built,
     path: Option<run::Path>,
 ) -> Result<Outcome, MarshallError> {
+    let cfg = &input.config;
+    let ((curve, summary), hd) = with_problem(input, &built, |problem, failure| {
+        let path = path.unwrap_or(match cfg.geometry {
+            Geometry::SmallStrain => run::run,
+            Geometry::Corotational => run::run_corotational,
+        });
+        let curve = path(problem)?;
+        let mut summary = summary::summarize(&curve, cfg.stage2_window_mm);
+        if let Some(fl) = failure {
+            summary::add_failure(
+                &mut summary,
+                &curve,
+                fl,
+                input.specimen_diameter_mm,
+                input.specimen_height_mm,
+            );
+        }
+        check_finite(&curve, &summary)?;
+        Ok((curve, summary))
+    })?;
+    let t_end = *curve.t.last().unwrap_or(&0.0);
+    Ok(Outcome {
+        summary,
+        final_modulus_pa: input.relaxation.at(t_end),
+        curve,
+        built,
+        heads: hd,
+    })
+}
+
+/// Every check [`simulate`] makes before its first solve — the heads find
+/// their nodes, every element's stiffness is computable, the failure law
+/// accepts every element ([`crate::failure::Failure::bonds`]) — without
+/// running the test (`validate`).
+///
+/// # Errors
+///
+/// The `MarshallError` [`simulate`] would stop with before its first solve.
+pub fn check(input: &MarshallInput, built: &Built) -> Result<(), MarshallError> {
+    with_problem(input, built, |problem, _| run::check(problem)).map(|_| ())
+}
+
+/// Set up the problem of `input` on `built` (heads, stiffness rule,
+/// failure) and hand it to `go`; returns what `go` does and the heads.
+fn with_problem<R>(
+    input: &MarshallInput,
+    built: &Built,
+    go: impl FnOnce(&run::Problem, Option<&crate::failure::Failure>) -> Result<R, MarshallError>,
+) -> Result<(R, loading::Heads), MarshallError> {
     let cfg = &input.config;
     validate(cfg, input.specimen_diameter_mm)?;
     let radius = 0.5e-3 * input.specimen_diameter_mm;
@@ -565,30 +621,8 @@ pub fn simulate(
         solver: curve_solver(input.solver, failure.is_some(), cfg.geometry),
         failure: failure.as_ref(),
     };
-    let path = path.unwrap_or(match cfg.geometry {
-        Geometry::SmallStrain => run::run,
-        Geometry::Corotational => run::run_corotational,
-    });
-    let curve = path(&problem)?;
-    let mut summary = summary::summarize(&curve, cfg.stage2_window_mm);
-    if let Some(fl) = &failure {
-        summary::add_failure(
-            &mut summary,
-            &curve,
-            fl,
-            input.specimen_diameter_mm,
-            input.specimen_height_mm,
-        );
-    }
-    check_finite(&curve, &summary)?;
-    let t_end = *curve.t.last().unwrap_or(&0.0);
-    Ok(Outcome {
-        summary,
-        final_modulus_pa: rel.at(t_end),
-        curve,
-        built,
-        heads: hd,
-    })
+    let r = go(&problem, failure.as_ref())?;
+    Ok((r, hd))
 }
 
 /// Every number of the curve and its summary is finite (the last guard;

@@ -225,6 +225,21 @@ fn reference(p: &Problem) -> Result<(f64, Vec<f64>), MarshallError> {
     Ok((e_ref, k_ref))
 }
 
+/// The checks of a run before its first solve: every element's stiffness
+/// at the reference modulus, and the failure law's teeth for each element
+/// ([`crate::failure::Failure::bonds`]).
+///
+/// # Errors
+///
+/// `MarshallError` naming the key whose value a run would stop at.
+pub fn check(p: &Problem) -> Result<(), MarshallError> {
+    let (_, k_ref) = reference(p)?;
+    if let Some(fl) = p.failure {
+        fl.bonds(&k_ref)?;
+    }
+    Ok(())
+}
+
 /// Run the test (bands: the fast paths of the module doc; rigid heads:
 /// [`run_stepping`]).
 ///

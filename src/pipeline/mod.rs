@@ -241,6 +241,19 @@ pub fn simulate_path(
     Ok(marshall::simulate(&sc.marshall_input(), built, path)?)
 }
 
+/// What `validate` checks: everything [`simulate`] would stop at before
+/// its first solve — the memory, the packing and its network, the heads,
+/// the failure law against every element — without running the test.
+///
+/// # Errors
+///
+/// The `PipelineError` [`simulate`] would stop with before its first solve.
+pub fn check(sc: &Scenario) -> Result<(), PipelineError> {
+    check_memory(sc, Stage::Marshall)?;
+    let (_, built) = build_network(sc)?;
+    Ok(marshall::check(&sc.marshall_input(), &built)?)
+}
+
 /// Build the specimen and network, then run the Marshall test.
 ///
 /// # Errors
