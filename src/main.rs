@@ -710,6 +710,29 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     pipeline::check(&s)?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
+    // The extension sections the resolved scenario leaves out while they
+    // are off or at their defaults, shown as comments (the text re-reads
+    // to the same scenario).
+    let mut off = serde_yaml::Mapping::new();
+    if s.failure.is_off() {
+        off.insert(
+            "failure".into(),
+            serde_yaml::to_value(&s.failure).map_err(|e| Failure::Other(e.to_string()))?,
+        );
+    }
+    if s.its.is_default() {
+        off.insert(
+            "its".into(),
+            serde_yaml::to_value(&s.its).map_err(|e| Failure::Other(e.to_string()))?,
+        );
+    }
+    if !off.is_empty() {
+        let more = serde_yaml::to_string(&off).map_err(|e| Failure::Other(e.to_string()))?;
+        outln!("# Extension sections at their defaults (not the paper's; uncomment to change):");
+        for line in more.lines() {
+            outln!("# {line}");
+        }
+    }
     Ok(())
 }
 

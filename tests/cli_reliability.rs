@@ -398,6 +398,19 @@ fn validate_rejects_what_the_run_would_reject() {
         &["failure.stone_contact", "strips"],
         Some(&d),
     );
+    // The extension sections it leaves out while off are shown as comments.
+    let v = run(&["validate"]);
+    assert_eq!(v.code, 0, "{}", v.stderr);
+    for line in [
+        "# failure:",
+        "#   law: none",
+        "# its:",
+        "#   temperature_c: 15.0",
+    ] {
+        assert!(v.stdout.contains(line), "`{line}` not in: {}", v.stdout);
+    }
+    let on = run(&["validate", "--set", "failure.law=brittle"]);
+    assert!(on.stdout.contains("\nfailure:\n") && !on.stdout.contains("# failure:"));
 }
 
 #[test]
