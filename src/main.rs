@@ -710,9 +710,9 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     pipeline::check(&s)?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
-    // The extension sections the resolved scenario leaves out while they
-    // are off or at their defaults, shown as comments (the text re-reads
-    // to the same scenario).
+    // The extension sections the resolved scenario leaves out (failure
+    // while its law is none, its at its defaults), shown as comments (the
+    // text re-reads to the same scenario).
     let mut off = serde_yaml::Mapping::new();
     if s.failure.is_off() {
         off.insert(
@@ -728,7 +728,9 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     }
     if !off.is_empty() {
         let more = serde_yaml::to_string(&off).map_err(|e| Failure::Other(e.to_string()))?;
-        outln!("# Extension sections at their defaults (not the paper's; uncomment to change):");
+        outln!(
+            "# Extension sections left out while off (failure: law none) or at their defaults (its); not the paper's, uncomment to change:"
+        );
         for line in more.lines() {
             outln!("# {line}");
         }

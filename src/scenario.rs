@@ -163,7 +163,7 @@ pub enum ScenarioError {
     /// A value outside its range, with where the value came from.
     #[error("{source} ({origin})")]
     RangeAt {
-        /// "set by --set K=V", "set in FILE line N", "the built-in canonical value".
+        /// "set by --set K", "set in FILE line N", "the built-in canonical value".
         origin: String,
         /// The range error.
         source: RangeError,
@@ -217,15 +217,20 @@ impl Scenario {
             }
         })?;
         // A value out of range is blamed on where it came from.
-        let located = |e: ScenarioError| match e {
-            ScenarioError::Range(r) => match value_origin(origin, text, &user, sets, &r.field) {
+        let located = |e: ScenarioError| {
+            let r = match e {
+                ScenarioError::Range(r)
+                | ScenarioError::Specimen(crate::specimen::SpecimenError::Range(r))
+                | ScenarioError::Contact(ContactError::Range(r)) => r,
+                e => return e,
+            };
+            match value_origin(origin, text, &user, sets, &r.field) {
                 Some(at) => ScenarioError::RangeAt {
                     origin: at,
                     source: r,
                 },
                 None => ScenarioError::Range(r),
-            },
-            e => e,
+            }
         };
         sc.resolve().map_err(located)?;
         sc.validate().map_err(located)?;
@@ -659,19 +664,40 @@ fn value_origin(
     key: &str,
 ) -> Option<String> {
     let plain = plain_parts(key);
-    let blame = blame_origin(origin, text, user, sets, Some(key));
-    if blame.starts_with("--set ") {
-        Some(format!("set by {blame}"))
-    } else if lookup(user, &plain) {
-        Some(format!("set in {blame}"))
-    } else if lookup(
+    // The last --set that gives this key: itself, a key below it, or a
+    // parent mapping that holds it.
+    for s in sets.iter().rev() {
+        let Some((k, v)) = s.split_once('=') else {
+            continue;
+        };
+        let k = plain_parts(k.trim());
+        let n = k.len().min(plain.len());
+        if k[..n] != plain[..n] {
+            continue;
+        }
+        let gives = k.len() >= plain.len()
+            || serde_yaml::from_str::<serde_yaml::Value>(v)
+                .is_ok_and(|value| lookup(&value, &plain[k.len()..]));
+        if gives {
+            // The key as given (the value is in the message already).
+            return Some(format!(
+                "set by --set {}",
+                s.split('=').next().unwrap_or(s).trim()
+            ));
+        }
+    }
+    let canonical = origin == "built-in canonical";
+    if !canonical && lookup(user, &plain) {
+        return Some(format!(
+            "set in {}",
+            blame_origin(origin, text, user, &[], Some(key))
+        ));
+    }
+    lookup(
         &parse_text("built-in canonical", CANONICAL_YAML).ok()?,
         &plain,
-    ) {
-        Some("the built-in canonical value".to_owned())
-    } else {
-        None
-    }
+    )
+    .then(|| "the built-in canonical value".to_owned())
 }
 
 /// The parts of a dotted key without their `[i]` indices.
@@ -733,7 +759,18 @@ fn blame_origin(
 fn key_line(text: &str, parts: &[&str]) -> Option<usize> {
     let mut from = 0;
     let mut indent: Option<usize> = None;
-    let lines: Vec<&str> = text.lines().collect();
+    // Each line without its comment (a line that is all comment is blank;
+    // a ` #` inside a quoted value is rare in a scenario).
+    let lines: Vec<&str> = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with('#') {
+                ""
+            } else {
+                l.find(" #").map_or(l, |k| &l[..k])
+            }
+        })
+        .collect();
     let mut found: Option<usize> = None;
     // What follows the previous part on its line (flow style: `a: {b: 1}`).
     let mut rest = "";

@@ -436,12 +436,38 @@ fn range_errors_say_where_the_value_came_from() {
         );
         assert!(r.stderr.contains(name), "{name}: {}", r.stderr);
     }
+    // A comment that names the key is not the key.
+    let f = d.join("comments.yaml");
+    std::fs::write(
+        &f,
+        "particle:  # was poisson_ratio: 0.3\n  # poisson_ratio: 0.2\n  poisson_ratio: 0.5\n",
+    )
+    .unwrap();
+    rejects(
+        &["validate", "--scenario", f.to_str().unwrap()],
+        &["comments.yaml line 3"],
+        None,
+    );
     rejects(
         &["validate", "--set", "particle.poisson_ratio=0.5"],
         &[
             "particle.poisson_ratio",
-            "set by --set particle.poisson_ratio=0.5",
+            "set by --set particle.poisson_ratio)",
         ],
+        None,
+    );
+    // A --set of the parent mapping is blamed only when it holds the key.
+    let f = d.join("modulus.yaml");
+    std::fs::write(&f, "particle:\n  youngs_modulus_pa: -1\n").unwrap();
+    rejects(
+        &[
+            "validate",
+            "--scenario",
+            f.to_str().unwrap(),
+            "--set",
+            "particle={poisson_ratio: 0.2}",
+        ],
+        &["particle.youngs_modulus_pa", "modulus.yaml line 2"],
         None,
     );
     std::fs::remove_dir_all(&d).unwrap();

@@ -286,6 +286,9 @@ pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError>
     let mut s = sc.clone();
     s.marshall = sc.its.loading(&sc.marshall);
     s.matrix.temperature_c = sc.its.temperature_c;
+    // The failure section against the strips, before the specimen is packed.
+    marshall::validate_failure(&s.marshall, &s.failure, s.specimen.diameter_mm)
+        .map_err(MarshallError::from)?;
     let mut o = simulate(&s)?;
     let (peak, at) = match &o.summary.failure {
         Some(f) => (f.peak_force_kn, f.flow_mm),
