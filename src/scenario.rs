@@ -664,27 +664,12 @@ fn value_origin(
     key: &str,
 ) -> Option<String> {
     let plain = plain_parts(key);
-    // The last --set that gives this key: itself, a key below it, or a
-    // parent mapping that holds it.
-    for s in sets.iter().rev() {
-        let Some((k, v)) = s.split_once('=') else {
-            continue;
-        };
-        let k = plain_parts(k.trim());
-        let n = k.len().min(plain.len());
-        if k[..n] != plain[..n] {
-            continue;
-        }
-        let gives = k.len() >= plain.len()
-            || serde_yaml::from_str::<serde_yaml::Value>(v)
-                .is_ok_and(|value| lookup(&value, &plain[k.len()..]));
-        if gives {
-            // The key as given (the value is in the message already).
-            return Some(format!(
-                "set by --set {}",
-                s.split('=').next().unwrap_or(s).trim()
-            ));
-        }
+    if let Some(s) = set_giving(sets, &plain) {
+        // The key as given (the value is in the message already).
+        return Some(format!(
+            "set by --set {}",
+            s.split('=').next().unwrap_or(s).trim()
+        ));
     }
     let canonical = origin == "built-in canonical";
     if !canonical && lookup(user, &plain) {
@@ -698,6 +683,23 @@ fn value_origin(
         &plain,
     )
     .then(|| "the built-in canonical value".to_owned())
+}
+
+/// The last `--set` that gives the key path `plain`: the key itself, a key
+/// below it, or a parent: a mapping that holds it, or anything else (which
+/// replaced the whole subtree).
+fn set_giving<'s>(sets: &'s [String], plain: &[&str]) -> Option<&'s String> {
+    sets.iter().rev().find(|s| {
+        let (k, v) = s.split_once('=').unwrap_or((s.as_str(), ""));
+        let k = plain_parts(k.trim());
+        let n = k.len().min(plain.len());
+        k[..n] == plain[..n]
+            && (k.len() >= plain.len()
+                || match serde_yaml::from_str::<serde_yaml::Value>(v) {
+                    Ok(value @ serde_yaml::Value::Mapping(_)) => lookup(&value, &plain[k.len()..]),
+                    _ => true,
+                })
+    })
 }
 
 /// The parts of a dotted key without their `[i]` indices.
@@ -733,17 +735,8 @@ fn blame_origin(
         return origin.to_owned();
     };
     let plain = plain_parts(key);
-    let dotted = plain.join(".");
-    for s in sets.iter().rev() {
-        let k = s.split_once('=').map(|(k, _)| k.trim()).unwrap_or("");
-        let k = plain_parts(k).join(".");
-        let k = k.as_str();
-        if dotted == k
-            || dotted.starts_with(&format!("{k}."))
-            || k.starts_with(&format!("{dotted}."))
-        {
-            return format!("--set {s}");
-        }
+    if let Some(s) = set_giving(sets, &plain) {
+        return format!("--set {s}");
     }
     if !lookup(user, &plain) {
         return origin.to_owned();

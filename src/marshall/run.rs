@@ -1702,13 +1702,17 @@ impl Damage {
     }
 }
 
-/// The upper head's force of a solved state (as [`accept`] records it).
-fn top_force(p: &Problem, st: &Stepper, state: &State) -> f64 {
+/// The resisting forces of a solved state: its own, or those of its
+/// element forces when the solve left them out.
+fn resisting_of<'s>(p: &Problem, state: &'s State) -> std::borrow::Cow<'s, [f64]> {
     if state.r.is_empty() {
-        let r = resisting(&p.network.elements, &state.f, p.network.nodes.len());
-        st.head_forces(&r).0
+        std::borrow::Cow::Owned(resisting(
+            &p.network.elements,
+            &state.f,
+            p.network.nodes.len(),
+        ))
     } else {
-        st.head_forces(&state.r).0
+        std::borrow::Cow::Borrowed(&state.r)
     }
 }
 
@@ -1966,7 +1970,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
             // Found at the step's end: the force before the events, for
             // the late work (Trace::late_work).
-            let f_before = (!dm.exact).then(|| top_force(p, &st, &state));
+            let f_before = (!dm.exact).then(|| st.head_forces(&resisting_of(p, &state)).0);
             let mut dissipated = 0.0;
             let mut next = Some(e_star);
             let mut top = dm.ranked(&state.f, st.column_block() + 1);
@@ -2080,12 +2084,7 @@ fn accept(
             hist[k].step(&p.relaxation, &st.decay, e.elongation(&state.u));
         }
     }
-    let r = if state.r.is_empty() {
-        resisting(&p.network.elements, &state.f, p.network.nodes.len())
-    } else {
-        state.r
-    };
-    let (ft, fb, count) = st.head_forces(&r);
+    let (ft, fb, count) = st.head_forces(&resisting_of(p, &state));
     curve.push(t, un, ft, fb, count);
     if let Some(dm) = damage {
         dm.record(st.active.iter().filter(|a| **a).count() as u32);
