@@ -1476,7 +1476,24 @@ struct Damage {
     exact: bool,
     /// `failure.events: all_over`: an event advances every element over its strength.
     all_over: bool,
+    /// The energy balance of time-dependent elements ([`Visco`]).
+    visco: Option<Visco>,
     trace: Trace,
+}
+
+/// The energy balance of time-dependent elements on the small-strain path
+/// (hereditary, every Prony arm of positive modulus, a fixed set of driven
+/// nodes, no stone contacts): the events are found at a step's end and the
+/// step is solved again with the new factors, so the step's path is the
+/// damaged one throughout. Per step ([`Damage::visco_step`]): the dashpots'
+/// dissipation Σ s κ D_ve, and the events' release Σ Δs κ [U_ve + ½ f_ve Δε]
+/// at the step's start state — the energy of the factor's drop, plus the
+/// work the elements it unloads would have done over the step.
+struct Visco {
+    /// Step length, s.
+    dt: f64,
+    /// The factors s of the last accepted state.
+    s_prev: Vec<f64>,
 }
 
 /// A damage state to go back to: the step that ended a curve early leaves
@@ -1525,6 +1542,7 @@ impl Damage {
             bonds,
             exact,
             all_over: fl.config.events == crate::failure::Events::AllOver,
+            visco: None,
             trace,
         })
     }
@@ -1565,6 +1583,55 @@ impl Damage {
     }
 
     /// The counts of an accepted point (`stones`: active stone contacts).
+    /// Balance the time-dependent elements' energy ([`Visco`]) from now on,
+    /// steps of length `dt`.
+    fn balance_viscous(&mut self, dt: f64) {
+        self.trace.stored.push(0.0);
+        self.trace.dissipated.push(0.0);
+        self.trace.viscous.push(0.0);
+        self.visco = Some(Visco {
+            dt,
+            s_prev: self.s.clone(),
+        });
+    }
+
+    /// The energies of a step from the histories `hist` at its start to the
+    /// state `u` ([`Visco`]), before the histories advance.
+    fn visco_step(&mut self, p: &Problem, kappa: &[f64], hist: &[History], u: &[f64]) {
+        let Some(v) = self.visco.as_mut() else {
+            return;
+        };
+        let rel = &p.relaxation;
+        let (mut viscous, mut release) = (0.0, 0.0);
+        for (k, e) in p.network.elements.iter().enumerate() {
+            let (h, eps) = (&hist[k], e.elongation(u));
+            viscous += self.s[k] * kappa[k] * h.step_dissipation(rel, v.dt, eps);
+            let ds = v.s_prev[k] - self.s[k];
+            if ds != 0.0 {
+                release += ds * kappa[k] * (h.energy(rel) + 0.5 * h.force(rel) * (eps - h.eps));
+            }
+        }
+        v.s_prev.clone_from(&self.s);
+        self.trace.release += release;
+        let total = self.trace.viscous.last().copied().unwrap_or(0.0) + viscous;
+        self.trace.viscous.push(total);
+    }
+
+    /// After the histories advanced: the stored energy Σ s κ U_ve of the
+    /// accepted state and the released energy so far ([`Visco`]).
+    fn visco_stored(&mut self, p: &Problem, kappa: &[f64], hist: &[History]) {
+        if self.visco.is_some() {
+            let u: f64 = hist
+                .iter()
+                .zip(kappa)
+                .zip(&self.s)
+                .map(|((h, k), s)| s * k * h.energy(&p.relaxation))
+                .sum();
+            self.trace.stored.push(u);
+            self.trace.dissipated.push(self.trace.release);
+        }
+    }
+
     fn record(&mut self, stones: u32) {
         let (broken, damaged) = self.broken();
         self.trace.broken.push(broken);
@@ -1810,8 +1877,17 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // Exact events: rate-independent elements and a fixed set of
             // driven nodes (with rigid heads the contact set may change
             // within a cut step, so the events are found at the steps' ends).
-            let exact = p.contact.is_none() && !fl.config.stone_contact && rate_independent(p);
-            Some(Damage::new(fl, &k_ref, exact)?)
+            let fixed = p.contact.is_none() && !fl.config.stone_contact;
+            let exact = fixed && rate_independent(p);
+            let mut dm = Damage::new(fl, &k_ref, exact)?;
+            if fixed
+                && !exact
+                && p.formulation == Formulation::Hereditary
+                && p.relaxation.has_branch_energies()
+            {
+                dm.balance_viscous(dt);
+            }
+            Some(dm)
         }
     };
     let last = last_step(p, du);
@@ -2077,9 +2153,12 @@ fn accept(
     t: f64,
     un: f64,
     k_now: &[f64],
-    damage: Option<&mut Damage>,
+    mut damage: Option<&mut Damage>,
 ) -> Vec<f64> {
     if p.formulation == Formulation::Hereditary {
+        if let Some(dm) = damage.as_deref_mut() {
+            dm.visco_step(p, &st.kappa, hist, &state.u);
+        }
         for (k, e) in p.network.elements.iter().enumerate() {
             hist[k].step(&p.relaxation, &st.decay, e.elongation(&state.u));
         }
@@ -2093,6 +2172,7 @@ fn accept(
             dm.trace.stored.push(stored(&state.f, k_now, &dm.s));
             dm.trace.dissipated.push(dm.trace.release);
         }
+        dm.visco_stored(p, &st.kappa, hist);
     }
     state.u
 }

@@ -101,11 +101,17 @@ pub struct FailureSummary {
     pub external_work_j: f64,
     /// Elastic energy at the end, J (rate-independent elements with bands:
     /// small strain without stone contacts, co-rotational with or without
-    /// them; else `null`).
+    /// them; time-dependent elements of positive Prony arms with bands on
+    /// the small-strain path without stone contacts; else `null`).
     pub stored_j: Option<f64>,
     /// Energy released by the events, J (same condition).
     pub dissipated_j: Option<f64>,
-    /// |W − stored − dissipated| / W (same condition).
+    /// Energy the matrix's dashpots dissipated, J (time-dependent elements
+    /// of positive Prony moduli — `material.prony_form: relaxation` —,
+    /// hereditary, with bands on the small-strain path without stone
+    /// contacts; else `null`).
+    pub viscous_j: Option<f64>,
+    /// |W − stored − dissipated − viscous| / W (where they are formed).
     pub energy_balance: Option<f64>,
     /// Σ G_f A_e over the broken elements, J (`linear_softening`): what the
     /// saw-tooth law alone dissipates in them.
@@ -198,8 +204,9 @@ pub fn add_failure(
     }
     let w = external_work(c) + tr.late_work;
     let (stored, dissipated) = (tr.stored.last().copied(), tr.dissipated.last().copied());
+    let viscous = tr.viscous.last().copied();
     let balance = match (stored, dissipated) {
-        (Some(a), Some(b)) if w > 0.0 => Some((w - a - b).abs() / w),
+        (Some(a), Some(b)) if w > 0.0 => Some((w - a - b - viscous.unwrap_or(0.0)).abs() / w),
         _ => None,
     };
     let g_f = (f.config.law == crate::failure::Law::LinearSoftening).then(|| {
@@ -260,6 +267,7 @@ pub fn add_failure(
         external_work_j: w,
         stored_j: stored,
         dissipated_j: dissipated,
+        viscous_j: viscous,
         energy_balance: balance,
         fracture_energy_of_broken_j: g_f,
     });

@@ -141,3 +141,148 @@ impl History {
         s
     }
 }
+
+/// g(x) = x − 2(1 − e^(−x)) + (1 − e^(−2x))/2 = ∫₀ˣ (1 − e^(−y))² dy, by its
+/// series below x = 0.01 (the closed form cancels there: g ≈ x³/3).
+fn g_of(x: f64) -> f64 {
+    if x < 0.01 {
+        x * x * x * (1.0 / 3.0 - x / 4.0 + 7.0 * x * x / 60.0 - x * x * x / 24.0)
+    } else {
+        x + 2.0 * libm::expm1(-x) - 0.5 * libm::expm1(-2.0 * x)
+    }
+}
+
+impl Relaxation {
+    /// Is every branch a Maxwell arm with a positive stored energy
+    /// (E∞ ≥ 0, every E_m > 0 and τ_m > 0)? The relaxation form is; the
+    /// printed form (E_m = −E0 α_m) is not.
+    pub fn has_branch_energies(&self) -> bool {
+        self.e_inf >= 0.0 && self.terms.iter().all(|&(e, tau)| e > 0.0 && tau > 0.0)
+    }
+}
+
+impl History {
+    /// f/κ of the stored state: E∞ ε + Σ h_m.
+    pub fn force(&self, rel: &Relaxation) -> f64 {
+        rel.e_inf * self.eps + self.h.iter().sum::<f64>()
+    }
+
+    /// Stored energy per unit κ of a generalised Maxwell element, J/(N/m·Pa⁻¹):
+    /// ½ E∞ ε² + Σ h_m²/(2 E_m), each h_m = E_m (ε − ε_v,m) the stress of
+    /// arm m ([`Relaxation::has_branch_energies`]).
+    pub fn energy(&self, rel: &Relaxation) -> f64 {
+        0.5 * rel.e_inf * self.eps * self.eps
+            + self
+                .h
+                .iter()
+                .zip(&rel.terms)
+                .map(|(h, &(e, _))| 0.5 * h * h / e)
+                .sum::<f64>()
+    }
+
+    /// Energy the dashpots dissipate per unit κ over a step of length `dt`
+    /// to strain `eps_new`, the strain linear within it (as the recursive
+    /// update assumes): Σ_m ∫ h_m²/(E_m τ_m) dt with
+    /// h_m(s) = h_m e^(−s/τ) + E_m τ_m r (1 − e^(−s/τ)), r = Δε/Δt, i.e.
+    /// Σ_m [−h_m² expm1(−2x)/(2 E_m) + h_m Δε expm1(−x)²/x + E_m Δε² g(x)/x²],
+    /// x = Δt/τ_m, g(x) = ∫₀ˣ (1 − e^(−y))² dy. Exact: with [`History::energy`]
+    /// ΔU + D = ∫ f dε/κ over the step ([`History::step_work`]).
+    pub fn step_dissipation(&self, rel: &Relaxation, dt: f64, eps_new: f64) -> f64 {
+        let de = eps_new - self.eps;
+        self.h
+            .iter()
+            .zip(&rel.terms)
+            .map(|(&a, &(e, tau))| {
+                let x = dt / tau;
+                let em1 = libm::expm1(-x);
+                -0.5 * a * a * libm::expm1(-2.0 * x) / e
+                    + a * de * em1 * em1 / x
+                    + e * de * de * g_of(x) / (x * x)
+            })
+            .sum()
+    }
+
+    /// ∫ f dε/κ over a step of length `dt` to strain `eps_new` (the strain
+    /// linear within it): E∞ (ε₁² − ε₀²)/2 + Δε Σ_m [−h_m expm1(−x)/x
+    /// + E_m Δε (x + expm1(−x))/x²], x = Δt/τ_m.
+    pub fn step_work(&self, rel: &Relaxation, dt: f64, eps_new: f64) -> f64 {
+        let de = eps_new - self.eps;
+        0.5 * rel.e_inf * (eps_new * eps_new - self.eps * self.eps)
+            + de * self
+                .h
+                .iter()
+                .zip(&rel.terms)
+                .map(|(&a, &(e, tau))| {
+                    let x = dt / tau;
+                    let em1 = libm::expm1(-x);
+                    // (x + expm1(−x))/x², by its series where it cancels.
+                    let q = if x < 0.01 {
+                        0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0
+                    } else {
+                        (x + em1) / (x * x)
+                    };
+                    -a * em1 / x + e * de * q
+                })
+                .sum::<f64>()
+    }
+}
+
+#[cfg(test)]
+mod energy_tests {
+    use super::*;
+
+    /// Work = ΔU + D over single steps, for fast, balanced and slow arms
+    /// (x from 1e-6 to 50: the series and the closed form of g).
+    #[test]
+    fn step_energy_balances_the_work() {
+        let rel = Relaxation {
+            e_inf: 2.0e6,
+            terms: vec![(5.0e6, 1e-3), (3.0e6, 0.1), (1.0e6, 1e4)],
+        };
+        for dt in [1e-2, 5e-2, 1.0] {
+            let d = rel.decay(dt);
+            let mut h = History::new(3);
+            for (n, eps) in [1e-4, 3e-4, 2e-4, -1e-4, 5e-4].into_iter().enumerate() {
+                let w = h.step_work(&rel, dt, eps);
+                let u0 = h.energy(&rel);
+                let dis = h.step_dissipation(&rel, dt, eps);
+                assert!(dis >= 0.0, "dissipation {dis}");
+                let mut next = h.clone();
+                next.step(&rel, &d, eps);
+                let du = next.energy(&rel) - u0;
+                let scale = w.abs().max(u0).max(1e-300);
+                assert!(
+                    (w - du - dis).abs() <= 1e-12 * scale,
+                    "dt {dt} step {n}: W {w}, ΔU {du}, D {dis}"
+                );
+                h = next;
+            }
+        }
+    }
+
+    /// The dissipation against a fine midpoint sum of h²/(E τ) along the
+    /// step's own closed-form h(s).
+    #[test]
+    fn step_dissipation_matches_a_fine_sum() {
+        let rel = Relaxation {
+            e_inf: 0.0,
+            terms: vec![(4.0e6, 0.02), (1.0e6, 3.0)],
+        };
+        let mut h = History::new(2);
+        h.h = vec![50.0, -20.0];
+        h.eps = 1e-5;
+        let (dt, eps1) = (0.1, 4e-5);
+        let r = (eps1 - h.eps) / dt;
+        let n = 200_000;
+        let mut sum = 0.0;
+        for i in 0..n {
+            let s = (i as f64 + 0.5) * dt / n as f64;
+            for (m, &(e, tau)) in rel.terms.iter().enumerate() {
+                let hm = h.h[m] * (-s / tau).exp() + e * tau * r * (1.0 - (-s / tau).exp());
+                sum += hm * hm / (e * tau) * dt / n as f64;
+            }
+        }
+        let d = h.step_dissipation(&rel, dt, eps1);
+        assert!((d - sum).abs() <= 1e-8 * d, "{d} against {sum}");
+    }
+}
