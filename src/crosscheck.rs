@@ -839,7 +839,11 @@ pub fn curve_check(
     if sc.failure.enabled() {
         return Err(crate::marshall::MarshallError::from(RangeError::choice(
             "failure.law",
-            "brittle/linear_softening",
+            if sc.failure.law == crate::failure::Law::Brittle {
+                "brittle"
+            } else {
+                "linear_softening"
+            },
             "none with crosscheck --points (the curve cross-check loads the engines with elastic springs; failure has crosscheck --failure)",
         ))
         .into());

@@ -446,10 +446,10 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let (_, names) = pipeline::output::set_names(false, true);
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     prepare_out(out, &with_provenance(&names, "its"))?;
-    let (run, o) = pipeline::simulate_its(&s)?;
+    let (run, o) = pipeline::simulate_its(&s).map_err(|e| its_located(sc, e))?;
     if let Some(i) = &o.summary.its {
         out!(
-            "indirect tensile strength ITS = 2P/(pi D h) = {:.4} MPa (P = {:.4} kN at {:.3} mm; {} degC, {} mm/min, strips {} mm, {}/{} nodes)\n",
+            "indirect tensile strength ITS = 2P/(pi D h) = {:.4} MPa (P = {:.4} kN at {:.3} mm; {} degC, {} mm/min, strips {} mm, {}/{} nodes){}\n",
             i.its_mpa,
             i.peak_force_kn,
             i.displacement_at_peak_mm,
@@ -457,12 +457,47 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
             i.rate_mm_per_min,
             i.strip_width_mm,
             i.strip_nodes[0],
-            i.strip_nodes[1]
+            i.strip_nodes[1],
+            if i.post_peak_drop {
+                ""
+            } else {
+                "; NO drop below failure.stop_fraction of the peak before the curve ended: the ITS is a lower bound"
+            }
         );
     }
     let mut files = pipeline::output::files(&run, &o)?;
-    files.push(provenance("its", Some(&s))?);
+    // The scenario as given (it re-runs the same test) and what the test
+    // put in place of its keys: the its section, defaults included, the
+    // marshall section with the strips, the test temperature.
+    let (name, bytes) = provenance("its", Some(&s))?;
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&bytes).map_err(|e| Failure::Other(e.to_string()))?;
+    v["its"] = serde_json::to_value(&s.its).map_err(|e| Failure::Other(e.to_string()))?;
+    v["as_run"] = serde_json::json!({
+        "marshall": run.marshall,
+        "matrix_temperature_c": run.matrix.temperature_c,
+    });
+    files.push((name, json(&v)?.into_bytes()));
     write_outputs(out, "its", &files)
+}
+
+/// A range error of the `its` run located like a scenario's own: a key the
+/// `its` section puts in place (the strips' width, the rate, the test
+/// temperature) is blamed on the `its` key that gave it.
+fn its_located(sc: &ScenarioArgs, e: pipeline::PipelineError) -> Failure {
+    use asphalt_dem::pipeline::PipelineError;
+    let PipelineError::Marshall(marshall::MarshallError::Range(mut r)) = e else {
+        return e.into();
+    };
+    if let Some(its_key) = match r.field.as_str() {
+        "marshall.strip_width_mm" => Some("its.strip_width_mm"),
+        "marshall.rate_mm_per_min" => Some("its.rate_mm_per_min"),
+        "matrix.temperature_c" => Some("its.temperature_c"),
+        _ => None,
+    } {
+        r.field = its_key.to_owned();
+    }
+    Scenario::locate(sc.scenario.as_deref(), &sc.sets, r).into()
 }
 
 fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {

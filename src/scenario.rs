@@ -284,6 +284,30 @@ impl Scenario {
             .map(|m| m.volumetrics(self.gradation.passing_at(dmin)))
     }
 
+    /// A range error found after the scenario was read (by a command that
+    /// puts keys of its own in place, e.g. `its`), located like those of
+    /// [`Scenario::load`]: "(set in FILE line N)", "(set by --set K)", "(the
+    /// built-in canonical value)", or plain when it cannot be found.
+    pub fn locate(path: Option<&Path>, sets: &[String], r: RangeError) -> ScenarioError {
+        let (origin, text) = match path {
+            None => ("built-in canonical".to_owned(), CANONICAL_YAML.to_owned()),
+            Some(p) => match std::fs::read_to_string(p) {
+                Ok(t) => (p.display().to_string(), t),
+                Err(_) => return ScenarioError::Range(r),
+            },
+        };
+        let Ok(user) = parse_text(&origin, &text) else {
+            return ScenarioError::Range(r);
+        };
+        match value_origin(&origin, &text, &user, sets, &r.field) {
+            Some(at) => ScenarioError::RangeAt {
+                origin: at,
+                source: r,
+            },
+            None => ScenarioError::Range(r),
+        }
+    }
+
     /// Load from a file, or the canonical scenario when `path` is `None`.
     /// Files over [`MAX_SCENARIO_BYTES`] are refused without reading them whole.
     ///
@@ -678,11 +702,16 @@ fn value_origin(
             blame_origin(origin, text, user, &[], Some(key))
         ));
     }
-    lookup(
+    if lookup(
         &parse_text("built-in canonical", CANONICAL_YAML).ok()?,
         &plain,
-    )
-    .then(|| "the built-in canonical value".to_owned())
+    ) {
+        return Some("the built-in canonical value".to_owned());
+    }
+    // The extension sections are left out of the canonical text: their
+    // keys not given anywhere hold the section's default.
+    matches!(plain.first(), Some(&("failure" | "its")))
+        .then(|| format!("the default of the {} section", plain[0]))
 }
 
 /// The last `--set` that gives the key path `plain`: the key itself, a key

@@ -351,6 +351,67 @@ fn every_command_validates_the_whole_scenario() {
 }
 
 #[test]
+fn a_failure_key_is_checked_whatever_the_law() {
+    // A value the law does not use (teeth with brittle, G_f or σ_t with the
+    // law off) is still out of its range: docs/scenario.md gives each
+    // key's range, and validate would otherwise print it as usable.
+    let d = tmpdir("failure-keys");
+    for (sets, key, range) in [
+        (
+            vec!["failure.law=brittle", "failure.teeth=0"],
+            "failure.teeth",
+            "[2, 1000]",
+        ),
+        (
+            vec!["failure.law=brittle", "failure.fracture_energy_j_per_m2=-5"],
+            "failure.fracture_energy_j_per_m2",
+            "[1e-6, 1e7]",
+        ),
+        (
+            vec!["failure.tensile_strength_pa=-1"],
+            "failure.tensile_strength_pa",
+            "[1, 1e10]",
+        ),
+        (
+            vec!["failure.stop_fraction=5"],
+            "failure.stop_fraction",
+            "[0, 0.99]",
+        ),
+        (
+            vec!["failure.residual_fraction=2"],
+            "failure.residual_fraction",
+            "[1e-12, 1e-2]",
+        ),
+        (
+            vec!["failure.strength_weibull_modulus=0.5"],
+            "failure.strength_weibull_modulus",
+            "[1, 100]",
+        ),
+    ] {
+        for cmd in ["validate", "marshall"] {
+            let mut args = vec![cmd];
+            for s in &sets {
+                args.extend(["--set", s]);
+            }
+            if cmd == "marshall" {
+                args.extend(["--out", d.to_str().unwrap()]);
+            }
+            rejects(&args, &[key, range, "set by --set"], Some(&d));
+        }
+    }
+    // With the law off the curve's end is marshall's alone: a longer
+    // marshall run is not measured against failure.max_displacement_mm.
+    let r = run(&[
+        "validate",
+        "--set",
+        "marshall.max_displacement_mm=12",
+        "--set",
+        "marshall.steps=600",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}
+
+#[test]
 fn validate_rejects_what_the_run_would_reject() {
     // Rules that need the packed specimen and its network (found by a new
     // user: validate used to pass them and marshall then exit 2), and
@@ -649,4 +710,143 @@ fn derived_quantities_blame_the_key_that_makes_them() {
         None,
     );
     rejects(&["marshall", "--seeds", "1"], &["--seeds"], None);
+}
+
+/// `args` with the 200-particle specimen's settings (`common::small_failure_sets`).
+fn small<'a>(args: &[&'a str], sets: &'a [String]) -> Vec<&'a str> {
+    let mut v = args.to_vec();
+    for s in sets {
+        v.extend(["--set", s.as_str()]);
+    }
+    v
+}
+
+#[test]
+fn its_errors_name_the_key_that_gave_the_value() {
+    // The its command puts the strips, the rate and the test temperature
+    // in place of marshall's keys: an error on them names the its key and
+    // where it came from; a refusal found once the strips are in place is
+    // located too.
+    let sets = common::small_failure_sets(&[]);
+    let d = tmpdir("its-keys");
+    let out = d.to_str().unwrap();
+    rejects(
+        &small(
+            &["its", "--set", "its.strip_width_mm=0.01", "--out", out],
+            &sets,
+        ),
+        &[
+            "its.strip_width_mm = 0.01",
+            "(set by --set its.strip_width_mm)",
+        ],
+        Some(&d),
+    );
+    rejects(
+        &small(
+            &[
+                "its",
+                "--set",
+                "marshall.geometry=corotational",
+                "--out",
+                out,
+            ],
+            &sets,
+        ),
+        &["marshall.geometry", "(set by --set marshall.geometry)"],
+        Some(&d),
+    );
+    let file = std::env::temp_dir().join(format!("asphalt-dem-its-{}.yaml", std::process::id()));
+    std::fs::write(&file, "failure:\n  law: brittle\n  stone_contact: true\n").unwrap();
+    rejects(
+        &["its", "--scenario", file.to_str().unwrap(), "--out", out],
+        &["failure.stone_contact", "line 3)"],
+        Some(&d),
+    );
+    let _ = std::fs::remove_file(&file);
+}
+
+#[test]
+fn its_says_when_its_strength_is_a_lower_bound_and_records_what_it_ran() {
+    // 25 °C with the relaxation form: the curve reaches
+    // failure.max_displacement_mm before the force drops (measured
+    // 2026-12-24: P = 0.2317 kN at 5.92 mm), so P is only the largest
+    // force seen. The provenance keeps the scenario as given and what the
+    // test put in place of its keys.
+    let sets =
+        common::small_failure_sets(&["readings.prony_form=relaxation", "its.temperature_c=25"]);
+    let d = tmpdir("its-bound");
+    let r = run(&small(&["its", "--out", d.to_str().unwrap()], &sets));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("the ITS is a lower bound"),
+        "{}",
+        r.stdout
+    );
+    let read = |name: &str| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(d.join(name)).unwrap()).unwrap()
+    };
+    let its = &read("summary.json")["its"];
+    assert_eq!(its["post_peak_drop"], false);
+    let prov = read("its.provenance.json");
+    assert_eq!(prov["its"]["temperature_c"], 25.0);
+    assert_eq!(prov["its"]["strip_width_mm"], 12.7);
+    assert_eq!(prov["as_run"]["marshall"]["boundary"], "strips");
+    assert_eq!(prov["as_run"]["matrix_temperature_c"], 25.0);
+    assert_eq!(prov["scenario"]["marshall"]["boundary"], "bands");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn an_ensemble_names_its_seeds() {
+    let d = tmpdir("ens-seeds");
+    let out = d.to_str().unwrap();
+    // A member's error names its seed (the third, 2016, snaps back).
+    let soft = common::small_failure_sets(&[
+        "failure.law=linear_softening",
+        "failure.fracture_energy_j_per_m2=12.5",
+    ]);
+    rejects(
+        &small(&["marshall", "--seeds", "3", "--out", out], &soft),
+        &[
+            "specimen seed 2016 (member 3 of 3",
+            "failure.fracture_energy_j_per_m2",
+        ],
+        Some(&d),
+    );
+    // Seeds past 2^64 − 1 are refused, not wrapped to 0, 1, ...
+    let last = common::small_failure_sets(&["specimen.seed=18446744073709551615"]);
+    rejects(
+        &small(&["marshall", "--seeds", "3", "--out", out], &last),
+        &[
+            "specimen.seed",
+            "[0, 18446744073709551613]",
+            "must not wrap",
+        ],
+        Some(&d),
+    );
+    // Seed 0 reaches failure.max_displacement_mm before its force drops
+    // (measured 2026-12-24: flow 8.72 mm): said, and flagged per member.
+    let zero = common::small_failure_sets(&["specimen.seed=0"]);
+    let r = run(&small(&["marshall", "--seeds", "2", "--out", out], &zero));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("seeds: 2 (0 .. 1)"), "{}", r.stdout);
+    assert!(
+        r.stdout.contains("NOTE: seed(s) 0: NO drop"),
+        "{}",
+        r.stdout
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("ensemble.json")).unwrap()).unwrap();
+    let stability = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == "stability_kn")
+        .unwrap();
+    assert_eq!(stability["seeds"], serde_json::json!([0, 1]));
+    assert_eq!(
+        stability["post_peak_drop"],
+        serde_json::json!([false, true])
+    );
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -132,18 +132,8 @@ impl FailureConfig {
         specimen_diameter_mm: f64,
     ) -> Result<(), crate::material::RangeError> {
         use crate::material::{RangeError, require_in};
-        if !self.enabled() {
-            if self.stone_contact {
-                // A switch that would do nothing: the contacts engage once
-                // bonds fail, and with no law none does.
-                return Err(RangeError::choice(
-                    "failure.stone_contact",
-                    "true",
-                    "false with failure.law: none (stone contacts act once bonds fail; set failure.law: brittle or linear_softening to use them)",
-                ));
-            }
-            return Ok(());
-        }
+        // Each key's own range, whatever the law: a section is checked
+        // whole (a value the law does not use now is still refused).
         require_in(
             "failure.tensile_strength_pa",
             self.tensile_strength_pa,
@@ -151,32 +141,19 @@ impl FailureConfig {
             1e10,
             "[1, 1e10] Pa",
         )?;
-        if self.law == Law::LinearSoftening {
-            require_in(
-                "failure.fracture_energy_j_per_m2",
-                self.fracture_energy_j_per_m2,
-                1e-6,
-                1e7,
-                "[1e-6, 1e7] J/m^2",
-            )?;
-            if self.residual_fraction * f64::from(self.teeth) >= 1.0 {
-                return Err(RangeError::new(
-                    "failure.teeth",
-                    f64::from(self.teeth),
-                    format!(
-                        "[2, {}) with failure.residual_fraction = {} (the last tooth's secant, about 1/teeth, must stay above the residual)",
-                        crate::numfmt::fmt_num((1.0 / self.residual_fraction).ceil()),
-                        crate::numfmt::fmt_num(self.residual_fraction)
-                    ),
-                ));
-            }
-            if !(2..=1000).contains(&self.teeth) {
-                return Err(RangeError::new(
-                    "failure.teeth",
-                    f64::from(self.teeth),
-                    "[2, 1000]",
-                ));
-            }
+        require_in(
+            "failure.fracture_energy_j_per_m2",
+            self.fracture_energy_j_per_m2,
+            1e-6,
+            1e7,
+            "[1e-6, 1e7] J/m^2",
+        )?;
+        if !(2..=1000).contains(&self.teeth) {
+            return Err(RangeError::new(
+                "failure.teeth",
+                f64::from(self.teeth),
+                "[2, 1000]",
+            ));
         }
         let m = self.strength_weibull_modulus;
         if !(m.is_finite() && (m == 0.0 || (1.0..=100.0).contains(&m))) {
@@ -193,20 +170,6 @@ impl FailureConfig {
             1e-2,
             "[1e-12, 1e-2]",
         )?;
-        if !(self.max_displacement_mm.is_finite()
-            && self.max_displacement_mm >= marshall_max_mm
-            && self.max_displacement_mm < 0.5 * specimen_diameter_mm)
-        {
-            return Err(RangeError::new(
-                "failure.max_displacement_mm",
-                self.max_displacement_mm,
-                format!(
-                    "[marshall.max_displacement_mm = {}, specimen radius {}) mm",
-                    crate::numfmt::fmt_num(marshall_max_mm),
-                    crate::numfmt::fmt_num(0.5 * specimen_diameter_mm)
-                ),
-            ));
-        }
         require_in(
             "failure.contact_margin_mm",
             self.contact_margin_mm,
@@ -221,6 +184,45 @@ impl FailureConfig {
             0.99,
             "[0, 0.99] (0: run to failure.max_displacement_mm)",
         )?;
+        if !self.enabled() {
+            if self.stone_contact {
+                // A switch that would do nothing: the contacts engage once
+                // bonds fail, and with no law none does.
+                return Err(RangeError::choice(
+                    "failure.stone_contact",
+                    "true",
+                    "false with failure.law: none (stone contacts act once bonds fail; set failure.law: brittle or linear_softening to use them)",
+                ));
+            }
+            // The curve's end follows marshall.max_displacement_mm alone.
+            return Ok(());
+        }
+        if self.law == Law::LinearSoftening && self.residual_fraction * f64::from(self.teeth) >= 1.0
+        {
+            return Err(RangeError::new(
+                "failure.teeth",
+                f64::from(self.teeth),
+                format!(
+                    "[2, {}) with failure.residual_fraction = {} (the last tooth's secant, about 1/teeth, must stay above the residual)",
+                    crate::numfmt::fmt_num((1.0 / self.residual_fraction).ceil()),
+                    crate::numfmt::fmt_num(self.residual_fraction)
+                ),
+            ));
+        }
+        if !(self.max_displacement_mm.is_finite()
+            && self.max_displacement_mm >= marshall_max_mm
+            && self.max_displacement_mm < 0.5 * specimen_diameter_mm)
+        {
+            return Err(RangeError::new(
+                "failure.max_displacement_mm",
+                self.max_displacement_mm,
+                format!(
+                    "[marshall.max_displacement_mm = {}, specimen radius {}) mm",
+                    crate::numfmt::fmt_num(marshall_max_mm),
+                    crate::numfmt::fmt_num(0.5 * specimen_diameter_mm)
+                ),
+            ));
+        }
         Ok(())
     }
 }

@@ -103,6 +103,10 @@ pub struct ItsSummary {
     pub strip_width_mm: f64,
     /// Nodes under the (upper, lower) strip.
     pub strip_nodes: [usize; 2],
+    /// Did the force fall below `failure.stop_fraction` of the peak before
+    /// the curve ended? If not, P (and the ITS) is only the largest force
+    /// seen: a lower bound.
+    pub post_peak_drop: bool,
 }
 
 /// ITS = 2P/(π D h), MPa, for P in N and D, h in mm.

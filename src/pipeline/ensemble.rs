@@ -21,6 +21,14 @@ pub struct Stat {
     pub ci95_high: f64,
     /// Values per seed.
     pub values: Vec<f64>,
+    /// The specimen seed of each value.
+    pub seeds: Vec<u64>,
+    /// With failure: did each member's force fall below
+    /// `failure.stop_fraction` of its peak before its curve ended? Where
+    /// not, its stability and flow are the largest force seen and its
+    /// displacement: lower bounds.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub post_peak_drop: Option<Vec<bool>>,
 }
 
 /// Two-sided 97.5 % Student t quantiles for 1 … 30 degrees of freedom.
@@ -30,8 +38,8 @@ const T975: [f64; 30] = [
     2.052, 2.048, 2.045, 2.042,
 ];
 
-/// Mean, sd and 95 % interval.
-pub fn stat(name: &'static str, v: Vec<f64>) -> Stat {
+/// Mean, sd and 95 % interval of `v`, the values of `seeds`.
+pub fn stat(name: &'static str, v: Vec<f64>, seeds: &[u64]) -> Stat {
     let n = v.len() as f64;
     let mean = v.iter().sum::<f64>() / n;
     let sd = if v.len() > 1 {
@@ -52,6 +60,8 @@ pub fn stat(name: &'static str, v: Vec<f64>) -> Stat {
         ci95_low: mean - h,
         ci95_high: mean + h,
         values: v,
+        seeds: seeds.to_vec(),
+        post_peak_drop: None,
     }
 }
 
@@ -70,10 +80,37 @@ pub fn ensemble(
     let mut angle = Vec::new();
     // With failure: stability, flow, quotient, elements broken.
     let mut stage3: [Vec<f64>; 4] = Default::default();
-    for k in 0..n {
+    let mut drops = Vec::new();
+    let first = sc.specimen.seed;
+    let seeds: Vec<u64> = match (n as u64)
+        .checked_sub(1)
+        .and_then(|last| first.checked_add(last))
+    {
+        Some(_) => (0..n as u64).map(|k| first + k).collect(),
+        None => {
+            return Err(PipelineError::Marshall(
+                crate::material::RangeError::new(
+                    "specimen.seed",
+                    first as f64,
+                    format!(
+                        "[0, {}] with --seeds {n} (the seeds s, s+1, ... must not wrap past {})",
+                        u64::MAX - (n as u64).saturating_sub(1),
+                        u64::MAX
+                    ),
+                )
+                .into(),
+            ));
+        }
+    };
+    for (k, &seed) in seeds.iter().enumerate() {
         let mut s = sc.clone();
-        s.specimen.seed = sc.specimen.seed.wrapping_add(k as u64);
-        let o = simulate(&s)?;
+        s.specimen.seed = seed;
+        let o = simulate(&s).map_err(|e| PipelineError::Member {
+            seed,
+            member: k + 1,
+            of: n,
+            source: Box::new(e),
+        })?;
         if let Some(f) = o.summary.force_at_3_8mm_kn {
             f38.push(f);
         }
@@ -88,22 +125,30 @@ pub fn ensemble(
             ]) {
                 v.push(x);
             }
+            drops.push(f.post_peak_drop);
         }
         progress(k + 1);
     }
     let mut out = Vec::new();
     // F(3.8 mm) only where every curve reaches 3.8 mm.
     if f38.len() == n {
-        out.push(stat("force_at_3_8mm_kn", f38));
+        out.push(stat("force_at_3_8mm_kn", f38, &seeds));
     }
-    out.push(stat("stage2_slope_kn_per_mm", slope));
-    out.push(stat("tangent_angle_deg", angle));
+    out.push(stat("stage2_slope_kn_per_mm", slope, &seeds));
+    out.push(stat("tangent_angle_deg", angle, &seeds));
     if stage3[0].len() == n {
         let [a, b, c, d] = stage3;
-        out.push(stat("stability_kn", a));
-        out.push(stat("flow_mm", b));
-        out.push(stat("quotient_kn_per_mm", c));
-        out.push(stat("broken_elements", d));
+        for (name, v) in [
+            ("stability_kn", a),
+            ("flow_mm", b),
+            ("quotient_kn_per_mm", c),
+            ("broken_elements", d),
+        ] {
+            out.push(Stat {
+                post_peak_drop: Some(drops.clone()),
+                ..stat(name, v, &seeds)
+            });
+        }
     }
     Ok(out)
 }

@@ -38,6 +38,18 @@ pub enum PipelineError {
     /// The Marshall test failed.
     #[error(transparent)]
     Marshall(#[from] MarshallError),
+    /// One member of a seed ensemble failed.
+    #[error("specimen seed {seed} (member {member} of {of} of the ensemble): {source}")]
+    Member {
+        /// Its specimen seed.
+        seed: u64,
+        /// Its place, from 1.
+        member: usize,
+        /// Members.
+        of: usize,
+        /// What failed.
+        source: Box<PipelineError>,
+    },
     /// An iteration stopped without converging.
     #[error(
         "{what} did not converge in {iterations} iterations (last relative change {}); allowed: inputs for which F(3.8 mm) grows with the modulus factor",
@@ -60,6 +72,7 @@ impl PipelineError {
             PipelineError::Specimen(_) | PipelineError::Budget(_) => true,
             PipelineError::Network(n) => n.is_input(),
             PipelineError::Marshall(m) => m.is_input(),
+            PipelineError::Member { source, .. } => source.is_input(),
             PipelineError::NotConverged { .. } => false,
         }
     }
@@ -290,9 +303,9 @@ pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError>
     marshall::validate_failure(&s.marshall, &s.failure, s.specimen.diameter_mm)
         .map_err(MarshallError::from)?;
     let mut o = simulate(&s)?;
-    let (peak, at) = match &o.summary.failure {
-        Some(f) => (f.peak_force_kn, f.flow_mm),
-        None => (0.0, 0.0),
+    let (peak, at, drop) = match &o.summary.failure {
+        Some(f) => (f.peak_force_kn, f.flow_mm, f.post_peak_drop),
+        None => (0.0, 0.0, false),
     };
     o.summary.its = Some(crate::its::ItsSummary {
         its_mpa: crate::its::strength_mpa(peak * 1e3, s.specimen.diameter_mm, s.specimen.height_mm),
@@ -302,6 +315,7 @@ pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError>
         rate_mm_per_min: s.its.rate_mm_per_min,
         strip_width_mm: s.its.strip_width_mm,
         strip_nodes: [o.heads.top.len(), o.heads.bottom.len()],
+        post_peak_drop: drop,
     });
     Ok((s, o))
 }

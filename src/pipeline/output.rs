@@ -68,10 +68,29 @@ pub fn ensemble_text(st: &[Stat]) -> String {
             s.name, s.mean, s.sd, s.ci95_low, s.ci95_high
         ));
     }
+    let seeds = st.first().map_or(&[][..], |s| &s.seeds[..]);
     o.push_str(&format!(
-        "seeds: {}\n",
-        st.first().map(|s| s.values.len()).unwrap_or(0)
+        "seeds: {}{}\n",
+        seeds.len(),
+        match (seeds.first(), seeds.last()) {
+            (Some(a), Some(b)) => format!(" ({a} .. {b})"),
+            _ => String::new(),
+        }
     ));
+    if let Some(drops) = st.iter().find_map(|s| s.post_peak_drop.as_ref()) {
+        let short: Vec<String> = seeds
+            .iter()
+            .zip(drops)
+            .filter(|(_, d)| !**d)
+            .map(|(s, _)| s.to_string())
+            .collect();
+        if !short.is_empty() {
+            o.push_str(&format!(
+                "NOTE: seed(s) {}: NO drop below failure.stop_fraction of the peak before the curve ended: their stability and flow are lower bounds, and so are the statistics above\n",
+                short.join(", ")
+            ));
+        }
+    }
     o
 }
 
@@ -112,17 +131,31 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
     }
     let csv = io::csv::table(&header, &rows);
     let summary = serde_json::to_string_pretty(&o.summary).unwrap_or_default();
-    let chart = io::svg::Chart {
-        title: "Marshall test: force vs displacement (Fig 12 style)".into(),
-        x_label: "displacement (mm)".into(),
-        y_label: "force (kN)".into(),
-        log_x: false,
-        series: vec![io::svg::Series {
-            name: format!("DE model, {}", sc.film_thickness_um()) + " um film",
-            points: c.points_mm_kn(),
-        }],
-        markers: vec![(sc.marshall.physical_point[0], sc.marshall.physical_point[1])],
-        marker_label: "physical test (paper, 9.5 kN at 3.8 mm)".into(),
+    let series = vec![io::svg::Series {
+        name: format!("DE model, {}", sc.film_thickness_um()) + " um film",
+        points: c.points_mm_kn(),
+    }];
+    // The indirect tensile test has no paper point to show.
+    let chart = if o.summary.its.is_some() {
+        io::svg::Chart {
+            title: "Indirect tensile test (EN 12697-23): force vs strip displacement".into(),
+            x_label: "strip displacement (mm)".into(),
+            y_label: "force (kN)".into(),
+            log_x: false,
+            series,
+            markers: Vec::new(),
+            marker_label: String::new(),
+        }
+    } else {
+        io::svg::Chart {
+            title: "Marshall test: force vs displacement (Fig 12 style)".into(),
+            x_label: "displacement (mm)".into(),
+            y_label: "force (kN)".into(),
+            log_x: false,
+            series,
+            markers: vec![(sc.marshall.physical_point[0], sc.marshall.physical_point[1])],
+            marker_label: "physical test (paper, 9.5 kN at 3.8 mm)".into(),
+        }
     };
     let svg = io::svg::line_chart("curve.svg", &chart)?;
     let net = &o.built.network;
