@@ -213,7 +213,7 @@ impl Scenario {
             ScenarioError::Yaml {
                 origin: blame_origin(origin, text, &user, sets, key.as_deref()),
                 key,
-                message: e.into_inner().to_string(),
+                message: user_words(&e.into_inner().to_string()),
             }
         })?;
         // A value out of range is blamed on where it came from.
@@ -461,7 +461,12 @@ impl Scenario {
         self.its.validate(self.specimen.diameter_mm)?;
         self.matrix
             .wlf
-            .validate_temperature("its.temperature_c", self.its.temperature_c)?;
+            .validate_temperature("its.temperature_c", self.its.temperature_c)
+            .map_err(|mut r| {
+                // The shift's range within the test's own.
+                r.allowed = format!("{}; within the its section's own [-30, 60] degC", r.allowed);
+                r
+            })?;
         Ok(())
     }
 
@@ -712,6 +717,30 @@ fn value_origin(
     // keys not given anywhere hold the section's default.
     matches!(plain.first(), Some(&("failure" | "its")))
         .then(|| format!("the default of the {} section", plain[0]))
+}
+
+/// A deserializer's message in the scenario's words: its Rust type names
+/// ("struct FailureConfig", "a Value::Tagged enum") become what the key
+/// takes (docs/scenario.md lists each key's values).
+fn user_words(message: &str) -> String {
+    if let Some((head, tail)) = message.split_once("expected struct ") {
+        let rest = tail.split_once(' ').map_or("", |(_, r)| r);
+        return format!(
+            "{head}expected a mapping of the section's keys (docs/scenario.md){}",
+            if rest.is_empty() {
+                String::new()
+            } else {
+                format!(" {rest}")
+            }
+        );
+    }
+    if message.contains("expected a Value::Tagged enum") {
+        return message.replace(
+            "expected a Value::Tagged enum",
+            "expected one of the key's named values (docs/scenario.md)",
+        );
+    }
+    message.to_owned()
 }
 
 /// The last `--set` that gives the key path `plain`: the key itself, a key

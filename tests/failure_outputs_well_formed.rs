@@ -3,7 +3,9 @@
 //! the damage series damage_000.vtk … (legacy ASCII VTK, one file per
 //! frame, ParaView opens them as one time series) has the network's points
 //! and lines, a displacement vector per point and a damage ω ∈ [0, 1] per
-//! element, as many files as damage_frames.csv has rows, each frame's count
+//! element, as many files as damage_frames.csv has rows (and
+//! damage.vtk.series, ParaView's meta file, lists them with their times),
+//! each frame's count
 //! of broken elements (ω > ½: a brittle element keeps the residual fraction
 //! 1e-6 of its stiffness) equal to that row's and to summary.json's
 //! `broken_over_time`; crack.svg is one `<svg>` element with a line per
@@ -65,6 +67,22 @@ fn damage_series_and_crack_pattern_parse_back() {
         .collect();
     assert_eq!(rows.len(), series.len());
     assert!(rows.len() >= 2 && rows.len() <= 21);
+    // damage.vtk.series (ParaView's file-series meta file): each frame's
+    // file with its time, the t_s of the index.
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("damage.vtk.series")).unwrap()).unwrap();
+    assert_eq!(meta["file-series-version"], "1.0");
+    let files = meta["files"].as_array().unwrap();
+    assert_eq!(files.len(), rows.len());
+    for (f, (entry, row)) in files.iter().zip(&rows).enumerate() {
+        assert_eq!(entry["name"], format!("damage_{f:03}.vtk"));
+        let t = entry["time"].as_f64().unwrap();
+        assert!(
+            (t - row[2]).abs() <= 1e-12 * t.abs().max(1.0),
+            "frame {f}: {t} vs {}",
+            row[2]
+        );
+    }
 
     let (mut n_points, mut n_cells) = (0, 0);
     let mut first_points = Vec::new();

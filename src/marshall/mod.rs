@@ -147,7 +147,7 @@ pub enum MarshallError {
     },
     /// The unilateral contact did not settle.
     #[error(
-        "marshall.steps: the unilateral contact set (the rigid heads' ties or the stone-on-stone contacts of failure) did not settle in step {step} after {passes} passes; allowed range: more marshall.steps (smaller steps)"
+        "marshall.steps: the unilateral contact set (the rigid heads' ties or the stone-on-stone contacts of failure) did not settle in step {step} after {passes} passes; allowed range: more marshall.steps (smaller steps), or with rigid heads a marshall.head_radius_mm that fits the specimen (the heads' default 50.8 mm is the Marshall breaking head's, for a 101.6 mm specimen)"
     )]
     ContactCycling {
         /// Step.

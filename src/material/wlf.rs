@@ -74,7 +74,7 @@ impl Wlf {
             Ok(())
         } else {
             let hi_txt = if hi.is_finite() {
-                format!("{} degC", crate::numfmt::fmt_num(hi))
+                format!("{} degC]", crate::numfmt::fmt_num(hi))
             } else {
                 "+inf)".to_owned()
             };

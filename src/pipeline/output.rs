@@ -206,14 +206,17 @@ pub fn crack_svg(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Stri
 }
 
 /// With failure: the crack pattern (crack.svg), the damage series
-/// (damage_NNN.vtk, a legacy-VTK file series ParaView opens as one
-/// time series) and its index (damage_frames.csv).
+/// (damage_NNN.vtk, a legacy-VTK file series), its index
+/// (damage_frames.csv) and ParaView's file-series meta file
+/// (damage.vtk.series, JSON: each frame's file and its time in s, so the
+/// series opens with the test's time axis, not the frame numbers).
 fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<(String, Vec<u8>)> {
     let net = &o.built.network;
     let c = &o.curve;
     let svg = crack_svg(sc, o, tr);
     let mut files = vec![("crack.svg".to_owned(), svg.into_bytes())];
     let mut rows = Vec::new();
+    let mut series = Vec::new();
     for (f, snap) in tr.frames.iter().enumerate() {
         let k = snap.point;
         let vtk = io::vtk::network_vtk(
@@ -223,6 +226,7 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
             Some(&snap.omega),
         );
         files.push((frame_name(f), vtk.into_bytes()));
+        series.push(serde_json::json!({"name": frame_name(f), "time": c.t[k]}));
         rows.push(vec![
             f as f64,
             k as f64,
@@ -247,8 +251,18 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
         )
         .into_bytes(),
     ));
+    let meta = serde_json::json!({"file-series-version": "1.0", "files": series});
+    files.push((
+        SERIES_NAME.to_owned(),
+        serde_json::to_string_pretty(&meta)
+            .unwrap_or_default()
+            .into_bytes(),
+    ));
     files
 }
+
+/// ParaView's file-series meta file of the damage series.
+const SERIES_NAME: &str = "damage.vtk.series";
 
 /// File name of damage frame `f`.
 fn frame_name(f: usize) -> String {
@@ -267,7 +281,11 @@ pub fn set_names(ensemble: bool, failure: bool) -> (&'static str, Vec<String>) {
         let mut names: Vec<String> = FILE_NAMES.iter().map(|s| (*s).to_owned()).collect();
         if failure {
             // Every name the set may hold (at most FRAMES + 1 frames).
-            names.extend(["crack.svg".to_owned(), "damage_frames.csv".to_owned()]);
+            names.extend([
+                "crack.svg".to_owned(),
+                "damage_frames.csv".to_owned(),
+                SERIES_NAME.to_owned(),
+            ]);
             names.extend((0..=crate::failure::FRAMES + 1).map(frame_name));
         }
         ("marshall", names)
