@@ -437,8 +437,7 @@ pub struct Trace {
     /// Energy released by the events up to each point, J (rate-independent
     /// elements with bands, on the small-strain path without stone contacts
     /// and on the co-rotational path; time-dependent elements of positive
-    /// Prony arms with bands on the small-strain path without stone
-    /// contacts; empty otherwise).
+    /// Prony arms with bands and without stone contacts; empty otherwise).
     pub dissipated: Vec<f64>,
     /// Elastic energy Σ f²/(2 k s) at each point, plus Σ f²/(2 k_s) of the
     /// engaged stone contacts on the co-rotational path, or Σ s κ U_ve of
@@ -446,7 +445,7 @@ pub struct Trace {
     pub stored: Vec<f64>,
     /// Energy the matrix's dashpots dissipated up to each point, J
     /// (time-dependent elements of positive Prony moduli, hereditary, with
-    /// bands on the small-strain path without stone contacts; empty otherwise).
+    /// bands and without stone contacts; empty otherwise).
     pub viscous: Vec<f64>,
     /// Running total of the released energy, J.
     pub release: f64,

@@ -1481,9 +1481,9 @@ struct Damage {
     trace: Trace,
 }
 
-/// The energy balance of time-dependent elements on the small-strain path
-/// (hereditary, every Prony arm of positive modulus, a fixed set of driven
-/// nodes, no stone contacts): the events are found at a step's end and the
+/// The energy balance of time-dependent elements (hereditary, every Prony
+/// arm of positive modulus, a fixed set of driven nodes, no stone contacts;
+/// small strain, or co-rotational with ε = L − L0): the events are found at a step's end and the
 /// step is solved again with the new factors, so the step's path is the
 /// damaged one throughout. Per step ([`Damage::visco_step`]): the dashpots'
 /// dissipation Σ s κ D_ve, and the events' release Σ Δs κ [U_ve + ½ f_ve Δε]
@@ -1596,15 +1596,15 @@ impl Damage {
     }
 
     /// The energies of a step from the histories `hist` at its start to the
-    /// state `u` ([`Visco`]), before the histories advance.
-    fn visco_step(&mut self, p: &Problem, kappa: &[f64], hist: &[History], u: &[f64]) {
+    /// elongations `eps` of its end ([`Visco`]), before the histories advance.
+    fn visco_step(&mut self, p: &Problem, kappa: &[f64], hist: &[History], eps: &[f64]) {
         let Some(v) = self.visco.as_mut() else {
             return;
         };
         let rel = &p.relaxation;
         let (mut viscous, mut release) = (0.0, 0.0);
-        for (k, e) in p.network.elements.iter().enumerate() {
-            let (h, eps) = (&hist[k], e.elongation(u));
+        for (k, &eps) in eps.iter().enumerate() {
+            let h = &hist[k];
             viscous += self.s[k] * kappa[k] * h.step_dissipation(rel, v.dt, eps);
             let ds = v.s_prev[k] - self.s[k];
             if ds != 0.0 {
@@ -2156,8 +2156,14 @@ fn accept(
     mut damage: Option<&mut Damage>,
 ) -> Vec<f64> {
     if p.formulation == Formulation::Hereditary {
-        if let Some(dm) = damage.as_deref_mut() {
-            dm.visco_step(p, &st.kappa, hist, &state.u);
+        if let Some(dm) = damage.as_deref_mut().filter(|d| d.visco.is_some()) {
+            let eps: Vec<f64> = p
+                .network
+                .elements
+                .iter()
+                .map(|e| e.elongation(&state.u))
+                .collect();
+            dm.visco_step(p, &st.kappa, hist, &eps);
         }
         for (k, e) in p.network.elements.iter().enumerate() {
             hist[k].step(&p.relaxation, &st.decay, e.elongation(&state.u));
@@ -2236,6 +2242,17 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     // (its drop at the fixed head displacement of a step); the work is the
     // curve's trapezoids and the late work (Trace::late_work).
     let balance = damage.is_some() && rate_independent(p);
+    if let Some(dm) = damage.as_mut().filter(|_| {
+        !balance
+            && p.failure.is_some_and(|fl| !fl.config.stone_contact)
+            && p.formulation == Formulation::Hereditary
+            && p.relaxation.has_branch_energies()
+    }) {
+        // Time-dependent elements of positive arms without stone
+        // contacts: the balance of [`Visco`], with the co-rotational
+        // elongation L − L0.
+        dm.balance_viscous(dt);
+    }
     if let Some(dm) = damage.as_mut().filter(|_| balance) {
         dm.trace.stored.push(0.0);
         dm.trace.dissipated.push(0.0);
@@ -2514,9 +2531,20 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         u = eq.u;
         if p.formulation == Formulation::Hereditary {
             // The histories follow the undamaged elongation (f = s f_ve).
-            for (k, e) in els.iter().enumerate() {
-                let (_, l) = crate::solver::corotational::geometry(&p.network.nodes, &u, e);
-                hist[k].step(&p.relaxation, &decay, l - e.length);
+            let eps: Vec<f64> = els
+                .iter()
+                .map(|e| {
+                    crate::solver::corotational::geometry(&p.network.nodes, &u, e).1 - e.length
+                })
+                .collect();
+            if let Some(dm) = damage.as_mut() {
+                dm.visco_step(p, &kappa, &hist, &eps);
+            }
+            for (k, &e) in eps.iter().enumerate() {
+                hist[k].step(&p.relaxation, &decay, e);
+            }
+            if let Some(dm) = damage.as_mut() {
+                dm.visco_stored(p, &kappa, &hist);
             }
         }
         let (f_now, f_bottom) = head_forces(&u, &eq.force, contacts.as_ref());

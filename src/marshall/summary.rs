@@ -101,15 +101,15 @@ pub struct FailureSummary {
     pub external_work_j: f64,
     /// Elastic energy at the end, J (rate-independent elements with bands:
     /// small strain without stone contacts, co-rotational with or without
-    /// them; time-dependent elements of positive Prony arms with bands on
-    /// the small-strain path without stone contacts; else `null`).
+    /// them; time-dependent elements of positive Prony arms with bands and
+    /// without stone contacts; else `null`).
     pub stored_j: Option<f64>,
     /// Energy released by the events, J (same condition).
     pub dissipated_j: Option<f64>,
     /// Energy the matrix's dashpots dissipated, J (time-dependent elements
-    /// of positive Prony moduli — `material.prony_form: relaxation` —,
-    /// hereditary, with bands on the small-strain path without stone
-    /// contacts; else `null`).
+    /// of positive Prony moduli — `readings.prony_form: relaxation` —,
+    /// hereditary, with bands and without stone contacts, small strain or
+    /// co-rotational; else `null`).
     pub viscous_j: Option<f64>,
     /// |W − stored − dissipated − viscous| / W (where they are formed).
     pub energy_balance: Option<f64>,
