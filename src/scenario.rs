@@ -726,7 +726,7 @@ fn user_words(message: &str) -> String {
     if let Some((head, tail)) = message.split_once("expected struct ") {
         let rest = tail.split_once(' ').map_or("", |(_, r)| r);
         return format!(
-            "{head}expected a mapping of the section's keys (docs/scenario.md){}",
+            "{head}expected a mapping of keys (docs/scenario.md){}",
             if rest.is_empty() {
                 String::new()
             } else {

@@ -259,7 +259,7 @@ fn type_errors_name_key_and_line() {
     std::fs::remove_dir_all(&d).unwrap();
     // What a key takes, in the scenario's words, not the Rust type's.
     for (set, words) in [
-        ("failure=3", "expected a mapping of the section's keys"),
+        ("failure=3", "expected a mapping of keys"),
         ("failure.law=3", "expected one of the key's named values"),
     ] {
         let r = rejects(&["validate", "--set", set], &[words], None);

@@ -1483,17 +1483,23 @@ struct Damage {
 
 /// The energy balance of time-dependent elements (hereditary, every Prony
 /// arm of positive modulus, a fixed set of driven nodes, no stone contacts;
-/// small strain, or co-rotational with ε = L − L0): the events are found at a step's end and the
-/// step is solved again with the new factors, so the step's path is the
-/// damaged one throughout. Per step ([`Damage::visco_step`]): the dashpots'
-/// dissipation Σ s κ D_ve, and the events' release Σ Δs κ [U_ve + ½ f_ve Δε]
-/// at the step's start state — the energy of the factor's drop, plus the
-/// work the elements it unloads would have done over the step.
+/// small strain, or co-rotational with ε = L − L0). The events are found at
+/// a step's end, where the head's work ran along the trial path (the
+/// factors s₀ before them; [`crate::failure::Trace::late_work`]), and the
+/// step is solved again from its start with the new factors s₁. Per step
+/// ([`Damage::visco_step`]): the dashpots' dissipation Σ s₁ κ D_ve of the
+/// re-solved path, and the events' release Σ κ [s₀ (U₀ + W_trial) −
+/// s₁ (U₀ + W₁)] — what the trial path would have stored and dissipated less
+/// what the re-solved one does (W the element's exact work over the step,
+/// [`History::step_work`]): as for rate-independent elements, the energy the
+/// events take out at the step's end.
 struct Visco {
     /// Step length, s.
     dt: f64,
     /// The factors s of the last accepted state.
     s_prev: Vec<f64>,
+    /// The elongations of the step's trial state, before its events.
+    trial: Option<Vec<f64>>,
 }
 
 /// A damage state to go back to: the step that ended a curve early leaves
@@ -1582,7 +1588,6 @@ impl Damage {
         });
     }
 
-    /// The counts of an accepted point (`stones`: active stone contacts).
     /// Balance the time-dependent elements' energy ([`Visco`]) from now on,
     /// steps of length `dt`.
     fn balance_viscous(&mut self, dt: f64) {
@@ -1592,7 +1597,15 @@ impl Damage {
         self.visco = Some(Visco {
             dt,
             s_prev: self.s.clone(),
+            trial: None,
         });
+    }
+
+    /// A step's trial elongations, before its first event ([`Visco`]).
+    fn visco_trial(&mut self, eps: impl FnOnce() -> Vec<f64>) {
+        if let Some(v) = self.visco.as_mut().filter(|v| v.trial.is_none()) {
+            v.trial = Some(eps());
+        }
     }
 
     /// The energies of a step from the histories `hist` at its start to the
@@ -1603,12 +1616,19 @@ impl Damage {
         };
         let rel = &p.relaxation;
         let (mut viscous, mut release) = (0.0, 0.0);
+        let trial = v.trial.take();
         for (k, &eps) in eps.iter().enumerate() {
             let h = &hist[k];
-            viscous += self.s[k] * kappa[k] * h.step_dissipation(rel, v.dt, eps);
-            let ds = v.s_prev[k] - self.s[k];
-            if ds != 0.0 {
-                release += ds * kappa[k] * (h.energy(rel) + 0.5 * h.force(rel) * (eps - h.eps));
+            let s_new = self.s[k];
+            viscous += s_new * kappa[k] * h.step_dissipation(rel, v.dt, eps);
+            if let Some(trial) = &trial {
+                // What the step's trial path (the factors before its
+                // events) would have stored and dissipated, less what
+                // the re-solved one does: s₀ (U₀ + W_trial) − s₁ (U₀ + W₁).
+                let s_old = v.s_prev[k];
+                release += kappa[k]
+                    * ((s_old - s_new) * h.energy(rel) + s_old * h.step_work(rel, v.dt, trial[k])
+                        - s_new * h.step_work(rel, v.dt, eps));
             }
         }
         v.s_prev.clone_from(&self.s);
@@ -2052,6 +2072,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut top = dm.ranked(&state.f, st.column_block() + 1);
             while let Some(e) = next {
                 st.hint(top.iter().map(|t| t.1).collect());
+                dm.visco_trial(|| els.iter().map(|el| el.elongation(&state.u)).collect());
                 dm.event(e, curve.u.len(), h, &state.f);
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
@@ -2491,6 +2512,18 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                     };
                     if f_before.is_none() {
                         f_before = Some(head_forces(&state.u, &state.force, contacts.as_ref()).0);
+                        dm.visco_trial(|| {
+                            els.iter()
+                                .map(|e| {
+                                    crate::solver::corotational::geometry(
+                                        &p.network.nodes,
+                                        &state.u,
+                                        e,
+                                    )
+                                    .1 - e.length
+                                })
+                                .collect()
+                        });
                     }
                     dm.event(e, curve.u.len(), un, &state.force);
                     match settle(&state.u, Some(&dm.s), &mut contacts, &mut linear) {

@@ -89,9 +89,9 @@ pub fn ensemble(
         Some(_) => (0..n as u64).map(|k| first + k).collect(),
         None => {
             return Err(PipelineError::Marshall(
-                crate::material::RangeError::new(
+                crate::material::RangeError::choice(
                     "specimen.seed",
-                    first as f64,
+                    &first.to_string(),
                     format!(
                         "[0, {}] with --seeds {n} (the seeds s, s+1, ... must not wrap past {})",
                         u64::MAX - (n as u64).saturating_sub(1),

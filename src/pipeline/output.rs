@@ -86,7 +86,7 @@ pub fn ensemble_text(st: &[Stat]) -> String {
             .collect();
         if !short.is_empty() {
             o.push_str(&format!(
-                "NOTE: seed(s) {}: NO drop below failure.stop_fraction of the peak before the curve ended: their stability and flow are lower bounds, and so are the statistics above\n",
+                "NOTE: seed(s) {}: NO drop below failure.stop_fraction of the peak before the curve ended: their stability is only the largest force seen (a lower bound) and their flow its displacement; the stability, flow and quotient statistics above include them\n",
                 short.join(", ")
             ));
         }

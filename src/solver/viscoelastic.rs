@@ -142,13 +142,39 @@ impl History {
     }
 }
 
-/// g(x) = x − 2(1 − e^(−x)) + (1 − e^(−2x))/2 = ∫₀ˣ (1 − e^(−y))² dy, by its
-/// series below x = 0.01 (the closed form cancels there: g ≈ x³/3).
+/// Below this x the closed forms of [`g_of`] and [`q_of`] cancel (to
+/// ~3e-14 relative at it) and their series are used (truncated after the
+/// x^14 term of g: < 1e-16 relative below it).
+const SERIES_BELOW: f64 = 0.1;
+
+/// g(x) = x − 2(1 − e^(−x)) + (1 − e^(−2x))/2 = ∫₀ˣ (1 − e^(−y))² dy; its
+/// series Σ_{n≥3} (−1)^(n+1) (2^(n−1) − 2) xⁿ/n! = x³/3 − x⁴/4 + 7x⁵/60 − …
 fn g_of(x: f64) -> f64 {
-    if x < 0.01 {
-        x * x * x * (1.0 / 3.0 - x / 4.0 + 7.0 * x * x / 60.0 - x * x * x / 24.0)
+    if x < SERIES_BELOW {
+        // Terms n = 3 … 14: xⁿ/n! by recurrence, 2^(n−1) − 2 exactly.
+        let (mut term, mut sum) = (x * x * x / 6.0, 0.0);
+        for n in 3..=14_i32 {
+            let c = 2.0_f64.powi(n - 1) - 2.0;
+            sum += if n % 2 == 1 { c * term } else { -c * term };
+            term *= x / f64::from(n + 1);
+        }
+        sum
     } else {
         x + 2.0 * libm::expm1(-x) - 0.5 * libm::expm1(-2.0 * x)
+    }
+}
+
+/// q(x) = (x + expm1(−x))/x² = Σ_{n≥2} (−x)^(n−2)/n! = 1/2 − x/6 + x²/24 − …
+fn q_of(x: f64) -> f64 {
+    if x < SERIES_BELOW {
+        let (mut term, mut sum) = (0.5, 0.0);
+        for n in 2..=14_i32 {
+            sum += term;
+            term *= -x / f64::from(n + 1);
+        }
+        sum
+    } else {
+        (x + libm::expm1(-x)) / (x * x)
     }
 }
 
@@ -214,14 +240,7 @@ impl History {
                 .zip(&rel.terms)
                 .map(|(&a, &(e, tau))| {
                     let x = dt / tau;
-                    let em1 = libm::expm1(-x);
-                    // (x + expm1(−x))/x², by its series where it cancels.
-                    let q = if x < 0.01 {
-                        0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0
-                    } else {
-                        (x + em1) / (x * x)
-                    };
-                    -a * em1 / x + e * de * q
+                    -a * libm::expm1(-x) / x + e * de * q_of(x)
                 })
                 .sum::<f64>()
     }
@@ -232,14 +251,15 @@ mod energy_tests {
     use super::*;
 
     /// Work = ΔU + D over single steps, for fast, balanced and slow arms
-    /// (x from 1e-6 to 50: the series and the closed form of g).
+    /// (x from 1e-6 to 1000: the series of g and q, the closed forms, and
+    /// either side of the switch at x = 0.1).
     #[test]
     fn step_energy_balances_the_work() {
         let rel = Relaxation {
             e_inf: 2.0e6,
-            terms: vec![(5.0e6, 1e-3), (3.0e6, 0.1), (1.0e6, 1e4)],
+            terms: vec![(5.0e6, 1e-3), (3.0e6, 0.1), (1.0e6, 1e4), (2.0e6, 1.0)],
         };
-        for dt in [1e-2, 5e-2, 1.0] {
+        for dt in [1e-2, 5e-2, 1.0, 2e-3, 9.9e-3, 0.0999, 0.1001, 0.5] {
             let d = rel.decay(dt);
             let mut h = History::new(3);
             for (n, eps) in [1e-4, 3e-4, 2e-4, -1e-4, 5e-4].into_iter().enumerate() {
