@@ -362,6 +362,21 @@ fn every_command_validates_the_whole_scenario() {
     }
 }
 
+/// Both `validate` and `marshall` (into `out`) reject the `--set`s `sets`
+/// with every word of `words`.
+fn validate_and_marshall_reject(sets: &[&str], words: &[&str], out: &Path) {
+    for cmd in ["validate", "marshall"] {
+        let mut args = vec![cmd];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        if cmd == "marshall" {
+            args.extend(["--out", out.to_str().unwrap()]);
+        }
+        rejects(&args, words, Some(out));
+    }
+}
+
 #[test]
 fn a_failure_key_is_checked_whatever_the_law() {
     // A value the law does not use (teeth with brittle, G_f or σ_t with the
@@ -400,16 +415,7 @@ fn a_failure_key_is_checked_whatever_the_law() {
             "[1, 100]",
         ),
     ] {
-        for cmd in ["validate", "marshall"] {
-            let mut args = vec![cmd];
-            for s in &sets {
-                args.extend(["--set", s]);
-            }
-            if cmd == "marshall" {
-                args.extend(["--out", d.to_str().unwrap()]);
-            }
-            rejects(&args, &[key, range, "set by --set"], Some(&d));
-        }
+        validate_and_marshall_reject(&sets, &[key, range, "set by --set"], &d);
     }
     // With the law off the curve's end is marshall's alone: a longer
     // marshall run is not measured against failure.max_displacement_mm.
@@ -446,16 +452,7 @@ fn validate_rejects_what_the_run_would_reject() {
             vec!["failure.stone_contact", "failure.law"],
         ),
     ] {
-        for cmd in ["validate", "marshall"] {
-            let mut args = vec![cmd];
-            for s in &sets {
-                args.extend(["--set", s]);
-            }
-            if cmd == "marshall" {
-                args.extend(["--out", d.to_str().unwrap()]);
-            }
-            rejects(&args, &words, Some(&d));
-        }
+        validate_and_marshall_reject(&sets, &words, &d);
     }
     // The its strips with stone contacts: refused before anything is written.
     rejects(
