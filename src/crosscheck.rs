@@ -68,6 +68,15 @@ pub enum CrossError {
 }
 
 impl CrossError {
+    /// The scenario key an input error is about, if one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            CrossError::Pipeline(e) => e.field(),
+            CrossError::Marshall(e) => e.field(),
+            _ => None,
+        }
+    }
+
     /// Is this the user's input or environment (exit code 2: a missing
     /// engine, a bad scenario) rather than a failure of the tool or an engine?
     pub fn is_input(&self) -> bool {

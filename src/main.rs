@@ -345,7 +345,8 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
         names.push("modulus.json");
     }
     prepare_out(out, &names)?;
-    let (sp, built) = asphalt_dem::pipeline::specimen_and_network(&s)?;
+    let (sp, built) =
+        asphalt_dem::pipeline::specimen_and_network(&s).map_err(|e| located(sc, &s, e))?;
     out!("{}", io::specimen_json::stats_text(&built.stats));
     let report = pipeline::graded::packing_report(&s, &sp, &built);
     let block = report
@@ -422,7 +423,8 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
             // A progress bar on a terminal only (indicatif draws nothing otherwise).
             let bar = asphalt_dem::progress::bar(u64::from(n), "specimens");
             let stats =
-                pipeline::ensemble::ensemble(&s, n as usize, |k| bar.set_position(k as u64))?;
+                pipeline::ensemble::ensemble(&s, n as usize, |k| bar.set_position(k as u64))
+                    .map_err(|e| located(sc, &s, e))?;
             bar.finish_and_clear();
             out!("{}", pipeline::output::ensemble_text(&stats));
             vec![
@@ -431,7 +433,7 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
             ]
         }
         None => {
-            let o = pipeline::simulate(&s)?;
+            let o = pipeline::simulate(&s).map_err(|e| located(sc, &s, e))?;
             out!("{}", pipeline::output::summary_text(&o));
             let mut files = pipeline::output::files(&s, &o)?;
             files.push(provenance(set, Some(&s))?);
@@ -446,7 +448,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let (_, names) = pipeline::output::set_names(false, true);
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     prepare_out(out, &with_provenance(&names, "its"))?;
-    let (run, o) = pipeline::simulate_its(&s).map_err(|e| its_located(sc, e))?;
+    let (run, o) = pipeline::simulate_its(&s).map_err(|e| its_located(sc, &s, e))?;
     if let Some(i) = &o.summary.its {
         out!(
             "indirect tensile strength ITS = 2P/(pi D h) = {:.4} MPa (P = {:.4} kN at {:.3} mm; {} degC, {} mm/min, strips {} mm, {}/{} nodes){}\n",
@@ -481,13 +483,46 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     write_outputs(out, "its", &files)
 }
 
+/// An input error found after the scenario was read (packing, network,
+/// heads, failure data), with where the value of its key came from, as the
+/// scenario's own range errors say it; a derived key says what derives it.
+fn with_origin(
+    sc: &ScenarioArgs,
+    s: &Scenario,
+    input: bool,
+    field: Option<&str>,
+    message: String,
+) -> Failure {
+    if !input {
+        return Failure::Other(message);
+    }
+    let origin = field.and_then(|f| {
+        if f == "specimen.target_volume_fraction"
+            && s.specimen.volume_fraction == asphalt_dem::specimen::VolumeFractionSource::Mix
+        {
+            Some("derived from the mix section: specimen.volume_fraction is mix".to_owned())
+        } else {
+            Scenario::origin_of(sc.scenario.as_deref(), &sc.sets, f)
+        }
+    });
+    Failure::Input(match origin {
+        Some(o) => format!("{message} ({o})"),
+        None => message,
+    })
+}
+
+/// [`with_origin`] of a pipeline error.
+fn located(sc: &ScenarioArgs, s: &Scenario, e: pipeline::PipelineError) -> Failure {
+    with_origin(sc, s, e.is_input(), e.field(), e.to_string())
+}
+
 /// A range error of the `its` run located like a scenario's own: a key the
 /// `its` section puts in place (the strips' width, the rate, the test
 /// temperature) is blamed on the `its` key that gave it.
-fn its_located(sc: &ScenarioArgs, e: pipeline::PipelineError) -> Failure {
+fn its_located(sc: &ScenarioArgs, s: &Scenario, e: pipeline::PipelineError) -> Failure {
     use asphalt_dem::pipeline::PipelineError;
     let PipelineError::Marshall(marshall::MarshallError::Range(mut r)) = e else {
-        return e.into();
+        return located(sc, s, e);
     };
     if let Some(its_key) = match r.field.as_str() {
         "marshall.strip_width_mm" => Some("its.strip_width_mm"),
@@ -507,7 +542,8 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
         Engine::Yade => ("deck-yade", asphalt_dem::decks::file_names("yade")),
     };
     prepare_out(out, &with_provenance(names, command))?;
-    let case = cc::default_case(&s)?;
+    let case = cc::default_case(&s)
+        .map_err(|e| with_origin(sc, &s, e.is_input(), e.field(), e.to_string()))?;
     let mut files = match engine {
         Engine::Lammps => vec![
             (
@@ -742,7 +778,7 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     // What `marshall` would stop at before its first solve: the memory of
     // its specimen, network and curve, the packing and its network, the
     // heads, the failure law against every element.
-    pipeline::check(&s)?;
+    pipeline::check(&s).map_err(|e| located(sc, &s, e))?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
     // The extension sections the resolved scenario leaves out (failure

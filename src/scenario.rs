@@ -168,6 +168,14 @@ pub enum ScenarioError {
         /// The range error.
         source: RangeError,
     },
+    /// Another error about one key, with where its value came from.
+    #[error("{source} ({origin})")]
+    At {
+        /// "set by --set K", "set in FILE line N", "the built-in canonical value".
+        origin: String,
+        /// The error.
+        source: Box<ScenarioError>,
+    },
     /// The specimen section is inconsistent.
     #[error(transparent)]
     Specimen(#[from] crate::specimen::SpecimenError),
@@ -222,6 +230,18 @@ impl Scenario {
                 ScenarioError::Range(r)
                 | ScenarioError::Specimen(crate::specimen::SpecimenError::Range(r))
                 | ScenarioError::Contact(ContactError::Range(r)) => r,
+                ScenarioError::Contact(c) => {
+                    return match c
+                        .field()
+                        .and_then(|f| value_origin(origin, text, &user, sets, f))
+                    {
+                        Some(at) => ScenarioError::At {
+                            origin: at,
+                            source: Box::new(ScenarioError::Contact(c)),
+                        },
+                        None => ScenarioError::Contact(c),
+                    };
+                }
                 e => return e,
             };
             match value_origin(origin, text, &user, sets, &r.field) {
@@ -289,23 +309,26 @@ impl Scenario {
     /// [`Scenario::load`]: "(set in FILE line N)", "(set by --set K)", "(the
     /// built-in canonical value)", or plain when it cannot be found.
     pub fn locate(path: Option<&Path>, sets: &[String], r: RangeError) -> ScenarioError {
-        let (origin, text) = match path {
-            None => ("built-in canonical".to_owned(), CANONICAL_YAML.to_owned()),
-            Some(p) => match std::fs::read_to_string(p) {
-                Ok(t) => (p.display().to_string(), t),
-                Err(_) => return ScenarioError::Range(r),
-            },
-        };
-        let Ok(user) = parse_text(&origin, &text) else {
-            return ScenarioError::Range(r);
-        };
-        match value_origin(&origin, &text, &user, sets, &r.field) {
+        match Self::origin_of(path, sets, &r.field) {
             Some(at) => ScenarioError::RangeAt {
                 origin: at,
                 source: r,
             },
             None => ScenarioError::Range(r),
         }
+    }
+
+    /// Where the value of `field` came from, for a scenario read from `path`
+    /// (`None`: the canonical one) with `sets`: "set in FILE line N", "set
+    /// by --set K", "the built-in canonical value", "the default of the …
+    /// section"; `None` when the key is given nowhere (e.g. derived).
+    pub fn origin_of(path: Option<&Path>, sets: &[String], field: &str) -> Option<String> {
+        let (origin, text) = match path {
+            None => ("built-in canonical".to_owned(), CANONICAL_YAML.to_owned()),
+            Some(p) => (p.display().to_string(), std::fs::read_to_string(p).ok()?),
+        };
+        let user = parse_text(&origin, &text).ok()?;
+        value_origin(&origin, &text, &user, sets, field)
     }
 
     /// Load from a file, or the canonical scenario when `path` is `None`.

@@ -859,3 +859,58 @@ fn an_ensemble_names_its_seeds() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn errors_found_after_reading_say_where_the_value_came_from() {
+    // A second new-user trial: the film check, the network's element count
+    // and the packing's checks named their key but not where its value
+    // came from, unlike the scenario's own range errors.
+    let d = tmpdir("after-read");
+    std::fs::create_dir_all(&d).unwrap();
+    let f = d.join("film.yaml");
+    std::fs::write(&f, "name: thick film\nfilm:\n  thickness_um: 700\n").unwrap();
+    let out = d.join("out");
+    for cmd in ["stiffness", "validate"] {
+        rejects(
+            &[cmd, "--scenario", f.to_str().unwrap()],
+            &[
+                "film.thickness_um = 700",
+                "leaves no interface gap",
+                "film.yaml line 3)",
+            ],
+            None,
+        );
+    }
+    rejects(
+        &[
+            "marshall",
+            "--set",
+            "specimen.particles=200",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "network.target_elements = 4812",
+            "(the built-in canonical value)",
+        ],
+        Some(&out),
+    );
+    // A sieve curve must pass 100 % at its largest sieve (fractions typed
+    // for percentages used to pass, renormalised without a word).
+    rejects(
+        &[
+            "specimen",
+            "--set",
+            "gradation.passing_percent=[0.07,0.11,0.17,0.25,0.34,0.42,0.52,0.61,0.73,0.89,1.0]",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "gradation.passing_percent[10] = 1",
+            "100 % at the largest sieve",
+            "(set by --set gradation.passing_percent)",
+        ],
+        Some(&out),
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -36,6 +36,15 @@ impl ContactError {
     pub fn is_input(&self) -> bool {
         !matches!(self, ContactError::Quadrature(_))
     }
+
+    /// The scenario key the error is about, if one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            ContactError::Range(r) => Some(&r.field),
+            ContactError::FilmFillsGap { .. } => Some("film.thickness_um"),
+            _ => None,
+        }
+    }
 }
 
 /// Why a connection-element stiffness could not be computed.

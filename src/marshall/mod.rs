@@ -193,6 +193,16 @@ pub enum MarshallError {
 pub const MAX_STEPS: usize = 1 << 32;
 
 impl MarshallError {
+    /// The scenario key the error is about, if one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            MarshallError::Range(r) => Some(&r.field),
+            MarshallError::Contact(c) => c.field(),
+            MarshallError::Network(n) => n.field(),
+            _ => None,
+        }
+    }
+
     /// Is this the user's input (exit code 2) rather than a failure of the tool?
     pub fn is_input(&self) -> bool {
         match self {

@@ -76,7 +76,9 @@ impl Gradation {
             return Err(RangeError::new(
                 format!("{field}.passing_percent (length)"),
                 self.passing_percent.len() as f64,
-                "the same length as sieves_mm",
+                format!(
+                    "the same length as {field}.sieves_mm, which has {n} sieves (one percentage per sieve; check both keys)"
+                ),
             ));
         }
         for i in 0..n {
@@ -116,6 +118,19 @@ impl Gradation {
                 format!("{field}.cutoff_mm"),
                 self.cutoff_mm,
                 "[0, +inf) mm",
+            ));
+        }
+        if self.passing_percent[n - 1] < 100.0 {
+            // The packing draws sizes between the sieves only: mass above
+            // the top sieve has no size (and 0–1 fractions are not %).
+            return Err(RangeError::new(
+                format!("{field}.passing_percent[{}]", n - 1),
+                self.passing_percent[n - 1],
+                format!(
+                    "100 % at the largest sieve ({field}.sieves_mm[{}] = {} mm): the mass above it would have no size; add a larger sieve passing 100 (percentages, not fractions)",
+                    n - 1,
+                    crate::numfmt::fmt_num(self.sieves_mm[n - 1])
+                ),
             ));
         }
         if self.passing_percent[n - 1] <= self.passing_percent[0] {

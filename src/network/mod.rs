@@ -138,6 +138,16 @@ pub enum NetworkError {
 }
 
 impl NetworkError {
+    /// The scenario key the error is about, if one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            NetworkError::Range(r) => Some(&r.field),
+            NetworkError::Contact(c) => c.field(),
+            NetworkError::TargetOutOfRange { .. } => Some("network.target_elements"),
+            _ => None,
+        }
+    }
+
     /// Is this the user's input (exit code 2) rather than a failure of the tool?
     pub fn is_input(&self) -> bool {
         match self {

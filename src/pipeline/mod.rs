@@ -66,6 +66,18 @@ pub enum PipelineError {
 }
 
 impl PipelineError {
+    /// The scenario key an input error is about, if one (to say where its
+    /// value came from: [`crate::scenario::Scenario::origin_of`]).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            PipelineError::Specimen(e) => e.field(),
+            PipelineError::Network(e) => e.field(),
+            PipelineError::Marshall(e) => e.field(),
+            PipelineError::Member { source, .. } => source.field(),
+            PipelineError::Budget(_) | PipelineError::NotConverged { .. } => None,
+        }
+    }
+
     /// Is this the user's input (exit code 2) rather than a failure of the code?
     pub fn is_input(&self) -> bool {
         match self {

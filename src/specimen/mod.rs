@@ -146,6 +146,18 @@ impl Specimen {
     }
 }
 
+impl SpecimenError {
+    /// The scenario key the error is about, if one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            SpecimenError::Range(r) => Some(&r.field),
+            SpecimenError::Unreachable { field, .. } => Some(field),
+            SpecimenError::CannotFit { .. } => Some("specimen.particles"),
+            _ => None,
+        }
+    }
+}
+
 /// Why a specimen could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SpecimenError {

@@ -169,7 +169,7 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, g: &Gradation) -> Result<Specim
             None => {
                 return Err(SpecimenError::Unreachable {
                     field: "specimen.target_volume_fraction",
-                    value: cfg.target_volume_fraction.to_string(),
+                    value: crate::numfmt::fmt_num(cfg.target_volume_fraction),
                     why: format!(
                         "random sequential addition reached {:.4} ({} of {} particles placed; particle {} of {:.3} mm found no place in {} attempts)",
                         placed_volume / cyl.volume(),
