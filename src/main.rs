@@ -258,15 +258,24 @@ fn with_provenance(names: &[&str], set: &str) -> Vec<String> {
 /// command), the seed and the resolved scenario (every key), so that any
 /// result can be re-run. No paths or times: the same run gives the same bytes.
 fn provenance(command: &str, sc: Option<&Scenario>) -> Result<(String, Vec<u8>), Failure> {
-    let v = serde_json::json!({
+    provenance_file(command, &provenance_value(command, sc))
+}
+
+/// The provenance record of [`provenance`], to extend before it is written.
+fn provenance_value(command: &str, sc: Option<&Scenario>) -> serde_json::Value {
+    serde_json::json!({
         "tool": "asphalt-dem",
         "version": env!("CARGO_PKG_VERSION"),
         "commit": env!("ASPHALT_DEM_COMMIT"),
         "output_set": command,
         "seed": sc.map(|s| s.specimen.seed),
         "scenario": sc,
-    });
-    Ok((format!("{command}.provenance.json"), json(&v)?.into_bytes()))
+    })
+}
+
+/// The provenance file of set `command` holding `v`.
+fn provenance_file(command: &str, v: &serde_json::Value) -> Result<(String, Vec<u8>), Failure> {
+    Ok((format!("{command}.provenance.json"), json(v)?.into_bytes()))
 }
 
 /// Write a command's output set (all or nothing) and list what was written.
@@ -471,15 +480,13 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     // The scenario as given (it re-runs the same test) and what the test
     // put in place of its keys: the its section, defaults included, the
     // marshall section with the strips, the test temperature.
-    let (name, bytes) = provenance("its", Some(&s))?;
-    let mut v: serde_json::Value =
-        serde_json::from_slice(&bytes).map_err(|e| Failure::Other(e.to_string()))?;
-    v["its"] = serde_json::to_value(&s.its).map_err(|e| Failure::Other(e.to_string()))?;
+    let mut v = provenance_value("its", Some(&s));
+    v["its"] = serde_json::json!(s.its);
     v["as_run"] = serde_json::json!({
         "marshall": run.marshall,
         "matrix_temperature_c": run.matrix.temperature_c,
     });
-    files.push((name, json(&v)?.into_bytes()));
+    files.push(provenance_file("its", &v)?);
     write_outputs(out, "its", &files)
 }
 
@@ -496,15 +503,7 @@ fn with_origin(
     if !input {
         return Failure::Other(message);
     }
-    let origin = field.and_then(|f| {
-        if f == "specimen.target_volume_fraction"
-            && s.specimen.volume_fraction == asphalt_dem::specimen::VolumeFractionSource::Mix
-        {
-            Some("derived from the mix section: specimen.volume_fraction is mix".to_owned())
-        } else {
-            Scenario::origin_of(sc.scenario.as_deref(), &sc.sets, f)
-        }
-    });
+    let origin = field.and_then(|f| s.origin_of(sc.scenario.as_deref(), &sc.sets, f));
     Failure::Input(match origin {
         Some(o) => format!("{message} ({o})"),
         None => message,
@@ -532,7 +531,7 @@ fn its_located(sc: &ScenarioArgs, s: &Scenario, e: pipeline::PipelineError) -> F
     } {
         r.field = its_key.to_owned();
     }
-    Scenario::locate(sc.scenario.as_deref(), &sc.sets, r).into()
+    located(sc, s, PipelineError::Marshall(r.into()))
 }
 
 fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {

@@ -160,15 +160,8 @@ pub enum ScenarioError {
     /// A value outside its range.
     #[error(transparent)]
     Range(#[from] RangeError),
-    /// A value outside its range, with where the value came from.
-    #[error("{source} ({origin})")]
-    RangeAt {
-        /// "set by --set K", "set in FILE line N", "the built-in canonical value".
-        origin: String,
-        /// The range error.
-        source: RangeError,
-    },
-    /// Another error about one key, with where its value came from.
+    /// An error about one key (a value out of range, a film that fills the
+    /// gap), with where its value came from.
     #[error("{source} ({origin})")]
     At {
         /// "set by --set K", "set in FILE line N", "the built-in canonical value".
@@ -226,30 +219,18 @@ impl Scenario {
         })?;
         // A value out of range is blamed on where it came from.
         let located = |e: ScenarioError| {
-            let r = match e {
-                ScenarioError::Range(r)
-                | ScenarioError::Specimen(crate::specimen::SpecimenError::Range(r))
-                | ScenarioError::Contact(ContactError::Range(r)) => r,
-                ScenarioError::Contact(c) => {
-                    return match c
-                        .field()
-                        .and_then(|f| value_origin(origin, text, &user, sets, f))
-                    {
-                        Some(at) => ScenarioError::At {
-                            origin: at,
-                            source: Box::new(ScenarioError::Contact(c)),
-                        },
-                        None => ScenarioError::Contact(c),
-                    };
-                }
-                e => return e,
+            let field = match &e {
+                ScenarioError::Range(r) => Some(r.field.as_str()),
+                ScenarioError::Specimen(s) => s.field(),
+                ScenarioError::Contact(c) => c.field(),
+                _ => None,
             };
-            match value_origin(origin, text, &user, sets, &r.field) {
-                Some(at) => ScenarioError::RangeAt {
+            match field.and_then(|f| value_origin(origin, text, &user, sets, f)) {
+                Some(at) => ScenarioError::At {
                     origin: at,
-                    source: r,
+                    source: Box::new(e),
                 },
-                None => ScenarioError::Range(r),
+                None => e,
             }
         };
         sc.resolve().map_err(located)?;
@@ -304,25 +285,21 @@ impl Scenario {
             .map(|m| m.volumetrics(self.gradation.passing_at(dmin)))
     }
 
-    /// A range error found after the scenario was read (by a command that
-    /// puts keys of its own in place, e.g. `its`), located like those of
-    /// [`Scenario::load`]: "(set in FILE line N)", "(set by --set K)", "(the
-    /// built-in canonical value)", or plain when it cannot be found.
-    pub fn locate(path: Option<&Path>, sets: &[String], r: RangeError) -> ScenarioError {
-        match Self::origin_of(path, sets, &r.field) {
-            Some(at) => ScenarioError::RangeAt {
-                origin: at,
-                source: r,
-            },
-            None => ScenarioError::Range(r),
+    /// Where the value of `field` came from, for this scenario as read from
+    /// `path` (`None`: the canonical one) with `sets`: a key [`resolve`]
+    /// derives says so; else "set in FILE line N", "set by --set K", "the
+    /// built-in canonical value", "the default of the … section"; `None`
+    /// when the key is given nowhere.
+    ///
+    /// [`resolve`]: Scenario::resolve
+    pub fn origin_of(&self, path: Option<&Path>, sets: &[String], field: &str) -> Option<String> {
+        if field == "specimen.target_volume_fraction"
+            && self.specimen.volume_fraction == crate::specimen::VolumeFractionSource::Mix
+        {
+            return Some(
+                "derived from the mix section: specimen.volume_fraction is mix".to_owned(),
+            );
         }
-    }
-
-    /// Where the value of `field` came from, for a scenario read from `path`
-    /// (`None`: the canonical one) with `sets`: "set in FILE line N", "set
-    /// by --set K", "the built-in canonical value", "the default of the …
-    /// section"; `None` when the key is given nowhere (e.g. derived).
-    pub fn origin_of(path: Option<&Path>, sets: &[String], field: &str) -> Option<String> {
         let (origin, text) = match path {
             None => ("built-in canonical".to_owned(), CANONICAL_YAML.to_owned()),
             Some(p) => (p.display().to_string(), std::fs::read_to_string(p).ok()?),

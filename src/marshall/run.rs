@@ -1809,6 +1809,31 @@ fn rate_independent(p: &Problem) -> bool {
     p.relaxation.terms.iter().all(|&(e, _)| e == 0.0)
 }
 
+/// Is the energy balance of time-dependent elements ([`Visco`]) formed?
+/// Hereditary elements of positive Prony arms (not rate-independent ones,
+/// which have their own), without stone contacts; the small-strain path
+/// also needs a fixed set of driven nodes (bands).
+fn viscous_balance(p: &Problem) -> bool {
+    !rate_independent(p)
+        && p.formulation == Formulation::Hereditary
+        && p.relaxation.has_branch_energies()
+        && p.failure.is_some_and(|fl| !fl.config.stone_contact)
+}
+
+/// Each element's small-strain elongation at the displacements `u`.
+fn elongations(p: &Problem, u: &[f64]) -> Vec<f64> {
+    p.network.elements.iter().map(|e| e.elongation(u)).collect()
+}
+
+/// Each element's co-rotational stretch L − L0 at the displacements `u`.
+fn stretches(p: &Problem, u: &[f64]) -> Vec<f64> {
+    p.network
+        .elements
+        .iter()
+        .map(|e| crate::solver::corotational::geometry(&p.network.nodes, u, e).1 - e.length)
+        .collect()
+}
+
 /// Elastic energy Σ f²/(2 k s) of a rate-independent state, J.
 fn stored(f: &[f64], k_now: &[f64], s: &[f64]) -> f64 {
     f.iter()
@@ -1900,11 +1925,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let fixed = p.contact.is_none() && !fl.config.stone_contact;
             let exact = fixed && rate_independent(p);
             let mut dm = Damage::new(fl, &k_ref, exact)?;
-            if fixed
-                && !exact
-                && p.formulation == Formulation::Hereditary
-                && p.relaxation.has_branch_energies()
-            {
+            if fixed && viscous_balance(p) {
                 dm.balance_viscous(dt);
             }
             Some(dm)
@@ -2072,7 +2093,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let mut top = dm.ranked(&state.f, st.column_block() + 1);
             while let Some(e) = next {
                 st.hint(top.iter().map(|t| t.1).collect());
-                dm.visco_trial(|| els.iter().map(|el| el.elongation(&state.u)).collect());
+                dm.visco_trial(|| elongations(p, &state.u));
                 dm.event(e, curve.u.len(), h, &state.f);
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
@@ -2178,13 +2199,7 @@ fn accept(
 ) -> Vec<f64> {
     if p.formulation == Formulation::Hereditary {
         if let Some(dm) = damage.as_deref_mut().filter(|d| d.visco.is_some()) {
-            let eps: Vec<f64> = p
-                .network
-                .elements
-                .iter()
-                .map(|e| e.elongation(&state.u))
-                .collect();
-            dm.visco_step(p, &st.kappa, hist, &eps);
+            dm.visco_step(p, &st.kappa, hist, &elongations(p, &state.u));
         }
         for (k, e) in p.network.elements.iter().enumerate() {
             hist[k].step(&p.relaxation, &st.decay, e.elongation(&state.u));
@@ -2263,12 +2278,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     // (its drop at the fixed head displacement of a step); the work is the
     // curve's trapezoids and the late work (Trace::late_work).
     let balance = damage.is_some() && rate_independent(p);
-    if let Some(dm) = damage.as_mut().filter(|_| {
-        !balance
-            && p.failure.is_some_and(|fl| !fl.config.stone_contact)
-            && p.formulation == Formulation::Hereditary
-            && p.relaxation.has_branch_energies()
-    }) {
+    if let Some(dm) = damage.as_mut().filter(|_| viscous_balance(p)) {
         // Time-dependent elements of positive arms without stone
         // contacts: the balance of [`Visco`], with the co-rotational
         // elongation L − L0.
@@ -2512,18 +2522,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                     };
                     if f_before.is_none() {
                         f_before = Some(head_forces(&state.u, &state.force, contacts.as_ref()).0);
-                        dm.visco_trial(|| {
-                            els.iter()
-                                .map(|e| {
-                                    crate::solver::corotational::geometry(
-                                        &p.network.nodes,
-                                        &state.u,
-                                        e,
-                                    )
-                                    .1 - e.length
-                                })
-                                .collect()
-                        });
+                        dm.visco_trial(|| stretches(p, &state.u));
                     }
                     dm.event(e, curve.u.len(), un, &state.force);
                     match settle(&state.u, Some(&dm.s), &mut contacts, &mut linear) {
@@ -2564,12 +2563,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
         u = eq.u;
         if p.formulation == Formulation::Hereditary {
             // The histories follow the undamaged elongation (f = s f_ve).
-            let eps: Vec<f64> = els
-                .iter()
-                .map(|e| {
-                    crate::solver::corotational::geometry(&p.network.nodes, &u, e).1 - e.length
-                })
-                .collect();
+            let eps = stretches(p, &u);
             if let Some(dm) = damage.as_mut() {
                 dm.visco_step(p, &kappa, &hist, &eps);
             }
