@@ -459,6 +459,42 @@ pub fn ours_with(
     Ok((top, eq.u, secs))
 }
 
+/// What `deck` writes beside a deck (`reference.json`): this solver's answer
+/// for the deck's load case, for a user who runs the engine by hand.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DeckReference {
+    /// What the numbers are.
+    pub what: &'static str,
+    /// The engine's output line to compare (its last one).
+    pub engine_line: &'static str,
+    /// This solver's upper-head reaction along z, N ([`ours`]).
+    pub reaction_top_z_n: f64,
+    /// The upper head's displacement, m (downwards).
+    pub u_m: f64,
+    /// Upper- and lower-head nodes.
+    pub head_nodes: [usize; 2],
+    /// Nodes and elements of the network.
+    pub nodes: usize,
+    /// Connection elements.
+    pub elements: usize,
+    /// The relative agreement `crosscheck` requires of this engine.
+    pub tolerance_relative: f64,
+}
+
+/// The `reference.json` of a deck of `case`, `top` from [`ours`].
+pub fn deck_reference(case: &LoadCase, top: f64, tolerance: f64) -> DeckReference {
+    DeckReference {
+        what: "this solver's geometrically nonlinear equilibrium of the deck's load case (upper-head nodes moved down by u_m, lower-head nodes held): the upper head's reaction along z, to compare with the engine's last ASPHALT_DEM_REACTION_TOP_Z line",
+        engine_line: "ASPHALT_DEM_REACTION_TOP_Z",
+        reaction_top_z_n: top,
+        u_m: case.u,
+        head_nodes: [case.top.len(), case.bottom.len()],
+        nodes: case.network.nodes.len(),
+        elements: case.network.elements.len(),
+        tolerance_relative: tolerance,
+    }
+}
+
 /// Required relative agreement with LAMMPS (force and displacements).
 pub const LAMMPS_TOL: f64 = 1e-6;
 /// Required relative agreement with YADE (its damped relaxation stops at an

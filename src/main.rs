@@ -119,7 +119,7 @@ enum Command {
         #[arg(long, default_value = "out-its")]
         out: PathBuf,
     },
-    /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m).
+    /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m) and this solver's head force for it (reference.json)
     Deck {
         /// The engine.
         #[arg(value_enum)]
@@ -129,6 +129,11 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/deck")]
         out: PathBuf,
+        /// Write no reference.json (this solver's head force for the deck's
+        /// load case, one geometrically nonlinear solve of the network): for a
+        /// network handed to the engine because it is too large to solve here.
+        #[arg(long)]
+        no_reference: bool,
     },
     /// Run the real engines on the same network and compare with this solver.
     Crosscheck {
@@ -388,6 +393,9 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
             a.particles_crossing_mould,
             a.largest_protrusion_mm
         );
+        if let Some(note) = pipeline::graded::fill_note(&s, &built.network) {
+            outln!("{note}");
+        }
         if let Some(v) = &r.volumetrics {
             outln!(
                 "mix: aggregate volume fraction {:.4}, VMA {:.2} %, VFB {:.2} %, modelled particles {:.4}",
@@ -444,6 +452,9 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
         None => {
             let o = pipeline::simulate(&s).map_err(|e| located(sc, &s, e))?;
             out!("{}", pipeline::output::summary_text(&o));
+            if let Some(note) = pipeline::graded::fill_note(&s, &o.built.network) {
+                outln!("{note}");
+            }
             let mut files = pipeline::output::files(&s, &o)?;
             files.push(provenance(set, Some(&s))?);
             files
@@ -475,6 +486,9 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
                 "; NO drop below failure.stop_fraction of the peak before the curve ended: the ITS is a lower bound"
             }
         );
+    }
+    if let Some(note) = pipeline::graded::fill_note(&s, &o.built.network) {
+        outln!("{note}");
     }
     let mut files = pipeline::output::files(&run, &o)?;
     // The scenario as given (it re-runs the same test) and what the test
@@ -534,15 +548,38 @@ fn its_located(sc: &ScenarioArgs, s: &Scenario, e: pipeline::PipelineError) -> F
     located(sc, s, PipelineError::Marshall(r.into()))
 }
 
-fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Result<(), Failure> {
     let s = load(sc)?;
-    let (command, names) = match engine {
-        Engine::Lammps => ("deck-lammps", asphalt_dem::decks::file_names("lammps")),
-        Engine::Yade => ("deck-yade", asphalt_dem::decks::file_names("yade")),
+    let (command, names, tolerance) = match engine {
+        Engine::Lammps => (
+            "deck-lammps",
+            asphalt_dem::decks::file_names("lammps"),
+            cc::LAMMPS_TOL,
+        ),
+        Engine::Yade => (
+            "deck-yade",
+            asphalt_dem::decks::file_names("yade"),
+            cc::YADE_TOL,
+        ),
     };
-    prepare_out(out, &with_provenance(names, command))?;
+    let mut all = names.to_vec();
+    if reference {
+        all.push("reference.json");
+    }
+    prepare_out(out, &with_provenance(&all, command))?;
     let case = cc::default_case(&s)
         .map_err(|e| with_origin(sc, &s, e.is_input(), e.field(), e.to_string()))?;
+    let reference = if reference {
+        let (top, _, _) = cc::ours(&case)?;
+        outln!(
+            "reference (this solver, geometrically nonlinear): ASPHALT_DEM_REACTION_TOP_Z = {top} N at u = {} m; the engine's last such line should agree to {} relative (reference.json)",
+            asphalt_dem::numfmt::fmt_num(case.u),
+            asphalt_dem::numfmt::fmt_num(tolerance)
+        );
+        Some(cc::deck_reference(&case, top, tolerance))
+    } else {
+        None
+    };
     let mut files = match engine {
         Engine::Lammps => vec![
             (
@@ -565,6 +602,9 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
             ),
         ],
     };
+    if let Some(r) = reference {
+        files.push(("reference.json".to_owned(), json(&r)?.into_bytes()));
+    }
     files.push(provenance(command, Some(&s))?);
     write_outputs(out, command, &files)
 }
@@ -777,9 +817,23 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
     // What `marshall` would stop at before its first solve: the memory of
     // its specimen, network and curve, the packing and its network, the
     // heads, the failure law against every element.
-    pipeline::check(&s).map_err(|e| located(sc, &s, e))?;
+    let built = pipeline::check(&s).map_err(|e| located(sc, &s, e))?;
     let text = serde_yaml::to_string(&s).map_err(|e| Failure::Other(e.to_string()))?;
     out!("{text}");
+    // What was built, as comments (the text re-reads to the same scenario).
+    let st = &built.stats;
+    outln!(
+        "# checked: {} particles (volume fraction {:.4}), {} elements, coordination mean {:.3} (min {}, max {})",
+        st.nodes,
+        st.volume_fraction,
+        st.elements,
+        st.coordination_mean,
+        st.coordination_min,
+        st.coordination_max
+    );
+    if let Some(note) = pipeline::graded::fill_note(&s, &built.network) {
+        outln!("# {note}");
+    }
     // The extension sections the resolved scenario leaves out (failure
     // while its law is none, its at its defaults), shown as comments (the
     // text re-reads to the same scenario).
@@ -826,7 +880,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Specimen { sc, out, modulus } => specimen(&sc, &out, modulus),
         Command::Marshall { sc, out, seeds } => marshall_run(&sc, &out, seeds),
         Command::Its { sc, out } => its_run(&sc, &out),
-        Command::Deck { engine, sc, out } => deck(engine, &sc, &out),
+        Command::Deck {
+            engine,
+            sc,
+            out,
+            no_reference,
+        } => deck(engine, &sc, &out, !no_reference),
         Command::Crosscheck {
             engine,
             sc,

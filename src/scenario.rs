@@ -601,10 +601,13 @@ fn parse_text(origin: &str, text: &str) -> Result<serde_yaml::Value, ScenarioErr
             what: format!("nests {depth} levels deep; allowed: at most {MAX_NESTING}"),
         });
     }
-    let v: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| ScenarioError::Yaml {
-        origin: origin.to_owned(),
-        key: None,
-        message: e.to_string(),
+    let v: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| {
+        let message = e.to_string();
+        ScenarioError::Yaml {
+            origin: origin.to_owned(),
+            key: None,
+            message: duplicate_words(text, &message).unwrap_or(message),
+        }
     })?;
     reject_tags(&v, "").map_err(|(key, tag)| ScenarioError::Yaml {
         origin: origin.to_owned(),
@@ -612,6 +615,72 @@ fn parse_text(origin: &str, text: &str) -> Result<serde_yaml::Value, ScenarioErr
         message: format!("YAML tag `{tag}` is not allowed: a scenario holds plain values"),
     })?;
     Ok(v)
+}
+
+/// The parser's duplicate-key message (`a.b: duplicate entry with key "k"
+/// at line L column C`, where L is the line of the enclosing mapping's
+/// first key, not of either entry) with the lines of every entry of the key.
+fn duplicate_words(text: &str, message: &str) -> Option<String> {
+    let (head, tail) = message.split_once("duplicate entry with key \"")?;
+    let key = tail.split_once('"')?.0;
+    let parent = head.trim_end().trim_end_matches(':');
+    let mut parts: Vec<&str> = if parent.is_empty() {
+        Vec::new()
+    } else {
+        parent.split('.').collect()
+    };
+    parts.push(key);
+    let lines = duplicate_lines(text, &parts);
+    let times = match lines.as_slice() {
+        [] | [_] => "more than once".to_owned(),
+        [a, b] => format!("twice (lines {a} and {b})"),
+        [rest @ .., last] => format!(
+            "{} times (lines {} and {last})",
+            lines.len(),
+            rest.iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    Some(format!(
+        "{}the key `{key}` is given {times}; give each key once",
+        if parent.is_empty() {
+            String::new()
+        } else {
+            format!("{parent}: ")
+        },
+    ))
+}
+
+/// The 1-based lines of the block-style key path `parts`: its first entry
+/// ([`key_line`]) and every later one at the same indentation in the same block.
+fn duplicate_lines(text: &str, parts: &[&str]) -> Vec<usize> {
+    let Some(first) = key_line(text, parts) else {
+        return Vec::new();
+    };
+    let key = parts.last().copied().unwrap_or_default();
+    let lines: Vec<&str> = text.lines().collect();
+    let indent = |l: &str| l.len() - l.trim_start().len();
+    let d = indent(lines[first - 1]);
+    let mut found = vec![first];
+    for (i, l) in lines.iter().enumerate().skip(first) {
+        let body = l.trim_start();
+        if body.is_empty() || body.starts_with('#') {
+            continue;
+        }
+        if indent(l) < d {
+            break;
+        }
+        if indent(l) == d
+            && body
+                .strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with(':'))
+        {
+            found.push(i + 1);
+        }
+    }
+    found
 }
 
 /// An upper bound of the nesting depth of a YAML text: flow brackets
@@ -984,6 +1053,26 @@ mod tests {
         // Brackets inside quotes and comments do not count.
         assert_eq!(text_nesting("a: \"[[[[\" # [[[[\n"), 1);
         assert!(text_nesting(&"[".repeat(100)) > 32);
+    }
+
+    #[test]
+    fn a_duplicate_key_names_the_lines_of_its_entries() {
+        let text = "name: x\nspecimen:\n  seed: 3\n  particles: 300\n  # particles: 5\n  particles: 400\nname: y\n";
+        let e = super::Scenario::from_yaml("dup.yaml", text, &[])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("the key `particles` is given twice (lines 4 and 6)"),
+            "{e}"
+        );
+        assert!(e.contains("specimen: "), "{e}");
+        let e = super::Scenario::from_yaml("dup.yaml", "name: x\nname: y\nname: z\n", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("the key `name` is given 3 times (lines 1, 2 and 3)"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -48,6 +48,57 @@ pub fn packing_report(sc: &Scenario, sp: &Specimen, built: &Built) -> Option<Pac
     })
 }
 
+/// Relative miss of `specimen.target_volume_fraction` above which the CLI
+/// prints [`fill_note`].
+pub const FILL_NOTE_RELATIVE: f64 = 0.01;
+
+/// A line for the CLI when a polydisperse packing fills the mould more than
+/// [`FILL_NOTE_RELATIVE`] (relative) away from its target, with the reasons
+/// that apply; `None` otherwise and for the other packings (the paper's
+/// counts particles, a file's is as given).
+pub fn fill_note(sc: &Scenario, network: &crate::network::Network) -> Option<String> {
+    if sc.specimen.packing != Packing::Polydisperse {
+        return None;
+    }
+    let cyl = crate::specimen::Cylinder {
+        radius: 0.5e-3 * sc.specimen.diameter_mm,
+        height: 1e-3 * sc.specimen.height_mm,
+    };
+    let target = sc.specimen.target_volume_fraction;
+    let whole: f64 = network
+        .radii
+        .iter()
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
+        .sum::<f64>()
+        / cyl.volume();
+    let f = crate::specimen::sieve::fill(cyl, &network.nodes, &network.radii);
+    let miss = |v: f64| v / target - 1.0;
+    if miss(f.inside).abs() <= FILL_NOTE_RELATIVE && miss(whole).abs() <= FILL_NOTE_RELATIVE {
+        return None;
+    }
+    let mut why = Vec::new();
+    if miss(whole).abs() > FILL_NOTE_RELATIVE {
+        why.push(format!(
+            "the drawn particles hold {whole:.4} as whole spheres ({:+.1} %): each size fraction ends at the whole particle nearest its share, so a fraction of few large stones misses it (a larger mould or a smaller largest sieve gives more particles a fraction)",
+            100.0 * miss(whole)
+        ));
+    }
+    if f.crossing > 0 && (whole - f.inside).abs() > FILL_NOTE_RELATIVE * target {
+        why.push(format!(
+            "{} particles cross the mould (specimen.containment: centres) and their parts outside it are not counted ({:.4} of the mould; containment: whole keeps every particle inside)",
+            f.crossing,
+            whole - f.inside
+        ));
+    }
+    Some(format!(
+        "NOTE: the packing fills {:.4} of the mould against specimen.target_volume_fraction = {} ({:+.1} %): {}",
+        f.inside,
+        crate::numfmt::fmt_num(target),
+        100.0 * miss(f.inside),
+        why.join("; ")
+    ))
+}
+
 /// `sieve.csv`: one row per sieve above the smallest size.
 pub fn sieve_csv(a: &Analysis) -> String {
     let rows: Vec<Vec<f64>> = a

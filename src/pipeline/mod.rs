@@ -269,14 +269,16 @@ pub fn simulate_path(
 /// What `validate` checks: everything [`simulate`] would stop at before
 /// its first solve — the memory, the packing and its network, the heads,
 /// the failure law against every element — without running the test.
+/// Returns the network it built (`validate` prints its counts).
 ///
 /// # Errors
 ///
 /// The `PipelineError` [`simulate`] would stop with before its first solve.
-pub fn check(sc: &Scenario) -> Result<(), PipelineError> {
+pub fn check(sc: &Scenario) -> Result<Built, PipelineError> {
     check_memory(sc, Stage::Marshall)?;
     let (_, built) = build_network(sc)?;
-    Ok(marshall::check(&sc.marshall_input(), &built)?)
+    marshall::check(&sc.marshall_input(), &built)?;
+    Ok(built)
 }
 
 /// Build the specimen and network, then run the Marshall test.

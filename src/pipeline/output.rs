@@ -136,6 +136,7 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
         points: c.points_mm_kn(),
     }];
     // The indirect tensile test has no paper point to show.
+    let physical = physical_marker(sc);
     let chart = if o.summary.its.is_some() {
         io::svg::Chart {
             title: "Indirect tensile test (EN 12697-23): force vs strip displacement".into(),
@@ -153,8 +154,11 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
             y_label: "force (kN)".into(),
             log_x: false,
             series,
-            markers: vec![(sc.marshall.physical_point[0], sc.marshall.physical_point[1])],
-            marker_label: "physical test (paper, 9.5 kN at 3.8 mm)".into(),
+            markers: physical
+                .iter()
+                .map(|_| (sc.marshall.physical_point[0], sc.marshall.physical_point[1]))
+                .collect(),
+            marker_label: physical.unwrap_or_default(),
         }
     };
     let svg = io::svg::line_chart("curve.svg", &chart)?;
@@ -175,6 +179,33 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
         out.extend(failure_files(sc, o, tr));
     }
     Ok(out)
+}
+
+/// The label of curve.svg's physical test point, or `None` to draw none: a
+/// point the user set (`marshall.physical_point` not the paper's) is theirs;
+/// the paper's (§6: 9.5 kN at 3.8 mm) is drawn only for the paper's mix and
+/// test conditions — its sieve curve, binder, temperature and rate — since it
+/// is a measurement of that mix, not a reference for another.
+#[allow(
+    clippy::float_cmp,
+    reason = "a value is the paper's only when it is the canonical scenario's exactly"
+)]
+pub fn physical_marker(sc: &Scenario) -> Option<String> {
+    let paper = Scenario::canonical();
+    let p = sc.marshall.physical_point;
+    if p != paper.marshall.physical_point {
+        return Some(format!(
+            "physical test (marshall.physical_point: {} kN at {} mm)",
+            crate::numfmt::fmt_num(p[1]),
+            crate::numfmt::fmt_num(p[0])
+        ));
+    }
+    let same_mix = sc.gradation.sieves_mm == paper.gradation.sieves_mm
+        && sc.gradation.passing_percent == paper.gradation.passing_percent
+        && sc.matrix.binder == paper.matrix.binder
+        && sc.matrix.temperature_c == paper.matrix.temperature_c
+        && sc.marshall.rate_mm_per_min == paper.marshall.rate_mm_per_min;
+    same_mix.then(|| "physical test (paper, 9.5 kN at 3.8 mm)".into())
 }
 
 /// The crack pattern (crack.svg) of a run with failure.

@@ -90,11 +90,36 @@ pub fn analysis(sp: &Specimen, g: &Gradation, smallest_mm: f64) -> Analysis {
         .iter()
         .map(|r| (r.generated_percent - r.target_percent).abs())
         .fold(0.0, f64::max);
-    let cyl = sp.cylinder;
+    let f = fill(sp.cylinder, &sp.centres, &sp.radii);
+    Analysis {
+        smallest_mm,
+        rows,
+        worst_difference_points: worst,
+        particles: sp.radii.len(),
+        volume_fraction_whole_spheres: sp.volume_fraction(),
+        volume_fraction_inside: f.inside,
+        particles_crossing_mould: f.crossing,
+        largest_protrusion_mm: 1e3 * f.protrusion,
+    }
+}
+
+/// How particles fill the mould.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fill {
+    /// Particle volume inside the cylinder over its volume.
+    pub inside: f64,
+    /// Particles not wholly inside the cylinder.
+    pub crossing: usize,
+    /// Largest distance a particle reaches beyond the cylinder surface, m (0 when none).
+    pub protrusion: f64,
+}
+
+/// The fill of `cyl` by spheres at `centres` with `radii` (m).
+pub fn fill(cyl: Cylinder, centres: &[[f64; 3]], radii: &[f64]) -> Fill {
     let mut inside = 0.0;
     let mut crossing = 0;
     let mut protrusion: f64 = 0.0;
-    for (p, &r) in sp.centres.iter().zip(&sp.radii) {
+    for (p, &r) in centres.iter().zip(radii) {
         let rho = (p[0] * p[0] + p[2] * p[2]).sqrt();
         let out = (rho + r - cyl.radius)
             .max(p[1].abs() + r - 0.5 * cyl.height)
@@ -107,15 +132,10 @@ pub fn analysis(sp: &Specimen, g: &Gradation, smallest_mm: f64) -> Analysis {
             inside += 4.0 / 3.0 * PI * r * r * r;
         }
     }
-    Analysis {
-        smallest_mm,
-        rows,
-        worst_difference_points: worst,
-        particles: sp.radii.len(),
-        volume_fraction_whole_spheres: sp.volume_fraction(),
-        volume_fraction_inside: inside / cyl.volume(),
-        particles_crossing_mould: crossing,
-        largest_protrusion_mm: 1e3 * protrusion,
+    Fill {
+        inside: inside / cyl.volume(),
+        crossing,
+        protrusion,
     }
 }
 
