@@ -247,9 +247,9 @@ fn json<T: serde::Serialize>(v: &T) -> Result<String, Failure> {
 
 /// Check `--out` before any work: creatable, writable, no directory in the
 /// way of an output name.
-fn prepare_out<S: AsRef<str>>(out: &Path, names: &[S]) -> Result<(), Failure> {
+fn prepare_out<S: AsRef<str>>(out: &Path, command: &str, names: &[S]) -> Result<(), Failure> {
     let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
-    Ok(io::preflight(out, &names)?)
+    Ok(io::preflight(out, command, &names)?)
 }
 
 /// `names` and the provenance file of set `set`.
@@ -358,7 +358,7 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
     if with_modulus {
         names.push("modulus.json");
     }
-    prepare_out(out, &names)?;
+    prepare_out(out, "specimen", &names)?;
     let (sp, built) =
         asphalt_dem::pipeline::specimen_and_network(&s).map_err(|e| located(sc, &s, e))?;
     out!("{}", io::specimen_json::stats_text(&built.stats));
@@ -434,7 +434,7 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
     let s = load(sc)?;
     let (set, names) = pipeline::output::set_names(seeds.is_some(), s.failure.enabled());
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    prepare_out(out, &with_provenance(&names, set))?;
+    prepare_out(out, set, &with_provenance(&names, set))?;
     let files = match seeds {
         Some(n) => {
             // A progress bar on a terminal only (indicatif draws nothing otherwise).
@@ -452,7 +452,13 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
         None => {
             let o = pipeline::simulate(&s).map_err(|e| located(sc, &s, e))?;
             out!("{}", pipeline::output::summary_text(&o));
-            if let Some(note) = pipeline::graded::fill_note(&s, &o.built.network) {
+            for note in [
+                pipeline::output::step_note(&s, &o),
+                pipeline::graded::fill_note(&s, &o.built.network),
+            ]
+            .into_iter()
+            .flatten()
+            {
                 outln!("{note}");
             }
             let mut files = pipeline::output::files(&s, &o)?;
@@ -467,7 +473,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let s = load(sc)?;
     let (_, names) = pipeline::output::set_names(false, true);
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    prepare_out(out, &with_provenance(&names, "its"))?;
+    prepare_out(out, "its", &with_provenance(&names, "its"))?;
     let (run, o) = pipeline::simulate_its(&s).map_err(|e| its_located(sc, &s, e))?;
     if let Some(i) = &o.summary.its {
         out!(
@@ -481,13 +487,25 @@ fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
             i.strip_nodes[0],
             i.strip_nodes[1],
             if i.post_peak_drop {
-                ""
+                String::new()
             } else {
-                "; NO drop below failure.stop_fraction of the peak before the curve ended: the ITS is a lower bound"
+                pipeline::output::lower_bound_words(
+                    o.summary
+                        .failure
+                        .as_ref()
+                        .map_or(f64::NAN, |f| f.end_over_peak),
+                    "the ITS",
+                )
             }
         );
     }
-    if let Some(note) = pipeline::graded::fill_note(&s, &o.built.network) {
+    for note in [
+        pipeline::output::step_note(&run, &o),
+        pipeline::graded::fill_note(&s, &o.built.network),
+    ]
+    .into_iter()
+    .flatten()
+    {
         outln!("{note}");
     }
     let mut files = pipeline::output::files(&run, &o)?;
@@ -566,7 +584,7 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Resul
     if reference {
         all.push("reference.json");
     }
-    prepare_out(out, &with_provenance(&all, command))?;
+    prepare_out(out, command, &with_provenance(&all, command))?;
     let case = cc::default_case(&s)
         .map_err(|e| with_origin(sc, &s, e.is_input(), e.field(), e.to_string()))?;
     let reference = if reference {
@@ -617,7 +635,7 @@ fn crosscheck(
     as_json: bool,
 ) -> Result<(), Failure> {
     let s = load(sc)?;
-    prepare_out::<&str>(out, &[])?;
+    prepare_out::<&str>(out, "crosscheck", &[])?;
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(600);
     let mut rows = Vec::new();
@@ -699,7 +717,7 @@ fn crosscheck_failure(
 ) -> Result<(), Failure> {
     use asphalt_dem::crosscheck::failure as cf;
     let s = load(sc)?;
-    prepare_out::<&str>(out, &[])?;
+    prepare_out::<&str>(out, "crosscheck", &[])?;
     let limit = std::time::Duration::from_secs(3600);
     let fc = cf::specimen_check(&s, cf::Schedule::default())?;
     let tol = cf::tolerance(&fc);
@@ -712,8 +730,16 @@ fn crosscheck_failure(
         let e = cf::run_yade_failure(&fc, &out.join("yade-failure"), limit)?;
         rows.push(cf::compare_failure("yade", &fc, &e, tol));
     }
-    let text: String = rows.iter().map(cf::failure_text).collect();
+    let mut text: String = rows.iter().map(cf::failure_text).collect();
+    text.push_str(
+        "(the strengths are scaled so that the first element breaks at 1e-5 x the mean element length, where the small-strain and the engines' exact bars agree: the forces are the scaled network's, not the Marshall curve's; docs/crosscheck.md)\n",
+    );
     let passed = rows.iter().all(|r| r.pass);
+    if !passed && s.failure.strength_weibull_modulus == 0.0 {
+        text.push_str(
+            "without strength scatter (failure.strength_weibull_modulus = 0) near-equal strengths fail in cascades whose order the engines' dynamics and our statics may resolve differently (ties); the documented passing runs draw a scatter: --set failure.strength_weibull_modulus=4 (docs/crosscheck.md)\n",
+        );
+    }
     print_rows(
         &rows,
         as_json,
@@ -735,7 +761,7 @@ fn crosscheck_curve(
 ) -> Result<(), Failure> {
     let s = load(sc)?;
     let u = u_mm.unwrap_or(s.marshall.max_displacement_mm);
-    prepare_out::<&str>(out, &[])?;
+    prepare_out::<&str>(out, "crosscheck", &[])?;
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(3600);
     let curve = cc::curve_check(&s, points as usize, u)?;
@@ -778,7 +804,34 @@ fn crosscheck_curve(
 }
 
 fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
-    prepare_out(out, asphalt_dem::report::FILE_NAMES)?;
+    // The report is of the source tree: its cases and the docs files it includes.
+    let hint = "the report regenerates docs/verification from the source tree: run it from the repository root, or give --cases <repository>/verification";
+    let has_case = std::fs::read_dir(cases).is_ok_and(|rd| {
+        rd.filter_map(Result::ok)
+            .any(|e| e.path().extension().is_some_and(|x| x == "yaml"))
+    });
+    if !has_case {
+        return Err(Failure::Input(format!(
+            "--cases {}: no verification case (*.yaml) there; {hint}",
+            cases.display()
+        )));
+    }
+    let docs = cases.parent().unwrap_or(Path::new(".")).join("docs");
+    for name in [
+        "errata.md",
+        "crosscheck.json",
+        "graded.json",
+        "crosscheck-curve.json",
+        "crosscheck-heads.json",
+    ] {
+        if !docs.join(name).is_file() {
+            return Err(Failure::Input(format!(
+                "{}: missing (the report includes it); {hint}",
+                docs.join(name).display()
+            )));
+        }
+    }
+    prepare_out(out, "report", asphalt_dem::report::FILE_NAMES)?;
     let files = asphalt_dem::report::build(cases)?;
     write_outputs(out, "report", &files)
 }
@@ -786,7 +839,7 @@ fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
 fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
     let s = load(sc)?;
     let names = sweep::FILE_NAMES;
-    prepare_out(out, &with_provenance(names, "sweep"))?;
+    prepare_out(out, "sweep", &with_provenance(names, "sweep"))?;
     let base = s.contact_input();
     let f5 = sweep::fig5(&base)?;
     let f6 = sweep::fig6(&base)?;

@@ -204,3 +204,101 @@ fn the_papers_physical_point_is_drawn_for_the_papers_mix_only() {
         Some("physical test (marshall.physical_point: 3 kN at 2 mm)")
     );
 }
+
+/// A small specimen with brittle failure (both tests run in well under a second).
+const SMALL_BRITTLE: [&str; 12] = [
+    "--set",
+    "specimen.particles=200",
+    "--set",
+    "specimen.diameter_mm=50",
+    "--set",
+    "specimen.height_mm=30",
+    "--set",
+    "network.target_elements=950",
+    "--set",
+    "marshall.band_mm=5",
+    "--set",
+    "failure.law=brittle",
+];
+
+#[test]
+fn its_into_a_marshall_folder_is_refused_before_any_work() {
+    let d = tmpdir("shared");
+    let dir = d.to_str().unwrap();
+    let mut args = vec!["marshall"];
+    args.extend(SMALL_BRITTLE);
+    args.extend(["--out", dir]);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let before = std::fs::read(d.join("summary.json")).unwrap();
+    args[0] = "its";
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(err.contains("holds the `marshall` output set"), "{err}");
+    assert!(err.contains("give `its` another --out"), "{err}");
+    assert_eq!(std::fs::read(d.join("summary.json")).unwrap(), before);
+    assert!(!d.join("its.provenance.json").exists());
+    // The specimen set shares no file with it and goes beside it.
+    args[0] = "specimen";
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn report_outside_the_source_tree_is_an_input_error() {
+    let d = tmpdir("report");
+    let (code, out, err) = run(&[
+        "report",
+        "--cases",
+        d.join("nowhere").to_str().unwrap(),
+        "--out",
+        d.join("rep").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(err.contains("no verification case (*.yaml)"), "{err}");
+    assert!(err.contains("run it from the repository root"), "{err}");
+    assert!(!d.exists());
+}
+
+#[test]
+fn a_failure_run_leads_with_stability_and_notes_an_early_peak() {
+    let d = tmpdir("step");
+    let dir = d.to_str().unwrap();
+    let mut args = vec!["marshall"];
+    args.extend(SMALL_BRITTLE);
+    args.extend(["--out", dir]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[1].starts_with("stability = "), "{out}");
+    assert!(lines[2].starts_with("the paper's linear measures"), "{out}");
+    // Prony elements find their events at the steps' ends; this peak is at
+    // step 6 of 190 (docs/model.md: 0.2489 kN here, 0.2790 from 1520 steps on).
+    assert!(
+        out.contains("NOTE: the peak came at step 6 of marshall.steps = 190"),
+        "{out}"
+    );
+    // Rate-independent elements on bands: the step is cut at each event, no note.
+    args.extend(["--set", "marshall.modulus=table2"]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("NOTE"), "{out}");
+    // A curve cut before its force falls below stop_fraction says where it ended.
+    args.extend([
+        "--set",
+        "failure.stop_fraction=0.001",
+        "--set",
+        "failure.max_displacement_mm=3.8",
+    ]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("(it ended at 0."), "{out}");
+    assert!(
+        out.contains("a later, higher peak is not ruled out"),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

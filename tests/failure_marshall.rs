@@ -286,8 +286,10 @@ fn a_run_without_failure_removes_the_damage_files_of_one_with_it() {
         .filter(|n| n.starts_with("damage") || n == "crack.svg")
         .collect();
     assert!(left.is_empty(), "stale files: {left:?}");
-    // Never a file another command's set in the folder lists: `its` writes
-    // crack.svg too, and a marshall run without failure leaves it.
+    // `its` writes the same names (summary.json, crack.svg, …): into a
+    // folder that holds the marshall set it is refused before any work
+    // (docs/outputs.md), and the marshall set stays as it was.
+    let before = std::fs::read(dir.join("summary.json")).unwrap();
     let mut c = std::process::Command::new(&bin);
     c.args([
         "its",
@@ -296,13 +298,14 @@ fn a_run_without_failure_removes_the_damage_files_of_one_with_it() {
         "--set",
         "failure.law=brittle",
     ]);
-    assert!(c.output().unwrap().status.success());
-    go(&["failure.law=brittle", "failure.stone_contact=false"]);
-    go(&[]);
+    let o = c.output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
     assert!(
-        dir.join("crack.svg").exists(),
-        "the its set's crack.svg was removed"
+        String::from_utf8_lossy(&o.stderr).contains("holds the `marshall` output set"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
     );
+    assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -379,10 +379,11 @@ pub fn recover(dir: &Path, own: Option<&str>) -> Result<(), IoError> {
 /// # Errors
 ///
 /// `IoError` when a file cannot be written or read, the output directory is unusable, or a plot cannot be drawn.
-pub fn preflight(dir: &Path, names: &[&str]) -> Result<(), IoError> {
+pub fn preflight(dir: &Path, command: &str, names: &[&str]) -> Result<(), IoError> {
     if dir.exists() && !dir.is_dir() {
         return Err(out_dir(dir, "exists and is not a directory"));
     }
+    check_other_sets(dir, command, names)?;
     // The missing components, deepest first.
     let created: Vec<&Path> = dir
         .ancestors()
@@ -394,6 +395,50 @@ pub fn preflight(dir: &Path, names: &[&str]) -> Result<(), IoError> {
         let _ = std::fs::remove_dir(d);
     }
     checked
+}
+
+/// Refuse a set whose files another command's set in `dir` lists (`marshall`
+/// and `its` both write summary.json, curve.csv, …): writing it would leave
+/// that set's manifest and provenance describing files it no longer holds.
+fn check_other_sets(dir: &Path, command: &str, names: &[&str]) -> Result<(), IoError> {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    let mut manifests: Vec<String> = rd
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| {
+            n.starts_with('.') && n.ends_with(".manifest.json") && *n != manifest_name(command)
+        })
+        .collect();
+    manifests.sort();
+    for m in manifests {
+        let Ok(r) = read_record(&dir.join(&m)) else {
+            continue;
+        };
+        let shared: Vec<&str> = names
+            .iter()
+            .copied()
+            .filter(|n| r.files.iter().any(|e| e.name == *n))
+            .collect();
+        if !shared.is_empty() {
+            let more = shared.len().saturating_sub(4);
+            return Err(out_dir(
+                dir,
+                format!(
+                    "holds the `{}` output set, whose {}{} `{command}` would write over; give `{command}` another --out (or remove that set's files and its {m})",
+                    r.command,
+                    shared[..shared.len().min(4)].join(", "),
+                    if more > 0 {
+                        format!(" and {more} more")
+                    } else {
+                        String::new()
+                    }
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn probe(dir: &Path) -> Result<(), IoError> {

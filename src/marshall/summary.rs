@@ -36,6 +36,36 @@ pub struct Summary {
     /// The indirect tensile test's result (`its` command only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub its: Option<crate::its::ItsSummary>,
+    /// The test as run (filled by `crate::pipeline`, which knows the scenario):
+    /// what a lab report states beside stability and flow.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub conditions: Option<Conditions>,
+}
+
+/// The conditions of a virtual test, as run (for the its command: the its
+/// section's strips, rate and temperature).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Conditions {
+    /// The matrix temperature, °C (`matrix.temperature_c`; `its.temperature_c` for the ITS).
+    pub temperature_c: f64,
+    /// Head (strip) displacement rate, mm/min.
+    pub rate_mm_per_min: f64,
+    /// Specimen diameter and height, mm.
+    pub specimen_mm: [f64; 2],
+    /// Particles and connection elements of the network.
+    pub particles: usize,
+    /// Connection elements.
+    pub elements: usize,
+    /// How the specimen is loaded (`marshall.boundary`).
+    pub boundary: super::Boundary,
+    /// The matrix modulus source (`marshall.modulus`).
+    pub modulus: super::ModulusSource,
+    /// Equal load steps to `marshall.max_displacement_mm`, and that displacement, mm.
+    pub steps: usize,
+    /// `marshall.max_displacement_mm`.
+    pub max_displacement_mm: f64,
+    /// `failure.law`.
+    pub failure_law: crate::failure::Law,
 }
 
 /// Stage III of a run with failure (EN 12697-34, ASTM D6927 quantities).
@@ -341,6 +371,7 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
         solver: c.solver.clone(),
         failure: None,
         its: None,
+        conditions: None,
     }
 }
 

@@ -263,7 +263,27 @@ pub fn simulate_path(
     path: Option<marshall::run::Path>,
 ) -> Result<Outcome, PipelineError> {
     check_memory(sc, Stage::Marshall)?;
-    Ok(marshall::simulate(&sc.marshall_input(), built, path)?)
+    Ok(with_conditions(
+        sc,
+        marshall::simulate(&sc.marshall_input(), built, path)?,
+    ))
+}
+
+/// `o` with `summary.conditions` filled from the scenario it ran.
+fn with_conditions(sc: &Scenario, mut o: Outcome) -> Outcome {
+    o.summary.conditions = Some(marshall::summary::Conditions {
+        temperature_c: sc.matrix.temperature_c,
+        rate_mm_per_min: sc.marshall.rate_mm_per_min,
+        specimen_mm: [sc.specimen.diameter_mm, sc.specimen.height_mm],
+        particles: o.built.stats.nodes,
+        elements: o.built.stats.elements,
+        boundary: sc.marshall.boundary,
+        modulus: sc.marshall.modulus,
+        steps: sc.marshall.steps,
+        max_displacement_mm: sc.marshall.max_displacement_mm,
+        failure_law: sc.failure.law,
+    });
+    o
 }
 
 /// What `validate` checks: everything [`simulate`] would stop at before
@@ -289,7 +309,10 @@ pub fn check(sc: &Scenario) -> Result<Built, PipelineError> {
 pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
     check_memory(sc, Stage::Marshall)?;
     let (_, built) = build_network(sc)?;
-    Ok(marshall::simulate(&sc.marshall_input(), built, None)?)
+    Ok(with_conditions(
+        sc,
+        marshall::simulate(&sc.marshall_input(), built, None)?,
+    ))
 }
 
 /// The indirect tensile test (EN 12697-23, [`crate::its`]) of the scenario:

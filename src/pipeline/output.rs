@@ -7,7 +7,21 @@ use crate::marshall::Outcome;
 use crate::scenario::Scenario;
 
 /// Text summary.
+/// With failure on, the stability line comes right after the network's, and
+/// the paper's linear measures after it say that they are the paper's.
 pub fn summary_text(o: &Outcome) -> String {
+    let text = linear_text(o);
+    let failure = failure_text(o);
+    if failure.is_empty() {
+        return text;
+    }
+    let (first, rest) = text.split_once('\n').unwrap_or((&text, ""));
+    format!(
+        "{first}\n{failure}the paper's linear measures of the same curve (its stage-II window, where Fig 13's tangential angle is read, may lie past the peak):\n{rest}"
+    )
+}
+
+fn linear_text(o: &Outcome) -> String {
     let s = &o.summary;
     format!(
         "nodes {}, elements {}, nodes on the heads at the end: top {}, bottom {}\nF(3.8 mm) = {}\nstage-II slope ({}-{} mm) = {:.4} kN/mm, tangential angle = {:.3} deg\nsecant F(3.8)/3.8 = {}\nmatrix modulus at the end = {:.6e} Pa\npeak force: {}\nhead force mismatch (equilibrium) = {:.2e}\n",
@@ -30,7 +44,11 @@ pub fn summary_text(o: &Outcome) -> String {
             .map(|f| format!("{f:.4} kN at {:.3} mm", s.flow_mm.unwrap_or(f64::NAN)))
             .unwrap_or_else(|| "none (no maximum on the curve: the model has no stage III)".into()),
         s.head_force_mismatch
-    ) + &match &s.failure {
+    )
+}
+
+fn failure_text(o: &Outcome) -> String {
+    match &o.summary.failure {
         Some(f) => format!(
             "stability = {:.4} kN (height ratio {}), flow = {:.3} mm, Marshall quotient = {:.4} kN/mm; broken elements {} ({} at the peak), {} events; the curve ended at {:.3} mm: {}; largest particle overlap at the end {:.4} mm{}\n",
             f.stability_kn,
@@ -47,13 +65,51 @@ pub fn summary_text(o: &Outcome) -> String {
             f.end_reason,
             f.overlap_at_end_mm,
             if f.post_peak_drop {
-                ""
+                String::new()
             } else {
-                "; NO drop below failure.stop_fraction of the peak before the curve ended: the peak is a lower bound"
+                lower_bound_words(f.end_over_peak, "the peak")
             }
         ),
         None => String::new(),
     }
+}
+
+/// Steps before the peak below which the CLI prints [`step_note`].
+pub const STEP_NOTE_MIN: usize = 50;
+
+/// A line for the CLI when a failure curve whose events are found at the
+/// steps' ends (time-dependent elements, stone contacts, rigid heads; not the
+/// step-cut rate-independent path on bands) peaks within its first
+/// [`STEP_NOTE_MIN`] steps: there the peak converges with the step.
+/// `sc` is the scenario as run (the its test's, for `its`).
+pub fn step_note(sc: &Scenario, o: &Outcome) -> Option<String> {
+    use crate::marshall::Boundary;
+    let f = o.summary.failure.as_ref()?;
+    let m = &sc.marshall;
+    let time_dependent = sc.relaxation().terms.iter().any(|&(e, _)| e != 0.0);
+    let at_step_ends =
+        time_dependent || sc.failure.stone_contact || m.boundary == Boundary::RigidHeads;
+    let du = m.max_displacement_mm / m.steps as f64;
+    let k = (f.flow_mm / du).round();
+    if !at_step_ends || k.is_nan() || k >= STEP_NOTE_MIN as f64 {
+        return None;
+    }
+    Some(format!(
+        "NOTE: the peak came at step {k:.0} of marshall.steps = {} ({} mm a step): these events are found at the steps' ends, so the peak can depend on the step (brittle, measured: the canonical specimen 1.1254 / 1.1398 / 1.1398 kN at 190 / 380 / 760 steps; a 200-particle one, peak at step 6, 0.2489 / 0.2637 / 0.2739 kN and 0.2790 from 1520 on); check with --set marshall.steps={}",
+        m.steps,
+        crate::numfmt::fmt_num(du),
+        4 * m.steps
+    ))
+}
+
+/// What the CLI says of a failure curve that ended before its force fell
+/// below `failure.stop_fraction` of the peak (`end_over_peak`: the force at
+/// the end over the peak).
+/// `what` names the value: "the peak", "the ITS".
+pub fn lower_bound_words(end_over_peak: f64, what: &str) -> String {
+    format!(
+        "; NO drop below failure.stop_fraction of the peak before the curve ended (it ended at {end_over_peak:.2} of the peak): a later, higher peak is not ruled out, so {what} is a lower bound (from the largest force seen)"
+    )
 }
 
 /// Text table of an ensemble.
