@@ -118,6 +118,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out-its")]
         out: PathBuf,
+        /// Test this many specimens (seeds s, s+1, ...; EN 12697-23 tests a set)
+        /// and report the ITS statistics in ensemble.json (at least 2).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(2..=100_000))]
+        seeds: Option<u32>,
     },
     /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m) and this solver's head force for it (reference.json)
     Deck {
@@ -469,8 +473,25 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
     write_outputs(out, set, &files)
 }
 
-fn its_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
+fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
     let s = load(sc)?;
+    if let Some(n) = seeds {
+        let set = pipeline::output::ITS_ENSEMBLE_SET;
+        prepare_out(out, set, &with_provenance(&["ensemble.json"], set))?;
+        let bar = asphalt_dem::progress::bar(u64::from(n), "specimens");
+        let stats =
+            pipeline::ensemble::its_ensemble(&s, n as usize, |k| bar.set_position(k as u64))
+                .map_err(|e| its_located(sc, &s, e))?;
+        bar.finish_and_clear();
+        out!("{}", pipeline::output::ensemble_text(&stats));
+        let mut v = provenance_value(set, Some(&s));
+        v["its"] = serde_json::json!(s.its);
+        let files = vec![
+            ("ensemble.json".to_owned(), json(&stats)?.into_bytes()),
+            provenance_file(set, &v)?,
+        ];
+        return write_outputs(out, set, &files);
+    }
     let (_, names) = pipeline::output::set_names(false, true);
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     prepare_out(out, "its", &with_provenance(&names, "its"))?;
@@ -932,7 +953,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         } => calibrate_table2(&sc, all_readings, json),
         Command::Specimen { sc, out, modulus } => specimen(&sc, &out, modulus),
         Command::Marshall { sc, out, seeds } => marshall_run(&sc, &out, seeds),
-        Command::Its { sc, out } => its_run(&sc, &out),
+        Command::Its { sc, out, seeds } => its_run(&sc, &out, seeds),
         Command::Deck {
             engine,
             sc,

@@ -81,6 +81,101 @@ pub fn ensemble(
     // With failure: stability, flow, quotient, elements broken.
     let mut stage3: [Vec<f64>; 4] = Default::default();
     let mut drops = Vec::new();
+    let seeds = members(sc, n, |k, s| {
+        let o = simulate(s)?;
+        if let Some(f) = o.summary.force_at_3_8mm_kn {
+            f38.push(f);
+        }
+        slope.push(o.summary.stage2_slope_kn_per_mm);
+        angle.push(o.summary.tangent_angle_deg);
+        if let Some(f) = &o.summary.failure {
+            for (v, x) in stage3.iter_mut().zip([
+                f.stability_kn,
+                f.flow_mm,
+                f.quotient_kn_per_mm,
+                f64::from(f.broken_elements),
+            ]) {
+                v.push(x);
+            }
+            drops.push(f.post_peak_drop);
+        }
+        progress(k + 1);
+        Ok(())
+    })?;
+    let mut out = Vec::new();
+    // F(3.8 mm) only where every curve reaches 3.8 mm.
+    if f38.len() == n {
+        out.push(stat("force_at_3_8mm_kn", f38, &seeds));
+    }
+    out.push(stat("stage2_slope_kn_per_mm", slope, &seeds));
+    out.push(stat("tangent_angle_deg", angle, &seeds));
+    if stage3[0].len() == n {
+        let [a, b, c, d] = stage3;
+        for (name, v) in [
+            ("stability_kn", a),
+            ("flow_mm", b),
+            ("quotient_kn_per_mm", c),
+            ("broken_elements", d),
+        ] {
+            out.push(Stat {
+                post_peak_drop: Some(drops.clone()),
+                ..stat(name, v, &seeds)
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The indirect tensile test ([`super::simulate_its`]) on `n` specimens
+/// (seeds s, s+1, …; EN 12697-23 tests a set of specimens): the ITS, its peak
+/// force and the displacement at it, each member's `post_peak_drop`.
+///
+/// # Errors
+///
+/// `PipelineError` when failure is off, a member's run fails, or the seeds wrap.
+pub fn its_ensemble(
+    sc: &Scenario,
+    n: usize,
+    mut progress: impl FnMut(usize),
+) -> Result<Vec<Stat>, PipelineError> {
+    super::its_needs_failure(sc)?;
+    let mut v: [Vec<f64>; 3] = Default::default();
+    let mut drops = Vec::new();
+    let seeds = members(sc, n, |k, s| {
+        let (_, o) = super::simulate_its(s)?;
+        if let Some(i) = &o.summary.its {
+            for (v, x) in v
+                .iter_mut()
+                .zip([i.its_mpa, i.peak_force_kn, i.displacement_at_peak_mm])
+            {
+                v.push(x);
+            }
+            drops.push(i.post_peak_drop);
+        }
+        progress(k + 1);
+        Ok(())
+    })?;
+    let [a, b, c] = v;
+    Ok([
+        ("its_mpa", a),
+        ("peak_force_kn", b),
+        ("displacement_at_peak_mm", c),
+    ]
+    .into_iter()
+    .map(|(name, v)| Stat {
+        post_peak_drop: Some(drops.clone()),
+        ..stat(name, v, &seeds)
+    })
+    .collect())
+}
+
+/// Run `member(k, scenario)` for the seeds s, s+1, … of `n` members (an
+/// error names its seed); returns the seeds.
+fn members(
+    sc: &Scenario,
+    n: usize,
+    mut member: impl FnMut(usize, &Scenario) -> Result<(), PipelineError>,
+) -> Result<Vec<u64>, PipelineError> {
     let first = sc.specimen.seed;
     let seeds: Vec<u64> = match (n as u64)
         .checked_sub(1)
@@ -105,50 +200,12 @@ pub fn ensemble(
     for (k, &seed) in seeds.iter().enumerate() {
         let mut s = sc.clone();
         s.specimen.seed = seed;
-        let o = simulate(&s).map_err(|e| PipelineError::Member {
+        member(k, &s).map_err(|e| PipelineError::Member {
             seed,
             member: k + 1,
             of: n,
             source: Box::new(e),
         })?;
-        if let Some(f) = o.summary.force_at_3_8mm_kn {
-            f38.push(f);
-        }
-        slope.push(o.summary.stage2_slope_kn_per_mm);
-        angle.push(o.summary.tangent_angle_deg);
-        if let Some(f) = &o.summary.failure {
-            for (v, x) in stage3.iter_mut().zip([
-                f.stability_kn,
-                f.flow_mm,
-                f.quotient_kn_per_mm,
-                f64::from(f.broken_elements),
-            ]) {
-                v.push(x);
-            }
-            drops.push(f.post_peak_drop);
-        }
-        progress(k + 1);
     }
-    let mut out = Vec::new();
-    // F(3.8 mm) only where every curve reaches 3.8 mm.
-    if f38.len() == n {
-        out.push(stat("force_at_3_8mm_kn", f38, &seeds));
-    }
-    out.push(stat("stage2_slope_kn_per_mm", slope, &seeds));
-    out.push(stat("tangent_angle_deg", angle, &seeds));
-    if stage3[0].len() == n {
-        let [a, b, c, d] = stage3;
-        for (name, v) in [
-            ("stability_kn", a),
-            ("flow_mm", b),
-            ("quotient_kn_per_mm", c),
-            ("broken_elements", d),
-        ] {
-            out.push(Stat {
-                post_peak_drop: Some(drops.clone()),
-                ..stat(name, v, &seeds)
-            });
-        }
-    }
-    Ok(out)
+    Ok(seeds)
 }

@@ -325,14 +325,7 @@ pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
 ///
 /// `PipelineError` when failure is off (a linear model has no peak) or the run fails.
 pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError> {
-    if !sc.failure.enabled() {
-        return Err(MarshallError::from(crate::material::RangeError::choice(
-            "failure.law",
-            "none",
-            "brittle or linear_softening for the its command (a linear model has no peak)",
-        ))
-        .into());
-    }
+    its_needs_failure(sc)?;
     let mut s = sc.clone();
     s.marshall = sc.its.loading(&sc.marshall);
     s.matrix.temperature_c = sc.its.temperature_c;
@@ -355,6 +348,23 @@ pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError>
         post_peak_drop: drop,
     });
     Ok((s, o))
+}
+
+/// The indirect tensile test needs a failure law (a linear model has no peak).
+///
+/// # Errors
+///
+/// `PipelineError` naming `failure.law` when it is `none`.
+pub fn its_needs_failure(sc: &Scenario) -> Result<(), PipelineError> {
+    if sc.failure.enabled() {
+        return Ok(());
+    }
+    Err(MarshallError::from(crate::material::RangeError::choice(
+        "failure.law",
+        "none",
+        "brittle or linear_softening for the its command (a linear model has no peak)",
+    ))
+    .into())
 }
 
 /// Most iterations of [`calibrate_modulus_factor`].

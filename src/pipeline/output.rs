@@ -142,7 +142,7 @@ pub fn ensemble_text(st: &[Stat]) -> String {
             .collect();
         if !short.is_empty() {
             o.push_str(&format!(
-                "NOTE: seed(s) {}: NO drop below failure.stop_fraction of the peak before the curve ended: their stability is only the largest force seen (a lower bound) and their flow its displacement; the stability, flow and quotient statistics above include them\n",
+                "NOTE: seed(s) {}: NO drop below failure.stop_fraction of the peak before the curve ended: their peak values are only the largest force seen (lower bounds: stability, quotient, ITS) and its displacement (flow); the statistics above include them\n",
                 short.join(", ")
             ));
         }
@@ -358,6 +358,9 @@ fn frame_name(f: usize) -> String {
 
 /// The files of one Marshall run, in the order [`files`] returns them.
 pub const FILE_NAMES: [&str; 4] = ["curve.csv", "summary.json", "curve.svg", "displacement.vtk"];
+
+/// The `its --seeds N` output set: ensemble.json (and its provenance).
+pub const ITS_ENSEMBLE_SET: &str = "its-ensemble";
 
 /// The output set (its command name for [`crate::io::write_set`]) and its file
 /// names: one run, or `--seeds` (the ensemble).

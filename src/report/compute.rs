@@ -86,7 +86,8 @@ pub struct ReportData {
 /// (extension, issue 14).
 #[derive(Debug, Clone)]
 pub struct FailureSection {
-    /// Brittle, seed ensemble: stability, flow, quotient, broken elements.
+    /// Brittle, seed ensemble: stability, flow, quotient, broken elements
+    /// (`marshall --seeds`) and the ITS (`its --seeds`).
     pub ensemble: Vec<Stat>,
     /// Brittle, linear softening (canonical seed).
     pub marshall: Vec<FailureRun>,
@@ -165,18 +166,25 @@ fn failure_section(
         s
     };
     let brittle = with(crate::failure::Law::Brittle);
-    let ensemble = crate::pipeline::ensemble::ensemble(&brittle, ENSEMBLE_SEEDS, |_| {})?
-        .into_iter()
-        .filter(|s| {
-            [
-                "stability_kn",
-                "flow_mm",
-                "quotient_kn_per_mm",
-                "broken_elements",
-            ]
-            .contains(&s.name)
-        })
-        .collect();
+    let mut ensemble: Vec<Stat> =
+        crate::pipeline::ensemble::ensemble(&brittle, ENSEMBLE_SEEDS, |_| {})?
+            .into_iter()
+            .filter(|s| {
+                [
+                    "stability_kn",
+                    "flow_mm",
+                    "quotient_kn_per_mm",
+                    "broken_elements",
+                ]
+                .contains(&s.name)
+            })
+            .collect();
+    // The indirect tensile test of the same specimens (`its --seeds`).
+    ensemble.extend(
+        crate::pipeline::ensemble::its_ensemble(&brittle, ENSEMBLE_SEEDS, |_| {})?
+            .into_iter()
+            .filter(|s| s.name == "its_mpa"),
+    );
     let mut marshall = Vec::new();
     let mut crack_svg = String::new();
     let d = sc.specimen.diameter_mm * 1e-3;

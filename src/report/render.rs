@@ -712,7 +712,7 @@ fn failure(md: &mut String, d: &ReportData) {
     let _ = writeln!(md);
     let _ = writeln!(
         md,
-        "Brittle, {} seeds (specimen seeds {}–{}): mean ± sd (95 % interval of the mean).",
+        "Brittle, {} seeds (specimen seeds {}–{}; `marshall --seeds`, and `its --seeds` for its_mpa): mean ± sd (95 % interval of the mean).",
         fs.ensemble.first().map_or(0, |s| s.values.len()),
         d.scenario.specimen.seed,
         d.scenario.specimen.seed + fs.ensemble.first().map_or(1, |s| s.values.len() as u64) - 1
