@@ -58,7 +58,7 @@ fn damage_series_and_crack_pattern_parse_back() {
     let series = fail["broken_over_time"].as_array().unwrap();
     let broken_end = usize::try_from(fail["broken_elements"].as_u64().unwrap()).unwrap();
 
-    // damage_frames.csv: frame, curve_point, t_s, displacement_mm, force_kn, broken_elements.
+    // damage_frames.csv: frame, curve_point, t_s, displacement_mm, force_kn, broken_elements, peak_step.
     let index = std::fs::read_to_string(d.join("damage_frames.csv")).unwrap();
     let rows: Vec<Vec<f64>> = index
         .lines()
@@ -66,7 +66,13 @@ fn damage_series_and_crack_pattern_parse_back() {
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), series.len());
-    assert!(rows.len() >= 2 && rows.len() <= 21);
+    assert!(rows.len() >= 2 && rows.len() <= 23);
+    // One frame is the end of the peak's step (`peak_step` 1), with the
+    // summary's broken_at_peak and, here, the peak force itself.
+    let peak_rows: Vec<&Vec<f64>> = rows.iter().filter(|r| r[6] == 1.0).collect();
+    assert_eq!(peak_rows.len(), 1);
+    assert_eq!(peak_rows[0][5], fail["broken_at_peak"].as_f64().unwrap());
+    assert_eq!(peak_rows[0][4], fail["peak_force_kn"].as_f64().unwrap());
     // damage.vtk.series (ParaView's file-series meta file): each frame's
     // file with its time, the t_s of the index.
     let meta: serde_json::Value =

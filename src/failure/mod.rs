@@ -458,9 +458,12 @@ pub struct Trace {
     pub late_work: f64,
     /// Why the curve ended early, if it did (past `marshall.max_displacement_mm`).
     pub ended: Option<String>,
-    /// Snapshots for the ParaView series (at most [`FRAMES`] + 1, evenly
-    /// spaced in steps, the last one the end of the curve).
+    /// Snapshots for the ParaView series (at most [`FRAMES`] + 2: evenly
+    /// spaced in steps, the end of the peak's step, the end of the curve).
     pub frames: Vec<Snapshot>,
+    /// The frame at the end of the step that holds the curve's peak (after
+    /// that step's events).
+    pub peak_frame: Option<usize>,
 }
 
 /// Snapshots a run keeps for the damage series, besides the final state.

@@ -1478,6 +1478,9 @@ struct Damage {
     all_over: bool,
     /// The energy balance of time-dependent elements ([`Visco`]).
     visco: Option<Visco>,
+    /// The state at the end of the step that last raised the curve's
+    /// largest force (the peak's step), with that force.
+    peak_step: Option<(f64, crate::failure::Snapshot)>,
     trace: Trace,
 }
 
@@ -1549,6 +1552,7 @@ impl Damage {
             exact,
             all_over: fl.config.events == crate::failure::Events::AllOver,
             visco: None,
+            peak_step: None,
             trace,
         })
     }
@@ -1573,6 +1577,9 @@ impl Damage {
         u: &[f64],
     ) -> bool {
         let stop = n >= steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
+        if self.peak_step.as_ref().is_none_or(|(f, _)| peak > *f) {
+            self.peak_step = Some((peak, self.frame(points - 1, u)));
+        }
         if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
             self.snapshot(points - 1, u);
         }
@@ -1581,11 +1588,17 @@ impl Damage {
 
     /// A frame of the damage series: curve point `point`, state `u`.
     fn snapshot(&mut self, point: usize, u: &[f64]) {
-        self.trace.frames.push(crate::failure::Snapshot {
+        let f = self.frame(point, u);
+        self.trace.frames.push(f);
+    }
+
+    /// The state at curve point `point`, displacements `u`.
+    fn frame(&self, point: usize, u: &[f64]) -> crate::failure::Snapshot {
+        crate::failure::Snapshot {
             point,
             displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
             omega: self.omega(),
-        });
+        }
     }
 
     /// Balance the time-dependent elements' energy ([`Visco`]) from now on,
@@ -1699,6 +1712,14 @@ impl Damage {
                 fl.stone_modulus,
             )
         };
+        // The peak's step joins the series (in curve order) when no frame has it.
+        if let Some((_, f)) = self.peak_step.take() {
+            let at = self.trace.frames.partition_point(|g| g.point < f.point);
+            if self.trace.frames.get(at).is_none_or(|g| g.point != f.point) {
+                self.trace.frames.insert(at, f);
+            }
+            self.trace.peak_frame = Some(at);
+        }
         self.trace.omega = self.omega();
         self.trace.stage = self.stage;
         self.trace

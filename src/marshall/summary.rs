@@ -105,9 +105,9 @@ pub struct FailureSummary {
     /// Elements broken at the peak.
     pub broken_at_peak: u32,
     /// Elements broken over time: `[t_s, displacement_mm, broken]` at each
-    /// frame of the damage series (damage_frames.csv: at most
-    /// [`crate::failure::FRAMES`] + 1, evenly spaced in steps, the last the
-    /// end of the curve); curve.csv has the count at every curve point.
+    /// frame of the damage series (damage_frames.csv: evenly spaced in
+    /// steps, the end of the peak's step, the end of the curve); curve.csv
+    /// has the count at every curve point.
     pub broken_over_time: Vec<[f64; 3]>,
     /// Events (one element advanced one tooth each).
     pub events: usize,

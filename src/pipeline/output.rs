@@ -321,6 +321,7 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
             c.u[k] * 1e3,
             c.f_top[k] * 1e-3,
             f64::from(tr.broken[k]),
+            f64::from(u8::from(tr.peak_frame == Some(f))),
         ]);
     }
     files.push((
@@ -333,6 +334,7 @@ fn failure_files(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> Vec<
                 "displacement_mm",
                 "force_kn",
                 "broken_elements",
+                "peak_step",
             ],
             &rows,
         )
@@ -370,13 +372,14 @@ pub fn set_names(ensemble: bool, failure: bool) -> (&'static str, Vec<String>) {
     } else {
         let mut names: Vec<String> = FILE_NAMES.iter().map(|s| (*s).to_owned()).collect();
         if failure {
-            // Every name the set may hold (at most FRAMES + 1 frames).
+            // Every name the set may hold (at most FRAMES + 2 frames, and one
+            // closing snapshot of a curve that ended early).
             names.extend([
                 "crack.svg".to_owned(),
                 "damage_frames.csv".to_owned(),
                 SERIES_NAME.to_owned(),
             ]);
-            names.extend((0..=crate::failure::FRAMES + 1).map(frame_name));
+            names.extend((0..=crate::failure::FRAMES + 2).map(frame_name));
         }
         ("marshall", names)
     }
