@@ -459,7 +459,7 @@ pub fn ours_with(
     Ok((top, eq.u, secs))
 }
 
-/// What `deck` writes beside a deck (`reference.json`): this solver's answer
+/// What `deck` writes beside a deck (`reference-<engine>.json`): this solver's answer
 /// for the deck's load case, for a user who runs the engine by hand.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DeckReference {
@@ -481,7 +481,7 @@ pub struct DeckReference {
     pub tolerance_relative: f64,
 }
 
-/// The `reference.json` of a deck of `case`, `top` from [`ours`].
+/// The `reference-<engine>.json` of a deck of `case`, `top` from [`ours`].
 pub fn deck_reference(case: &LoadCase, top: f64, tolerance: f64) -> DeckReference {
     DeckReference {
         what: "this solver's geometrically nonlinear equilibrium of the deck's load case (upper-head nodes moved down by u_m, lower-head nodes held): the upper head's reaction along z, to compare with the engine's last ASPHALT_DEM_REACTION_TOP_Z line",

@@ -123,7 +123,7 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         seeds: Option<u32>,
     },
-    /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m) and this solver's head force for it (reference.json)
+    /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m) and this solver's head force for it (reference-<engine>.json)
     Deck {
         /// The engine.
         #[arg(value_enum)]
@@ -133,7 +133,7 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/deck")]
         out: PathBuf,
-        /// Write no reference.json (this solver's head force for the deck's
+        /// Write no reference-<engine>.json (this solver's head force for the deck's
         /// load case, one geometrically nonlinear solve of the network): for a
         /// network handed to the engine because it is too large to solve here.
         #[arg(long)]
@@ -572,19 +572,38 @@ fn located(sc: &ScenarioArgs, s: &Scenario, e: pipeline::PipelineError) -> Failu
 /// `its` section puts in place (the strips' width, the rate, the test
 /// temperature) is blamed on the `its` key that gave it.
 fn its_located(sc: &ScenarioArgs, s: &Scenario, e: pipeline::PipelineError) -> Failure {
+    located(sc, s, its_keys(e))
+}
+
+/// `e` with the keys the its section puts in place named as its keys (an
+/// ensemble member's error too).
+fn its_keys(e: pipeline::PipelineError) -> pipeline::PipelineError {
     use asphalt_dem::pipeline::PipelineError;
-    let PipelineError::Marshall(marshall::MarshallError::Range(mut r)) = e else {
-        return located(sc, s, e);
-    };
-    if let Some(its_key) = match r.field.as_str() {
-        "marshall.strip_width_mm" => Some("its.strip_width_mm"),
-        "marshall.rate_mm_per_min" => Some("its.rate_mm_per_min"),
-        "matrix.temperature_c" => Some("its.temperature_c"),
-        _ => None,
-    } {
-        r.field = its_key.to_owned();
+    match e {
+        PipelineError::Member {
+            seed,
+            member,
+            of,
+            source,
+        } => PipelineError::Member {
+            seed,
+            member,
+            of,
+            source: Box::new(its_keys(*source)),
+        },
+        PipelineError::Marshall(marshall::MarshallError::Range(mut r)) => {
+            if let Some(its_key) = match r.field.as_str() {
+                "marshall.strip_width_mm" => Some("its.strip_width_mm"),
+                "marshall.rate_mm_per_min" => Some("its.rate_mm_per_min"),
+                "matrix.temperature_c" => Some("its.temperature_c"),
+                _ => None,
+            } {
+                r.field = its_key.to_owned();
+            }
+            PipelineError::Marshall(r.into())
+        }
+        other => other,
     }
-    located(sc, s, PipelineError::Marshall(r.into()))
 }
 
 fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Result<(), Failure> {
@@ -601,17 +620,28 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Resul
             cc::YADE_TOL,
         ),
     };
+    // Per engine: the two decks share the default folder.
+    let reference_name = format!("reference-{}.json", &command["deck-".len()..]);
     let mut all = names.to_vec();
     if reference {
-        all.push("reference.json");
+        all.push(&reference_name);
     }
     prepare_out(out, command, &with_provenance(&all, command))?;
     let case = cc::default_case(&s)
         .map_err(|e| with_origin(sc, &s, e.is_input(), e.field(), e.to_string()))?;
     let reference = if reference {
-        let (top, _, _) = cc::ours(&case)?;
+        pipeline::check_memory(&s, pipeline::Stage::Marshall).map_err(|e| {
+            with_origin(
+                sc,
+                &s,
+                true,
+                Some(&e.key),
+                format!("{e}; or write the deck alone: --no-reference"),
+            )
+        })?;
+        let (top, _, _) = cc::ours_with(&case, &s.solver)?;
         outln!(
-            "reference (this solver, geometrically nonlinear): ASPHALT_DEM_REACTION_TOP_Z = {top} N at u = {} m; the engine's last such line should agree to {} relative (reference.json)",
+            "reference (this solver, geometrically nonlinear): ASPHALT_DEM_REACTION_TOP_Z = {top} N at u = {} m; the engine's last such line should agree to {} relative ({reference_name})",
             asphalt_dem::numfmt::fmt_num(case.u),
             asphalt_dem::numfmt::fmt_num(tolerance)
         );
@@ -642,7 +672,7 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Resul
         ],
     };
     if let Some(r) = reference {
-        files.push(("reference.json".to_owned(), json(&r)?.into_bytes()));
+        files.push((reference_name.clone(), json(&r)?.into_bytes()));
     }
     files.push(provenance(command, Some(&s))?);
     write_outputs(out, command, &files)
@@ -837,14 +867,10 @@ fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
             cases.display()
         )));
     }
+    // errata.md is included, crosscheck-curve.json drawn (a figure); the
+    // other results files are optional (their sections say when absent).
     let docs = cases.parent().unwrap_or(Path::new(".")).join("docs");
-    for name in [
-        "errata.md",
-        "crosscheck.json",
-        "graded.json",
-        "crosscheck-curve.json",
-        "crosscheck-heads.json",
-    ] {
+    for name in ["errata.md", "crosscheck-curve.json"] {
         if !docs.join(name).is_file() {
             return Err(Failure::Input(format!(
                 "{}: missing (the report includes it); {hint}",

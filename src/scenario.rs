@@ -631,8 +631,10 @@ fn duplicate_words(text: &str, message: &str) -> Option<String> {
     };
     parts.push(key);
     let lines = duplicate_lines(text, &parts);
+    // Not found as block-style entries (flow style, or another key's): the
+    // parser's own message.
     let times = match lines.as_slice() {
-        [] | [_] => "more than once".to_owned(),
+        [] | [_] => return None,
         [a, b] => format!("twice (lines {a} and {b})"),
         [rest @ .., last] => format!(
             "{} times (lines {} and {last})",
@@ -662,7 +664,20 @@ fn duplicate_lines(text: &str, parts: &[&str]) -> Vec<usize> {
     let key = parts.last().copied().unwrap_or_default();
     let lines: Vec<&str> = text.lines().collect();
     let indent = |l: &str| l.len() - l.trim_start().len();
-    let d = indent(lines[first - 1]);
+    let entry = |l: &str| {
+        l.trim_start()
+            .strip_prefix(key)
+            .is_some_and(|r| r.trim_start().starts_with(':'))
+    };
+    // Only a block-style entry (`key:` first on its line) has siblings to find.
+    let Some(&head) = first
+        .checked_sub(1)
+        .and_then(|k| lines.get(k))
+        .filter(|l| entry(l))
+    else {
+        return Vec::new();
+    };
+    let d = indent(head);
     let mut found = vec![first];
     for (i, l) in lines.iter().enumerate().skip(first) {
         let body = l.trim_start();
@@ -672,11 +687,7 @@ fn duplicate_lines(text: &str, parts: &[&str]) -> Vec<usize> {
         if indent(l) < d {
             break;
         }
-        if indent(l) == d
-            && body
-                .strip_prefix(key)
-                .is_some_and(|r| r.trim_start().starts_with(':'))
-        {
+        if indent(l) == d && entry(l) {
             found.push(i + 1);
         }
     }
@@ -1073,6 +1084,18 @@ mod tests {
             e.contains("the key `name` is given 3 times (lines 1, 2 and 3)"),
             "{e}"
         );
+        // Flow style, or a later key of the same name elsewhere: the parser's
+        // own message (it names a line), never a wrong pair of lines.
+        let e =
+            super::Scenario::from_yaml("dup.yaml", "specimen: {seed: 1, seed: 2}\nseed: 3\n", &[])
+                .unwrap_err()
+                .to_string();
+        assert!(e.contains("duplicate entry with key"), "{e}");
+        let text = "specimen:\n  seed: 1\n  seed: 2\nmarshall:\n  seed: 3\n";
+        let e = super::Scenario::from_yaml("dup.yaml", text, &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("is given twice (lines 2 and 3)"), "{e}");
     }
 
     #[test]

@@ -144,7 +144,8 @@ fn a_deck_carries_this_solvers_answer_for_its_load_case() {
     let (code, out, err) = run(&["deck", "yade", "--out", d.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("reference.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(d.join("reference-yade.json")).unwrap())
+            .unwrap();
     let f = r["reaction_top_z_n"].as_f64().unwrap();
     // The canonical deck's head force (docs/crosscheck.md: 3.07330424862539 N,
     // LAMMPS 3.0733042486238107), to the solver's tolerance across CPUs.
@@ -153,6 +154,10 @@ fn a_deck_carries_this_solvers_answer_for_its_load_case() {
     assert_eq!(r["engine_line"], "ASPHALT_DEM_REACTION_TOP_Z");
     assert_eq!(r["tolerance_relative"].as_f64(), Some(1e-5));
     assert!(out.contains("reference (this solver"), "{out}");
+    // The two decks share the default folder: each its own reference file.
+    let (code, _, err) = run(&["deck", "lammps", "--out", d.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(d.join("reference-lammps.json").exists() && d.join("reference-yade.json").exists());
     std::fs::remove_dir_all(&d).unwrap();
     // --no-reference: the deck alone.
     let (code, out, err) = run(&[
@@ -163,7 +168,7 @@ fn a_deck_carries_this_solvers_answer_for_its_load_case() {
         d.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(!d.join("reference.json").exists());
+    assert!(!d.join("reference-lammps.json").exists());
     assert!(!out.contains("reference (this solver"), "{out}");
     assert!(d.join("in.network").exists());
     std::fs::remove_dir_all(&d).unwrap();

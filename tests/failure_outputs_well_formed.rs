@@ -66,7 +66,7 @@ fn damage_series_and_crack_pattern_parse_back() {
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), series.len());
-    assert!(rows.len() >= 2 && rows.len() <= 23);
+    assert!(rows.len() >= 2 && rows.len() <= 22);
     // One frame is the end of the peak's step (`peak_step` 1), with the
     // summary's broken_at_peak and, here, the peak force itself.
     let peak_rows: Vec<&Vec<f64>> = rows.iter().filter(|r| r[6] == 1.0).collect();

@@ -408,7 +408,10 @@ fn check_other_sets(dir: &Path, command: &str, names: &[&str]) -> Result<(), IoE
         .filter_map(Result::ok)
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .filter(|n| {
-            n.starts_with('.') && n.ends_with(".manifest.json") && *n != manifest_name(command)
+            n.starts_with('.')
+                && ((n.ends_with(".manifest.json") && *n != manifest_name(command))
+                    // A set being written (or interrupted) holds its files too.
+                    || (n.ends_with(".journal") && *n != journal_name(command)))
         })
         .collect();
     manifests.sort();

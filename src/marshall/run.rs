@@ -1578,7 +1578,22 @@ impl Damage {
     ) -> bool {
         let stop = n >= steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
         if self.peak_step.as_ref().is_none_or(|(f, _)| peak > *f) {
-            self.peak_step = Some((peak, self.frame(points - 1, u)));
+            // Overwritten in place at each rising step (one buffer, not one a step).
+            let mut f = self.peak_step.take().map_or_else(
+                || crate::failure::Snapshot {
+                    point: 0,
+                    displacement: Vec::new(),
+                    omega: Vec::new(),
+                },
+                |(_, f)| f,
+            );
+            f.point = points - 1;
+            f.displacement.clear();
+            f.displacement
+                .extend(u.chunks(3).map(|c| [c[0], c[1], c[2]]));
+            f.omega.clear();
+            f.omega.extend(self.s.iter().map(|s| 1.0 - s));
+            self.peak_step = Some((peak, f));
         }
         if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
             self.snapshot(points - 1, u);
@@ -1588,17 +1603,11 @@ impl Damage {
 
     /// A frame of the damage series: curve point `point`, state `u`.
     fn snapshot(&mut self, point: usize, u: &[f64]) {
-        let f = self.frame(point, u);
-        self.trace.frames.push(f);
-    }
-
-    /// The state at curve point `point`, displacements `u`.
-    fn frame(&self, point: usize, u: &[f64]) -> crate::failure::Snapshot {
-        crate::failure::Snapshot {
+        self.trace.frames.push(crate::failure::Snapshot {
             point,
             displacement: u.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
             omega: self.omega(),
-        }
+        });
     }
 
     /// Balance the time-dependent elements' energy ([`Visco`]) from now on,

@@ -73,17 +73,19 @@ pub fn fill_note(sc: &Scenario, network: &crate::network::Network) -> Option<Str
         / cyl.volume();
     let f = crate::specimen::sieve::fill(cyl, &network.nodes, &network.radii);
     let miss = |v: f64| v / target - 1.0;
-    if miss(f.inside).abs() <= FILL_NOTE_RELATIVE && miss(whole).abs() <= FILL_NOTE_RELATIVE {
+    if miss(f.inside).abs() <= FILL_NOTE_RELATIVE {
         return None;
     }
+    // The fill is the whole spheres less their parts outside the mould, so
+    // at least one of the two reasons below holds.
     let mut why = Vec::new();
-    if miss(whole).abs() > FILL_NOTE_RELATIVE {
+    if miss(whole) != 0.0 {
         why.push(format!(
             "the drawn particles hold {whole:.4} as whole spheres ({:+.1} %): each size fraction ends at the whole particle nearest its share, so a fraction of few large stones misses it (a larger mould or a smaller largest sieve gives more particles a fraction)",
             100.0 * miss(whole)
         ));
     }
-    if f.crossing > 0 && (whole - f.inside).abs() > FILL_NOTE_RELATIVE * target {
+    if f.crossing > 0 {
         why.push(format!(
             "{} particles cross the mould (specimen.containment: centres) and their parts outside it are not counted ({:.4} of the mould; containment: whole keeps every particle inside)",
             f.crossing,

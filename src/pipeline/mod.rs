@@ -202,6 +202,21 @@ pub fn memory_needs(sc: &Scenario, stage: Stage) -> Vec<Need> {
             what: "the force-displacement curve and its outputs",
             advice: "fewer steps",
         });
+        if sc.failure.enabled() {
+            // The damage series: up to FRAMES + 2 frames and the peak step's
+            // buffer, each the node displacements and every element's ω
+            // (about 5 elements a node).
+            needs.push(Need {
+                key: "failure.law".into(),
+                value: serde_yaml::to_string(&sc.failure.law)
+                    .unwrap_or_default()
+                    .trim()
+                    .to_owned(),
+                bytes: (crate::failure::FRAMES + 3) as f64 * (3.0 + 5.0) * 8.0 * n,
+                what: "the damage series (damage_*.vtk frames)",
+                advice: "a smaller specimen",
+            });
+        }
     }
     needs
 }

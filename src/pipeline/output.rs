@@ -91,7 +91,7 @@ pub fn step_note(sc: &Scenario, o: &Outcome) -> Option<String> {
         time_dependent || sc.failure.stone_contact || m.boundary == Boundary::RigidHeads;
     let du = m.max_displacement_mm / m.steps as f64;
     let k = (f.flow_mm / du).round();
-    if !at_step_ends || k.is_nan() || k >= STEP_NOTE_MIN as f64 {
+    if !at_step_ends || k.is_nan() || k > STEP_NOTE_MIN as f64 {
         return None;
     }
     Some(format!(
@@ -372,8 +372,9 @@ pub fn set_names(ensemble: bool, failure: bool) -> (&'static str, Vec<String>) {
     } else {
         let mut names: Vec<String> = FILE_NAMES.iter().map(|s| (*s).to_owned()).collect();
         if failure {
-            // Every name the set may hold (at most FRAMES + 2 frames, and one
-            // closing snapshot of a curve that ended early).
+            // Every name the set may hold (at most FRAMES + 2 frames: the
+            // evenly spaced ones with the end of the curve, and the peak's
+            // step), and one to spare.
             names.extend([
                 "crack.svg".to_owned(),
                 "damage_frames.csv".to_owned(),
