@@ -286,6 +286,14 @@ fn a_failure_run_leads_with_stability_and_notes_an_early_peak() {
         out.contains("NOTE: the peak came at step 6 of marshall.steps = 190"),
         "{out}"
     );
+    // curve.svg marks the peak, not the paper's 9.5 kN point (which would
+    // squash a curve that peaks at 0.25 kN).
+    let svg = std::fs::read_to_string(d.join("curve.svg")).unwrap();
+    assert!(
+        svg.contains("peak: stability 0.2489 kN, at 0.120 mm"),
+        "{svg}"
+    );
+    assert!(!svg.contains("physical test"), "{svg}");
     // Rate-independent elements on bands: the step is cut at each event, no note.
     args.extend(["--set", "marshall.modulus=table2"]);
     let (code, out, err) = run(&args);

@@ -191,8 +191,41 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
         name: format!("DE model, {}", sc.film_thickness_um()) + " um film",
         points: c.points_mm_kn(),
     }];
-    // The indirect tensile test has no paper point to show.
-    let physical = physical_marker(sc);
+    // The indirect tensile test has no paper point to show. A curve with
+    // failure marks its own peak, a vertical line at the flow up to the
+    // stability's force, and leaves out the paper's 9.5 kN at 3.8 mm (a force
+    // at the physical test's flow limit, which would squash a curve that
+    // peaks near 1 kN; the report compares the two); a point the user set
+    // stays.
+    let mut series = series;
+    let mut physical = physical_marker(sc);
+    if let Some(f) = &o.summary.failure {
+        if physical.as_deref() == Some(PAPER_POINT_LABEL) {
+            physical = None;
+        }
+        series.push(io::svg::Series {
+            name: format!(
+                "peak: {} {:.4} kN, at {:.3} mm{}",
+                if o.summary.its.is_some() {
+                    "force"
+                } else {
+                    "stability"
+                },
+                if o.summary.its.is_some() {
+                    f.peak_force_kn
+                } else {
+                    f.stability_kn
+                },
+                f.flow_mm,
+                if f.post_peak_drop {
+                    ""
+                } else {
+                    " (a lower bound)"
+                }
+            ),
+            points: vec![(f.flow_mm, 0.0), (f.flow_mm, f.peak_force_kn)],
+        });
+    }
     let chart = if o.summary.its.is_some() {
         io::svg::Chart {
             title: "Indirect tensile test (EN 12697-23): force vs strip displacement".into(),
@@ -261,8 +294,11 @@ pub fn physical_marker(sc: &Scenario) -> Option<String> {
         && sc.matrix.binder == paper.matrix.binder
         && sc.matrix.temperature_c == paper.matrix.temperature_c
         && sc.marshall.rate_mm_per_min == paper.marshall.rate_mm_per_min;
-    same_mix.then(|| "physical test (paper, 9.5 kN at 3.8 mm)".into())
+    same_mix.then(|| PAPER_POINT_LABEL.into())
 }
+
+/// curve.svg's label of the paper's physical test point (§6).
+const PAPER_POINT_LABEL: &str = "physical test (paper, 9.5 kN at 3.8 mm)";
 
 /// The crack pattern (crack.svg) of a run with failure.
 pub fn crack_svg(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> String {
