@@ -456,21 +456,26 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
         None => {
             let o = pipeline::simulate(&s).map_err(|e| located(sc, &s, e))?;
             out!("{}", pipeline::output::summary_text(&o));
-            for note in [
-                pipeline::output::step_note(&s, &o),
-                pipeline::graded::fill_note(&s, &o.built.network),
-            ]
-            .into_iter()
-            .flatten()
-            {
-                outln!("{note}");
-            }
+            print_notes(&s, &o);
             let mut files = pipeline::output::files(&s, &o)?;
             files.push(provenance(set, Some(&s))?);
             files
         }
     };
     write_outputs(out, set, &files)
+}
+
+/// The NOTE lines of a run (`as_run`: the scenario the test ran).
+fn print_notes(as_run: &Scenario, o: &marshall::Outcome) {
+    for note in [
+        pipeline::output::step_note(as_run, o),
+        pipeline::graded::fill_note(as_run, &o.built.network),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        outln!("{note}");
+    }
 }
 
 fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
@@ -520,15 +525,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Fail
             }
         );
     }
-    for note in [
-        pipeline::output::step_note(&run, &o),
-        pipeline::graded::fill_note(&s, &o.built.network),
-    ]
-    .into_iter()
-    .flatten()
-    {
-        outln!("{note}");
-    }
+    print_notes(&run, &o);
     let mut files = pipeline::output::files(&run, &o)?;
     // The scenario as given (it re-runs the same test) and what the test
     // put in place of its keys: the its section, defaults included, the

@@ -13,16 +13,7 @@
 //! ```
 mod common;
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(common::bin()).args(args).output().unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+use common::run_cli as run;
 
 fn tmpdir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("asphalt-dem-notes-{name}-{}", std::process::id()));
@@ -210,28 +201,13 @@ fn the_papers_physical_point_is_drawn_for_the_papers_mix_only() {
     );
 }
 
-/// A small specimen with brittle failure (both tests run in well under a second).
-const SMALL_BRITTLE: [&str; 12] = [
-    "--set",
-    "specimen.particles=200",
-    "--set",
-    "specimen.diameter_mm=50",
-    "--set",
-    "specimen.height_mm=30",
-    "--set",
-    "network.target_elements=950",
-    "--set",
-    "marshall.band_mm=5",
-    "--set",
-    "failure.law=brittle",
-];
-
 #[test]
 fn its_into_a_marshall_folder_is_refused_before_any_work() {
     let d = tmpdir("shared");
     let dir = d.to_str().unwrap();
     let mut args = vec!["marshall"];
-    args.extend(SMALL_BRITTLE);
+    let small = common::small_failure_args();
+    args.extend(small.iter().map(String::as_str));
     args.extend(["--out", dir]);
     let (code, _, err) = run(&args);
     assert_eq!(code, 0, "{err}");
@@ -273,7 +249,8 @@ fn a_failure_run_leads_with_stability_and_notes_an_early_peak() {
     let d = tmpdir("step");
     let dir = d.to_str().unwrap();
     let mut args = vec!["marshall"];
-    args.extend(SMALL_BRITTLE);
+    let small = common::small_failure_args();
+    args.extend(small.iter().map(String::as_str));
     args.extend(["--out", dir]);
     let (code, out, err) = run(&args);
     assert_eq!(code, 0, "{err}");

@@ -13,25 +13,10 @@ mod common;
 
 use std::process::Command;
 
-const SMALL_BRITTLE: [&str; 12] = [
-    "--set",
-    "specimen.particles=200",
-    "--set",
-    "specimen.diameter_mm=50",
-    "--set",
-    "specimen.height_mm=30",
-    "--set",
-    "network.target_elements=950",
-    "--set",
-    "marshall.band_mm=5",
-    "--set",
-    "failure.law=brittle",
-];
-
 fn its(extra: &[&str], out: &std::path::Path) -> (i32, String, String) {
     let o = Command::new(common::bin())
         .arg("its")
-        .args(SMALL_BRITTLE)
+        .args(common::small_failure_args())
         .args(extra)
         .args(["--out", out.to_str().unwrap()])
         .output()

@@ -361,6 +361,27 @@ pub fn small_failure_sets(extra: &[&str]) -> Vec<String> {
     .collect()
 }
 
+/// [`small_failure_sets`] as command-line arguments (`--set K=V` …).
+pub fn small_failure_args() -> Vec<String> {
+    small_failure_sets(&[])
+        .into_iter()
+        .flat_map(|s| ["--set".to_owned(), s])
+        .collect()
+}
+
+/// Run the CLI with `args`: exit code, stdout, stderr.
+pub fn run_cli<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> (i32, String, String) {
+    let o = std::process::Command::new(bin())
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
 /// The elements of a failure curve's events, in their order (empty without failure).
 pub fn event_elements(c: &asphalt_dem::marshall::run::Curve) -> Vec<u32> {
     c.failure
