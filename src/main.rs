@@ -235,7 +235,7 @@ classify! {
     asphalt_dem::budget::BudgetError => |_| true,
     marshall::MarshallError => |e| e.is_input(),
     cc::CrossError => |e| e.is_input(),
-    asphalt_dem::report::ReportError => |_| false,
+    asphalt_dem::report::ReportError => |e| e.is_input(),
 }
 
 /// A command's output files, prepared in memory.
@@ -397,7 +397,7 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
             a.particles_crossing_mould,
             a.largest_protrusion_mm
         );
-        if let Some(note) = pipeline::graded::fill_note(&s, &built.network) {
+        if let Some(note) = pipeline::graded::fill_note(&s, &built) {
             outln!("{note}");
         }
         if let Some(v) = &r.volumetrics {
@@ -469,7 +469,7 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
 fn print_notes(as_run: &Scenario, o: &marshall::Outcome) {
     for note in [
         pipeline::output::step_note(as_run, o),
-        pipeline::graded::fill_note(as_run, &o.built.network),
+        pipeline::graded::fill_note(as_run, &o.built),
     ]
     .into_iter()
     .flatten()
@@ -852,29 +852,6 @@ fn crosscheck_curve(
 }
 
 fn report(out: &Path, cases: &Path) -> Result<(), Failure> {
-    // The report is of the source tree: its cases and the docs files it includes.
-    let hint = "the report regenerates docs/verification from the source tree: run it from the repository root, or give --cases <repository>/verification";
-    let has_case = std::fs::read_dir(cases).is_ok_and(|rd| {
-        rd.filter_map(Result::ok)
-            .any(|e| e.path().extension().is_some_and(|x| x == "yaml"))
-    });
-    if !has_case {
-        return Err(Failure::Input(format!(
-            "--cases {}: no verification case (*.yaml) there; {hint}",
-            cases.display()
-        )));
-    }
-    // errata.md is included, crosscheck-curve.json drawn (a figure); the
-    // other results files are optional (their sections say when absent).
-    let docs = cases.parent().unwrap_or(Path::new(".")).join("docs");
-    for name in ["errata.md", "crosscheck-curve.json"] {
-        if !docs.join(name).is_file() {
-            return Err(Failure::Input(format!(
-                "{}: missing (the report includes it); {hint}",
-                docs.join(name).display()
-            )));
-        }
-    }
     prepare_out(out, "report", asphalt_dem::report::FILE_NAMES)?;
     let files = asphalt_dem::report::build(cases)?;
     write_outputs(out, "report", &files)
@@ -928,7 +905,7 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
         st.coordination_min,
         st.coordination_max
     );
-    if let Some(note) = pipeline::graded::fill_note(&s, &built.network) {
+    if let Some(note) = pipeline::graded::fill_note(&s, &built) {
         outln!("# {note}");
     }
     // The extension sections the resolved scenario leaves out (failure

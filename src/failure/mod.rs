@@ -470,7 +470,7 @@ pub struct Trace {
 pub const FRAMES: usize = 20;
 
 /// The state at one curve point.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Snapshot {
     /// Curve point index.
     pub point: usize,

@@ -1579,14 +1579,7 @@ impl Damage {
         let stop = n >= steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
         if self.peak_step.as_ref().is_none_or(|(f, _)| peak > *f) {
             // Overwritten in place at each rising step (one buffer, not one a step).
-            let mut f = self.peak_step.take().map_or_else(
-                || crate::failure::Snapshot {
-                    point: 0,
-                    displacement: Vec::new(),
-                    omega: Vec::new(),
-                },
-                |(_, f)| f,
-            );
+            let mut f = self.peak_step.take().unwrap_or_default().1;
             f.point = points - 1;
             f.displacement.clear();
             f.displacement

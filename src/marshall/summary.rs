@@ -52,7 +52,7 @@ pub struct Conditions {
     pub rate_mm_per_min: f64,
     /// Specimen diameter and height, mm.
     pub specimen_mm: [f64; 2],
-    /// Particles and connection elements of the network.
+    /// Particles (nodes of the network).
     pub particles: usize,
     /// Connection elements.
     pub elements: usize,
@@ -60,7 +60,7 @@ pub struct Conditions {
     pub boundary: super::Boundary,
     /// The matrix modulus source (`marshall.modulus`).
     pub modulus: super::ModulusSource,
-    /// Equal load steps to `marshall.max_displacement_mm`, and that displacement, mm.
+    /// `marshall.steps`: equal load steps to `marshall.max_displacement_mm`.
     pub steps: usize,
     /// `marshall.max_displacement_mm`.
     pub max_displacement_mm: f64,

@@ -56,22 +56,15 @@ pub const FILL_NOTE_RELATIVE: f64 = 0.01;
 /// [`FILL_NOTE_RELATIVE`] (relative) away from its target, with the reasons
 /// that apply; `None` otherwise and for the other packings (the paper's
 /// counts particles, a file's is as given).
-pub fn fill_note(sc: &Scenario, network: &crate::network::Network) -> Option<String> {
+pub fn fill_note(sc: &Scenario, built: &Built) -> Option<String> {
     if sc.specimen.packing != Packing::Polydisperse {
         return None;
     }
-    let cyl = crate::specimen::Cylinder {
-        radius: 0.5e-3 * sc.specimen.diameter_mm,
-        height: 1e-3 * sc.specimen.height_mm,
-    };
     let target = sc.specimen.target_volume_fraction;
-    let whole: f64 = network
-        .radii
-        .iter()
-        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
-        .sum::<f64>()
-        / cyl.volume();
-    let f = crate::specimen::sieve::fill(cyl, &network.nodes, &network.radii);
+    // Whole spheres over the cylinder (the specimen's, as the network's stats keep it).
+    let whole = built.stats.volume_fraction;
+    let net = &built.network;
+    let f = crate::specimen::sieve::fill(sc.specimen.cylinder(), &net.nodes, &net.radii);
     let miss = |v: f64| v / target - 1.0;
     if miss(f.inside).abs() <= FILL_NOTE_RELATIVE {
         return None;

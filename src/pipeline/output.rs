@@ -187,35 +187,23 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
     }
     let csv = io::csv::table(&header, &rows);
     let summary = serde_json::to_string_pretty(&o.summary).unwrap_or_default();
-    let series = vec![io::svg::Series {
+    let mut series = vec![io::svg::Series {
         name: format!("DE model, {}", sc.film_thickness_um()) + " um film",
         points: c.points_mm_kn(),
     }];
     // The indirect tensile test has no paper point to show. A curve with
-    // failure marks its own peak, a vertical line at the flow up to the
-    // stability's force, and leaves out the paper's 9.5 kN at 3.8 mm (a force
-    // at the physical test's flow limit, which would squash a curve that
-    // peaks near 1 kN; the report compares the two); a point the user set
-    // stays.
-    let mut series = series;
-    let mut physical = physical_marker(sc);
+    // failure marks its own peak: a vertical line at the flow up to the
+    // stability's force.
+    let physical = physical_marker(sc);
     if let Some(f) = &o.summary.failure {
-        if physical.as_deref() == Some(PAPER_POINT_LABEL) {
-            physical = None;
-        }
+        let (what, force) = if o.summary.its.is_some() {
+            ("force", f.peak_force_kn)
+        } else {
+            ("stability", f.stability_kn)
+        };
         series.push(io::svg::Series {
             name: format!(
-                "peak: {} {:.4} kN, at {:.3} mm{}",
-                if o.summary.its.is_some() {
-                    "force"
-                } else {
-                    "stability"
-                },
-                if o.summary.its.is_some() {
-                    f.peak_force_kn
-                } else {
-                    f.stability_kn
-                },
+                "peak: {what} {force:.4} kN, at {:.3} mm{}",
                 f.flow_mm,
                 if f.post_peak_drop {
                     ""
@@ -274,7 +262,9 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
 /// point the user set (`marshall.physical_point` not the paper's) is theirs;
 /// the paper's (§6: 9.5 kN at 3.8 mm) is drawn only for the paper's mix and
 /// test conditions — its sieve curve, binder, temperature and rate — since it
-/// is a measurement of that mix, not a reference for another.
+/// is a measurement of that mix, not a reference for another, and not with
+/// failure on (a force at the physical test's flow limit, it would squash a
+/// curve that peaks near 1 kN; the report compares the two).
 #[allow(
     clippy::float_cmp,
     reason = "a value is the paper's only when it is the canonical scenario's exactly"
@@ -289,16 +279,14 @@ pub fn physical_marker(sc: &Scenario) -> Option<String> {
             crate::numfmt::fmt_num(p[0])
         ));
     }
-    let same_mix = sc.gradation.sieves_mm == paper.gradation.sieves_mm
+    let same_mix = !sc.failure.enabled()
+        && sc.gradation.sieves_mm == paper.gradation.sieves_mm
         && sc.gradation.passing_percent == paper.gradation.passing_percent
         && sc.matrix.binder == paper.matrix.binder
         && sc.matrix.temperature_c == paper.matrix.temperature_c
         && sc.marshall.rate_mm_per_min == paper.marshall.rate_mm_per_min;
-    same_mix.then(|| PAPER_POINT_LABEL.into())
+    same_mix.then(|| "physical test (paper, 9.5 kN at 3.8 mm)".into())
 }
-
-/// curve.svg's label of the paper's physical test point (§6).
-const PAPER_POINT_LABEL: &str = "physical test (paper, 9.5 kN at 3.8 mm)";
 
 /// The crack pattern (crack.svg) of a run with failure.
 pub fn crack_svg(sc: &Scenario, o: &Outcome, tr: &crate::failure::Trace) -> String {

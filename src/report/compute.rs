@@ -332,7 +332,7 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
             summary: o.summary,
         });
     }
-    let docs = cases_dir.parent().unwrap_or(Path::new(".")).join("docs");
+    let docs = super::docs_dir(cases_dir);
     let errata_path = docs.join("errata.md");
     let errata = std::fs::read_to_string(&errata_path).map_err(|source| ReportError::Read {
         path: "docs/errata.md".into(),

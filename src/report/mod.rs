@@ -49,6 +49,56 @@ pub enum ReportError {
         /// The cause.
         source: serde_json::Error,
     },
+    /// What the report is made from is not there (a user's input error:
+    /// the command was run outside the source tree).
+    #[error(
+        "{0}; the report regenerates docs/verification from the source tree: run it from the repository root, or give --cases <repository>/verification"
+    )]
+    Sources(String),
+}
+
+impl ReportError {
+    /// Is this the user's input (exit code 2) rather than a failure of the code?
+    pub fn is_input(&self) -> bool {
+        matches!(self, ReportError::Sources(_))
+    }
+}
+
+/// The docs folder the report reads (docs/errata.md and the results files):
+/// beside the cases folder, whose parent is the repository root.
+pub fn docs_dir(cases_dir: &Path) -> std::path::PathBuf {
+    cases_dir.parent().unwrap_or(Path::new(".")).join("docs")
+}
+
+/// Check that the report's sources are there: at least one case
+/// (`*.yaml`), docs/errata.md (included) and docs/crosscheck-curve.json (a
+/// figure draws it); the other results files are optional (their sections
+/// say when absent).
+///
+/// # Errors
+///
+/// [`ReportError::Sources`] naming what is missing.
+pub fn check_sources(cases_dir: &Path) -> Result<(), ReportError> {
+    let has_case = std::fs::read_dir(cases_dir).is_ok_and(|rd| {
+        rd.filter_map(Result::ok)
+            .any(|e| e.path().extension().is_some_and(|x| x == "yaml"))
+    });
+    if !has_case {
+        return Err(ReportError::Sources(format!(
+            "--cases {}: no verification case (*.yaml) there",
+            cases_dir.display()
+        )));
+    }
+    let docs = docs_dir(cases_dir);
+    for name in ["errata.md", "crosscheck-curve.json"] {
+        if !docs.join(name).is_file() {
+            return Err(ReportError::Sources(format!(
+                "{}: missing (the report includes it)",
+                docs.join(name).display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The files [`build`] returns, in its order (tests/report_is_current.rs checks this).
@@ -74,6 +124,7 @@ pub const FILE_NAMES: &[&str] = &[
 ///
 /// `ReportError` when a case, a model run, a figure or an included file fails.
 pub fn build(cases_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
+    check_sources(cases_dir)?;
     let data = compute(cases_dir)?;
     let mut files = vec![("REPORT.md".to_owned(), render::markdown(&data).into_bytes())];
     files.extend(figures::all(&data)?);

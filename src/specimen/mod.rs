@@ -87,6 +87,16 @@ pub struct SpecimenConfig {
     pub file: Option<String>,
 }
 
+impl SpecimenConfig {
+    /// The cylinder of `diameter_mm` × `height_mm` (in m).
+    pub fn cylinder(&self) -> Cylinder {
+        Cylinder {
+            radius: 0.5e-3 * self.diameter_mm,
+            height: 1e-3 * self.height_mm,
+        }
+    }
+}
+
 /// A cylinder lying along y.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Cylinder {
@@ -221,10 +231,7 @@ pub fn build(
     gradation: &crate::material::Gradation,
 ) -> Result<Specimen, SpecimenError> {
     validate_with_diameter(cfg, diameter_m)?;
-    let cyl = Cylinder {
-        radius: 0.5e-3 * cfg.diameter_mm,
-        height: 1e-3 * cfg.height_mm,
-    };
+    let cyl = cfg.cylinder();
     match cfg.packing {
         Packing::MeanSize => mono::pack(cfg, cyl, diameter_m),
         Packing::Polydisperse => poly::pack(cfg, cyl, gradation),
@@ -241,10 +248,7 @@ pub fn expected_particles(cfg: &SpecimenConfig, gradation: &crate::material::Gra
         Packing::MeanSize => cfg.particles as f64,
         Packing::File => file::count(cfg) as f64,
         Packing::Polydisperse => {
-            let cyl = Cylinder {
-                radius: 0.5e-3 * cfg.diameter_mm,
-                height: 1e-3 * cfg.height_mm,
-            };
+            let cyl = cfg.cylinder();
             // The fractions poly::draw_sizes draws from (mm → m).
             let fr: Vec<(f64, f64, f64)> = poly::size_fractions(cfg, gradation)
                 .into_iter()

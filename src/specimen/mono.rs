@@ -133,10 +133,7 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// `SpecimenError::Unreachable` naming `specimen.particles`.
 pub fn check_density(cfg: &SpecimenConfig, d: f64) -> Result<(), SpecimenError> {
     let n = cfg.particles;
-    let cyl = Cylinder {
-        radius: 0.5e-3 * cfg.diameter_mm,
-        height: 1e-3 * cfg.height_mm,
-    };
+    let cyl = cfg.cylinder();
     let fraction = n as f64 * std::f64::consts::PI / 6.0 * d * d * d / cyl.volume();
     if fraction >= RANDOM_CLOSE_PACKING {
         let max = (RANDOM_CLOSE_PACKING * cyl.volume() / (std::f64::consts::PI / 6.0 * d * d * d))
