@@ -532,10 +532,20 @@ pub fn standard_cases(
     sc: &crate::scenario::Scenario,
 ) -> Result<Vec<(String, LoadCase)>, CrossError> {
     Ok(vec![
-        ("default specimen".to_owned(), default_case(sc)?),
+        (specimen_label(sc), default_case(sc)?),
         ("fcc lattice 3x3x3".to_owned(), standard_fcc()),
         ("cubic columns 4x4x6".to_owned(), standard_columns().0),
     ])
+}
+
+/// The name of the scenario's specimen case: "default specimen" for the
+/// built-in scenario as it is, else the scenario's name.
+fn specimen_label(sc: &crate::scenario::Scenario) -> String {
+    if *sc == crate::scenario::Scenario::canonical() {
+        "default specimen".to_owned()
+    } else {
+        format!("{} specimen", sc.name)
+    }
 }
 
 /// The comparison rows as a text table.
@@ -595,6 +605,42 @@ pub fn compare(
         version: r.version.clone(),
         log: log.display().to_string(),
     }
+}
+
+/// What `deck` says of its deck against the scenario: the deck is the
+/// network of [`default_case`], one elastic step under the bands, so the
+/// scenario's time dependence, heads and failure are not in it.
+pub fn deck_note(sc: &crate::scenario::Scenario) -> String {
+    use crate::marshall::{Boundary, Geometry, ModulusSource};
+    let mut left = Vec::new();
+    if sc.marshall.modulus == ModulusSource::Prony {
+        left.push(format!(
+            "the time-dependent modulus (marshall.modulus: prony, so matrix.temperature_c = {} and marshall.rate_mm_per_min = {})",
+            crate::numfmt::fmt_num(sc.matrix.temperature_c),
+            crate::numfmt::fmt_num(sc.marshall.rate_mm_per_min)
+        ));
+    }
+    if sc.marshall.boundary != Boundary::Bands {
+        left.push(format!(
+            "marshall.boundary: {} (the deck holds the bands of marshall.band_mm)",
+            crate::numfmt::plain(&sc.marshall.boundary)
+        ));
+    }
+    if sc.failure.enabled() {
+        left.push(format!(
+            "failure.law: {} (the failure decks are crosscheck --failure's)",
+            crate::numfmt::plain(&sc.failure.law)
+        ));
+    }
+    if sc.marshall.geometry == Geometry::Corotational {
+        left.push("marshall.geometry: corotational (the engines are geometrically nonlinear anyway; one step of 1e-5 m)".to_owned());
+    }
+    let mut note = "NOTE: the deck is the scenario's specimen and network with the element stiffness of the Table 2 interface modulus, loaded by one elastic step of 1e-5 m under the bands: a check of the network, not the Marshall curve (`crosscheck --points N` runs the engines along the whole curve; docs/crosscheck.md)".to_owned();
+    if !left.is_empty() {
+        note.push_str("; of this scenario it leaves out ");
+        note.push_str(&left.join(", "));
+    }
+    note
 }
 
 /// The default specimen's load case: the canonical network with its Table 2

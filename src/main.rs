@@ -82,6 +82,10 @@ enum Command {
         /// Calibrate the Marshall modulus factor to Table 4 (no film) instead.
         #[arg(long)]
         marshall: bool,
+        /// With --marshall: fit this scenario as given (its film) to your own
+        /// force at 3.8 mm, kN, instead of Table 4's no-film 10.99 kN.
+        #[arg(long, requires = "marshall")]
+        target_kn: Option<f64>,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -181,7 +185,11 @@ enum Command {
         #[arg(long, default_value = "verification")]
         cases: PathBuf,
     },
-    /// Fig 5 and Fig 6 data (CSV) and plots (SVG).
+    /// Fig 5 and Fig 6 data (CSV) and plots (SVG): the two-particle stiffness k_total of
+    /// the scenario's pair (its particle, gap, matrix and readings) against the film
+    /// thickness δ = 0..50 µm for E_f = 4e6, 4e7, 4e8 Pa (Fig 5), and against the film
+    /// modulus E_f = 1e5..1e10 Pa for δ = 4, 12, 50 µm (Fig 6); the scenario's own film
+    /// thickness and modulus are the swept ones, so they are not used
     Sweep {
         #[command(flatten)]
         sc: ScenarioArgs,
@@ -323,15 +331,28 @@ fn stiffness(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-fn calibrate_marshall(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
+fn calibrate_marshall(
+    sc: &ScenarioArgs,
+    as_json: bool,
+    target_kn: Option<f64>,
+) -> Result<(), Failure> {
     let s = load(sc)?;
-    let (factor, f) = pipeline::calibrate_modulus_factor(&s)?;
+    let (factor, f) = match target_kn {
+        None => pipeline::calibrate_modulus_factor(&s)?,
+        Some(t) => pipeline::calibrate_modulus_factor_to(&s, t)?,
+    };
+    let target = target_kn.unwrap_or(marshall::TABLE4_NO_FILM_KN);
     if as_json {
-        let v = serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": marshall::TABLE4_NO_FILM_KN});
+        let v = serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": target});
         outln!("{}", json(&v)?);
+    } else if target_kn.is_some() {
+        outln!(
+            "Marshall calibration (modulus: prony, this scenario's film): marshall.modulus_factor = {factor:.9e} gives F(3.8 mm) = {f:.6} kN (your target: {} kN); a declared calibration: a value fitted to it is not a prediction of it",
+            asphalt_dem::numfmt::fmt_num(target)
+        );
     } else {
         outln!(
-            "Marshall calibration (modulus: prony, no film, as Table 4's calibration point): marshall.modulus_factor = {factor:.9e} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN)"
+            "Marshall calibration (modulus: prony, no film, as Table 4's calibration point): marshall.modulus_factor = {factor:.9e} gives F(3.8 mm) = {f:.6} kN (Table 4, no film: 10.99 kN; --target-kn fits your own)"
         );
     }
     Ok(())
@@ -397,9 +418,6 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
             a.particles_crossing_mould,
             a.largest_protrusion_mm
         );
-        if let Some(note) = pipeline::graded::fill_note(&s, &built) {
-            outln!("{note}");
-        }
         if let Some(v) = &r.volumetrics {
             outln!(
                 "mix: aggregate volume fraction {:.4}, VMA {:.2} %, VFB {:.2} %, modelled particles {:.4}",
@@ -417,6 +435,9 @@ fn specimen(sc: &ScenarioArgs, out: &Path, with_modulus: bool) -> Result<(), Fai
             "sieve.svg".to_owned(),
             pipeline::graded::sieve_svg(a, &s.gradation)?.into_bytes(),
         ));
+    }
+    for note in pipeline::graded::notes(&s, &built) {
+        outln!("{note}");
     }
     if with_modulus {
         let m = pipeline::graded::modulus(&s, &sp, &built)
@@ -467,12 +488,15 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
 
 /// The NOTE lines of a run (`as_run`: the scenario the test ran).
 fn print_notes(as_run: &Scenario, o: &marshall::Outcome) {
-    for note in [
+    let run = [
         pipeline::output::step_note(as_run, o),
-        pipeline::graded::fill_note(as_run, &o.built),
-    ]
-    .into_iter()
-    .flatten()
+        pipeline::output::overlap_note(as_run, o),
+        pipeline::output::prony_note(as_run),
+    ];
+    for note in pipeline::output::unit_notes(as_run)
+        .into_iter()
+        .chain(run.into_iter().flatten())
+        .chain(pipeline::graded::notes(as_run, &o.built))
     {
         outln!("{note}");
     }
@@ -626,6 +650,7 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Resul
     prepare_out(out, command, &with_provenance(&all, command))?;
     let case = cc::default_case(&s)
         .map_err(|e| with_origin(sc, &s, e.is_input(), e.field(), e.to_string()))?;
+    outln!("{}", cc::deck_note(&s));
     let reference = if reference {
         pipeline::check_memory(&s, pipeline::Stage::Marshall).map_err(|e| {
             with_origin(
@@ -813,6 +838,11 @@ fn crosscheck_curve(
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(3600);
     let curve = cc::curve_check(&s, points as usize, u)?;
+    if s.marshall.geometry == marshall::Geometry::SmallStrain && !as_json {
+        outln!(
+            "NOTE: the curve checked is the co-rotational (geometrically nonlinear) one, as the engines compute it; this scenario's `marshall` runs small strain (marshall.geometry: small_strain), whose force departs from it as the displacement grows (`marshall --set marshall.geometry=corotational` gives the curve checked here)"
+        );
+    }
     let name = format!(
         "{} ({:?}, {:?}, {:?} stiffness)",
         s.name, s.marshall.modulus, s.marshall.formulation, s.network.stiffness
@@ -905,7 +935,11 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
         st.coordination_min,
         st.coordination_max
     );
-    if let Some(note) = pipeline::graded::fill_note(&s, &built) {
+    for note in pipeline::output::unit_notes(&s)
+        .into_iter()
+        .chain(pipeline::output::prony_note(&s))
+        .chain(pipeline::graded::notes(&s, &built))
+    {
         outln!("# {note}");
     }
     // The extension sections the resolved scenario leaves out (failure
@@ -943,8 +977,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             sc,
             marshall: true,
             json,
+            target_kn,
             ..
-        } => calibrate_marshall(&sc, json),
+        } => calibrate_marshall(&sc, json, target_kn),
         Command::Calibrate {
             sc,
             all_readings,

@@ -41,6 +41,14 @@ fn trim_zeros(s: &str) -> String {
     }
 }
 
+/// The scenario spelling of a unit enum variant (e.g. `rigid_heads`).
+pub fn plain<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|j| j.as_str().map(str::to_owned))
+        .unwrap_or_default()
+}
+
 #[cfg(test)]
 mod tests {
     use super::fmt_num;

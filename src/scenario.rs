@@ -977,6 +977,11 @@ fn apply_set(root: &mut serde_yaml::Value, arg: &str) -> Result<(), ScenarioErro
     if key.is_empty() || key.split('.').any(str::is_empty) {
         return Err(err("empty key or key segment"));
     }
+    if val.trim().is_empty() {
+        return Err(err(
+            "empty value (write `null` for a key that takes none, e.g. film.thickness_um=null)",
+        ));
+    }
     if text_nesting(val) > MAX_NESTING {
         return Err(err(&format!(
             "value nests deeper than {MAX_NESTING} levels"

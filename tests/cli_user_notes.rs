@@ -271,11 +271,20 @@ fn a_failure_run_leads_with_stability_and_notes_an_early_peak() {
         "{svg}"
     );
     assert!(!svg.contains("physical test"), "{svg}");
-    // Rate-independent elements on bands: the step is cut at each event, no note.
+    // Without stone contacts the broken specimen's particles pass through
+    // each other, and the CLI says so.
+    assert!(
+        out.contains("NOTE: particles overlap by up to ")
+            && out.contains("failure.stone_contact: true keeps them apart"),
+        "{out}"
+    );
+    // Rate-independent elements on bands: the step is cut at each event, no
+    // step note (the overlap note stays).
     args.extend(["--set", "marshall.modulus=table2"]);
     let (code, out, err) = run(&args);
     assert_eq!(code, 0, "{err}");
-    assert!(!out.contains("NOTE"), "{out}");
+    assert!(!out.contains("NOTE: the peak came"), "{out}");
+    assert!(out.contains("NOTE: particles overlap"), "{out}");
     // A curve cut before its force falls below stop_fraction says where it ended.
     args.extend([
         "--set",

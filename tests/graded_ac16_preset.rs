@@ -219,7 +219,7 @@ fn bad_packing_files_name_the_line() {
                 write_csv(&p, &r);
                 std::fs::read_to_string(p).unwrap()
             },
-            "line 7: particle 4 overlaps particle 0 (line 3)",
+            "line 7: this particle overlaps the one on line 3 (particles 4 and 0",
         ),
         (
             "outside",

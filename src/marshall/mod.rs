@@ -124,7 +124,7 @@ pub enum MarshallError {
     Range(#[from] crate::material::RangeError),
     /// No node under a head.
     #[error(
-        "marshall.band_mm = {band_mm}: no nodes under the {head} head; allowed range: a band deep enough to hold particle centres (e.g. >= one particle radius)"
+        "marshall.band_mm = {band_mm}: no nodes under the {head} head; allowed range: a band deep enough to hold particle centres (more than one particle radius, since a centre lies at least a radius inside the mould; a diameter or more where the surface layer is sparse)"
     )]
     NoNodes {
         /// Band depth, mm.
@@ -247,7 +247,13 @@ pub fn validate(
         ));
     }
     if cfg.steps == 0 {
-        return Err(RangeError::new("marshall.steps", 0.0, "[1, +inf)"));
+        return Err(RangeError::new(
+            "marshall.steps",
+            0.0,
+            format!(
+                "[1, {MAX_STEPS}] (the curve's memory is checked against the machine's before a run)"
+            ),
+        ));
     }
     require_positive("marshall.band_mm", cfg.band_mm)?;
     if cfg.boundary == Boundary::Strips {

@@ -94,6 +94,48 @@ pub fn fill_note(sc: &Scenario, built: &Built) -> Option<String> {
     ))
 }
 
+/// The NOTE lines of the specimen a command built: [`fill_note`], [`diameter_note`].
+pub fn notes(sc: &Scenario, built: &Built) -> Vec<String> {
+    [fill_note(sc, built), diameter_note(sc, built)]
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// A line for the CLI on the particle diameter D the model uses where the
+/// scenario does not show it: D by eqn (24) when `particle.diameter_mm` is
+/// not given (mean-size packing), and, under `network.stiffness: uniform`,
+/// a specimen whose particles differ from that D by more than 1 % (a graded
+/// or a file's packing), whose elements all get the stiffness of D.
+pub fn diameter_note(sc: &Scenario, built: &Built) -> Option<String> {
+    use crate::network::StiffnessRule;
+    let d = sc.particle_diameter_mm();
+    let source = match sc.particle.diameter_mm {
+        Some(_) => "particle.diameter_mm".to_owned(),
+        None => "eqn (24)'s mean diameter of the sieve curve, as particle.diameter_mm is not given"
+            .to_owned(),
+    };
+    let radii = &built.network.radii;
+    let lo = 2e3 * radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = 2e3 * radii.iter().copied().fold(0.0, f64::max);
+    match sc.specimen.packing {
+        Packing::MeanSize if sc.particle.diameter_mm.is_none() => Some(format!(
+            "NOTE: the particles are D = {d:.3} mm ({source}); the {} particles fill {:.4} of the mould (the paper's 1012 of 7.1 mm: 0.368); specimen.particles sets the count",
+            radii.len(),
+            built.stats.volume_fraction
+        )),
+        Packing::Polydisperse | Packing::File
+            if sc.network.stiffness == StiffnessRule::Uniform
+                && (lo < 0.99 * d || hi > 1.01 * d) =>
+        {
+            Some(format!(
+                "NOTE: network.stiffness: uniform gives every element the two-particle stiffness of D = {d:.3} mm ({source}), while this specimen's particles are {lo:.3} to {hi:.3} mm across; network.stiffness: two_particle takes each element's own particles"
+            ))
+        }
+        _ => None,
+    }
+}
+
 /// `sieve.csv`: one row per sieve above the smallest size.
 pub fn sieve_csv(a: &Analysis) -> String {
     let rows: Vec<Vec<f64>> = a

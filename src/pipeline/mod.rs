@@ -395,8 +395,32 @@ pub const CALIBRATION_ITERATIONS: usize = 50;
 /// `PipelineError` when the specimen, the network or the Marshall run fails, the run cannot fit in memory, or an iteration does not converge.
 pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineError> {
     let mut s = sc.clone();
-    s.marshall.modulus = ModulusSource::Prony;
     s.film.thickness_um = Some(0.0);
+    calibrate_modulus_factor_to(&s, marshall::TABLE4_NO_FILM_KN)
+}
+
+/// The user's calibration: the `marshall.modulus_factor` that gives this
+/// scenario (its film, `marshall.modulus: prony`) F(3.8 mm) = `target_kn`.
+/// Returns (factor, F at 3.8 mm in kN).
+///
+/// # Errors
+///
+/// As [`calibrate_modulus_factor`]; a target that is not positive and finite
+/// is a `RangeError` on `--target-kn`.
+pub fn calibrate_modulus_factor_to(
+    sc: &Scenario,
+    target_kn: f64,
+) -> Result<(f64, f64), PipelineError> {
+    if !(target_kn.is_finite() && target_kn > 0.0) {
+        return Err(MarshallError::Range(crate::material::RangeError::new(
+            "--target-kn",
+            target_kn,
+            "(0, +inf) kN: the force at 3.8 mm to fit",
+        ))
+        .into());
+    }
+    let mut s = sc.clone();
+    s.marshall.modulus = ModulusSource::Prony;
     check_memory(&s, Stage::Marshall)?;
     let (_, built) = build_network(&s)?;
     let mut factor = 1.0;
@@ -413,7 +437,7 @@ pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineErr
                     "[3.8, specimen radius) for the Table 4 calibration (F at 3.8 mm)",
                 ))
             })?;
-        let next = factor * marshall::TABLE4_NO_FILM_KN / f;
+        let next = factor * target_kn / f;
         change = ((next - factor) / factor).abs();
         if !change.is_finite() {
             break;

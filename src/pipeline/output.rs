@@ -102,6 +102,111 @@ pub fn step_note(sc: &Scenario, o: &Outcome) -> Option<String> {
     ))
 }
 
+/// Lines for the CLI on values that are allowed but look like a unit slip:
+/// a film between 0 and 0.1 µm (mm or m typed for µm), particles no stiffer
+/// than the binder (MPa typed for Pa), a test temperature outside
+/// −40…100 °C (kelvin typed for °C). The run goes on: they may be meant.
+pub fn unit_notes(sc: &Scenario) -> Vec<String> {
+    let mut notes = Vec::new();
+    let film = sc.film_thickness_um();
+    if film > 0.0 && film < 0.1 {
+        notes.push(format!(
+            "NOTE: the film is {} µm thick: bitumen films are about 5 to 50 µm (Table 2: 4, 12, 50; eqn (3) gives {:.1} µm for D = {:.3} mm); film.thickness_um is in µm",
+            crate::numfmt::fmt_num(film),
+            sc.film.law.thickness_um(sc.particle_diameter_mm()),
+            sc.particle_diameter_mm()
+        ));
+    }
+    let binder = sc
+        .film
+        .youngs_modulus_pa
+        .max(sc.interface.youngs_modulus_pa);
+    if sc.particle.youngs_modulus_pa <= binder {
+        notes.push(format!(
+            "NOTE: particle.youngs_modulus_pa = {} Pa is not above the binder's ({} Pa, film or interface): stone is about 1e10 to 1e11 Pa (the paper's granite: 3e10); the moduli are in Pa",
+            crate::numfmt::fmt_num(sc.particle.youngs_modulus_pa),
+            crate::numfmt::fmt_num(binder)
+        ));
+    }
+    let t = sc.matrix.temperature_c;
+    if !(-40.0..=100.0).contains(&t) {
+        notes.push(format!(
+            "NOTE: matrix.temperature_c = {} °C lies outside -40 to 100 °C, where bitumen is tested (Marshall 60 °C, ITS 5 to 25 °C); the temperature is in °C",
+            crate::numfmt::fmt_num(t)
+        ));
+    }
+    notes
+}
+
+/// The paper's test temperature (§6), °C: [`prony_note`] is printed away from it.
+pub const PAPER_TEMPERATURE_C: f64 = 60.0;
+
+/// A line for the CLI when a test with the time-dependent modulus of the
+/// printed eqn (1) runs away from the paper's 60 °C: that form's E(t) rises
+/// with time (errata E-PRONY), so a colder test is softer, not stiffer.
+pub fn prony_note(sc: &Scenario) -> Option<String> {
+    use crate::marshall::ModulusSource;
+    use crate::material::PronyForm;
+    #[allow(
+        clippy::float_cmp,
+        reason = "the paper's temperature exactly, as given"
+    )]
+    let paper_t = sc.matrix.temperature_c == PAPER_TEMPERATURE_C;
+    if sc.marshall.modulus != ModulusSource::Prony
+        || sc.readings.prony_form != PronyForm::Printed
+        || paper_t
+    {
+        return None;
+    }
+    Some(format!(
+        "NOTE: matrix.temperature_c = {} with eqn (1) as printed (readings.prony_form: printed, the paper's): that form's E(t) rises with time, so a colder test comes out softer and the temperature moves the curve little (docs/errata.md, E-PRONY); readings.prony_form: relaxation gives the physical trend (marshall.modulus_factor is calibrated for the printed form)",
+        crate::numfmt::fmt_num(sc.matrix.temperature_c)
+    ))
+}
+
+/// Overlap at the end, as a fraction of the smallest particle diameter,
+/// above which the CLI prints [`overlap_note`].
+pub const OVERLAP_NOTE_FRACTION: f64 = 0.1;
+
+/// A line for the CLI when a failure curve ends with particles overlapping
+/// by more than [`OVERLAP_NOTE_FRACTION`] of the smallest diameter: past the
+/// peak the state is then not physical (docs/limitations.md).
+pub fn overlap_note(sc: &Scenario, o: &Outcome) -> Option<String> {
+    use crate::marshall::{Boundary, Geometry};
+    let f = o.summary.failure.as_ref()?;
+    let d_min_mm = 2e3
+        * o.built
+            .network
+            .radii
+            .iter()
+            .fold(f64::INFINITY, |m, &r| m.min(r));
+    // NaN (no particles) or small: no note.
+    if f.overlap_at_end_mm
+        .partial_cmp(&(OVERLAP_NOTE_FRACTION * d_min_mm))
+        != Some(std::cmp::Ordering::Greater)
+    {
+        return None;
+    }
+    let remedy = if !sc.failure.stone_contact {
+        match sc.marshall.boundary {
+            Boundary::Bands => {
+                "without stone contacts (the default) particles pass through each other once their bonds have failed; failure.stone_contact: true keeps them apart, experimental, best with marshall.geometry: corotational for large displacement"
+            }
+            Boundary::RigidHeads | Boundary::Strips => {
+                "without stone contacts particles pass through each other once their bonds have failed, and these heads do not take them yet; read the curve up to the peak"
+            }
+        }
+    } else if sc.marshall.geometry == Geometry::SmallStrain {
+        "the small-strain contacts use the initial centre lines, which sliding particles leave; marshall.geometry: corotational uses the current positions"
+    } else {
+        "the contacts did not keep the particles apart"
+    };
+    Some(format!(
+        "NOTE: particles overlap by up to {:.3} mm at the end of the curve (the smallest particle is {:.3} mm across): past the peak the state is not physical; {remedy}; docs/limitations.md",
+        f.overlap_at_end_mm, d_min_mm
+    ))
+}
+
 /// What the CLI says of a failure curve that ended before its force fell
 /// below `failure.stop_fraction` of the peak (`end_over_peak`: the force at
 /// the end over the peak).

@@ -28,14 +28,6 @@ fn num(x: f64) -> String {
     }
 }
 
-/// The scenario spelling of a unit enum variant (e.g. `rigid_heads`).
-fn serde_plain<T: serde::Serialize>(v: &T) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .and_then(|j| j.as_str().map(str::to_owned))
-        .unwrap_or_default()
-}
-
 fn tol_text(t: &Tolerance) -> String {
     match t {
         Tolerance::SignificantFigures { digits } => format!("{digits} s.f."),
@@ -249,8 +241,8 @@ fn options(md: &mut String, d: &ReportData) {
         let _ = writeln!(
             md,
             "| {} | {} | {:.4} | {:.4} | {:.3} | {}, {} |",
-            serde_plain(&o.boundary),
-            serde_plain(&o.geometry),
+            crate::numfmt::plain(&o.boundary),
+            crate::numfmt::plain(&o.geometry),
             m.force_at_3_8mm_kn.unwrap_or(f64::NAN),
             m.stage2_slope_kn_per_mm,
             m.tangent_angle_deg,

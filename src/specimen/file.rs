@@ -154,7 +154,7 @@ pub fn check(
                 path,
                 lines[i],
                 format!(
-                    "particle {i} overlaps particle {j} (line {}): the packing must not overlap",
+                    "this particle overlaps the one on line {} (particles {i} and {j}, counted from 0 as in the outputs): the packing must not overlap",
                     lines[j]
                 ),
             ));

@@ -324,7 +324,7 @@ pub fn validate_with_diameter(cfg: &SpecimenConfig, d_m: f64) -> Result<(), Spec
             "specimen.diameter_mm",
             cfg.diameter_mm,
             format!(
-                "a cylinder whose FCC lattice of {} mm spheres has at most {} sites (this one: about {}); specimen.height_mm likewise",
+                "a cylinder whose FCC lattice of {} mm spheres (the particle diameter: particle.diameter_mm, or eqn (24)'s mean when it is not given) has at most {} sites (this one: about {}); specimen.height_mm likewise",
                 crate::numfmt::fmt_num(d_m * 1e3),
                 crate::numfmt::fmt_num(MAX_LATTICE_SITES),
                 crate::numfmt::fmt_num(scan.round())

@@ -171,13 +171,21 @@ pub fn pack(cfg: &SpecimenConfig, cyl: Cylinder, g: &Gradation) -> Result<Specim
                     field: "specimen.target_volume_fraction",
                     value: crate::numfmt::fmt_num(cfg.target_volume_fraction),
                     why: format!(
-                        "random sequential addition reached {:.4} ({} of {} particles placed; particle {} of {:.3} mm found no place in {} attempts)",
+                        "random sequential addition reached {:.4} ({} of {} particles placed; particle {} of {:.3} mm found no place in {} attempts{})",
                         placed_volume / cyl.volume(),
                         k,
                         sizes.len(),
                         k,
                         d * 1e3,
-                        cfg.max_attempts
+                        cfg.max_attempts,
+                        if cfg.max_attempts < super::MAX_ATTEMPTS {
+                            format!(
+                                "; a larger specimen.max_attempts (up to {}) may reach it",
+                                super::MAX_ATTEMPTS
+                            )
+                        } else {
+                            String::new()
+                        }
                     ),
                 });
             }
