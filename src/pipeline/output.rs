@@ -319,10 +319,24 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
             points: vec![(f.flow_mm, 0.0), (f.flow_mm, f.peak_force_kn)],
         });
     }
+    // The title gives the conditions as run, the x axis the scenario's name.
+    let of = o.summary.conditions.as_ref().map_or_else(String::new, |c| {
+        format!(
+            ", {} °C, {} mm/min",
+            crate::numfmt::fmt_num(c.temperature_c),
+            crate::numfmt::fmt_num(c.rate_mm_per_min)
+        )
+    });
+    let name: String = sc
+        .name
+        .chars()
+        .filter(|c| c.is_alphanumeric() || " .,:;()-+=/%_".contains(*c))
+        .take(80)
+        .collect();
     let chart = if o.summary.its.is_some() {
         io::svg::Chart {
-            title: "Indirect tensile test (EN 12697-23): force vs strip displacement".into(),
-            x_label: "strip displacement (mm)".into(),
+            title: format!("Indirect tensile test (EN 12697-23){of}"),
+            x_label: format!("strip displacement (mm); scenario: {name}"),
             y_label: "force (kN)".into(),
             log_x: false,
             series,
@@ -331,8 +345,8 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
         }
     } else {
         io::svg::Chart {
-            title: "Marshall test: force vs displacement (Fig 12 style)".into(),
-            x_label: "displacement (mm)".into(),
+            title: format!("Marshall test (Fig 12 style){of}"),
+            x_label: format!("displacement (mm); scenario: {name}"),
             y_label: "force (kN)".into(),
             log_x: false,
             series,
