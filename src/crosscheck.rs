@@ -538,10 +538,22 @@ pub fn standard_cases(
     ])
 }
 
-/// The name of the scenario's specimen case: "default specimen" for the
-/// built-in scenario as it is, else the scenario's name.
+/// The name of the scenario's specimen case: "default specimen" where the
+/// network and its load case are the built-in scenario's (what
+/// [`default_case`] reads: particles, sieve curve, film, interface, matrix,
+/// readings, specimen, network, the bands), else the scenario's name.
 fn specimen_label(sc: &crate::scenario::Scenario) -> String {
-    if *sc == crate::scenario::Scenario::canonical() {
+    let c = crate::scenario::Scenario::canonical();
+    let same = sc.particle == c.particle
+        && sc.gradation == c.gradation
+        && sc.film == c.film
+        && sc.interface == c.interface
+        && sc.matrix == c.matrix
+        && sc.readings == c.readings
+        && sc.specimen == c.specimen
+        && sc.network == c.network
+        && sc.marshall.band_mm.to_bits() == c.marshall.band_mm.to_bits();
+    if same {
         "default specimen".to_owned()
     } else {
         format!("{} specimen", sc.name)
@@ -609,9 +621,11 @@ pub fn compare(
 
 /// What `deck` says of its deck against the scenario: the deck is the
 /// network of [`default_case`], one elastic step under the bands, so the
-/// scenario's time dependence, heads and failure are not in it.
+/// scenario's time dependence, heads and failure are not in it; and which
+/// engine check covers more of the scenario, where one does.
 pub fn deck_note(sc: &crate::scenario::Scenario) -> String {
-    use crate::marshall::{Boundary, Geometry, ModulusSource};
+    use crate::failure::Law;
+    use crate::marshall::{Boundary, ModulusSource};
     let mut left = Vec::new();
     if sc.marshall.modulus == ModulusSource::Prony {
         left.push(format!(
@@ -628,14 +642,22 @@ pub fn deck_note(sc: &crate::scenario::Scenario) -> String {
     }
     if sc.failure.enabled() {
         left.push(format!(
-            "failure.law: {} (the failure decks are crosscheck --failure's)",
+            "failure.law: {}",
             crate::numfmt::plain(&sc.failure.law)
         ));
     }
-    if sc.marshall.geometry == Geometry::Corotational {
-        left.push("marshall.geometry: corotational (the engines are geometrically nonlinear anyway; one step of 1e-5 m)".to_owned());
-    }
-    let mut note = "NOTE: the deck is the scenario's specimen and network with the element stiffness of the Table 2 interface modulus, loaded by one elastic step of 1e-5 m under the bands: a check of the network, not the Marshall curve (`crosscheck --points N` runs the engines along the whole curve; docs/crosscheck.md)".to_owned();
+    let further = if sc.marshall.boundary != Boundary::Bands {
+        "the engine checks along a curve load the bands (`crosscheck --points N`; docs/crosscheck.md)"
+    } else if sc.failure.law == Law::Brittle {
+        "`crosscheck --failure` runs the engines on this brittle network past its peak (docs/crosscheck.md)"
+    } else if sc.failure.enabled() {
+        "no engine check covers linear softening (`crosscheck --failure` takes brittle elements)"
+    } else {
+        "`crosscheck --points N` runs the engines along the whole curve (docs/crosscheck.md)"
+    };
+    let mut note = format!(
+        "NOTE: the deck is the scenario's specimen and network with the element stiffness of the Table 2 interface modulus, loaded by one elastic step of 1e-5 m under the bands: a check of the network, not the Marshall curve; {further}"
+    );
     if !left.is_empty() {
         note.push_str("; of this scenario it leaves out ");
         note.push_str(&left.join(", "));
@@ -895,10 +917,7 @@ pub(crate) fn require_bands(sc: &crate::scenario::Scenario, why: &str) -> Result
     if sc.marshall.boundary == crate::marshall::Boundary::Bands {
         return Ok(());
     }
-    let given = serde_json::to_value(sc.marshall.boundary)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_owned))
-        .unwrap_or_default();
+    let given = crate::numfmt::plain(&sc.marshall.boundary);
     Err(
         crate::marshall::MarshallError::from(crate::material::RangeError::choice(
             "marshall.boundary",
@@ -930,11 +949,7 @@ pub fn curve_check(
     if sc.failure.enabled() {
         return Err(crate::marshall::MarshallError::from(RangeError::choice(
             "failure.law",
-            if sc.failure.law == crate::failure::Law::Brittle {
-                "brittle"
-            } else {
-                "linear_softening"
-            },
+            &crate::numfmt::plain(&sc.failure.law),
             "none with crosscheck --points (the curve cross-check loads the engines with elastic springs; failure has crosscheck --failure)",
         ))
         .into());

@@ -327,6 +327,9 @@ fn stiffness(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
         outln!("{}", json(&r)?);
     } else {
         out!("{}", pipeline::stiffness::report_text(&r));
+        for note in pipeline::output::unit_notes(&s, pipeline::output::MARSHALL_KEYS) {
+            outln!("{note}");
+        }
     }
     Ok(())
 }
@@ -469,6 +472,7 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
                     .map_err(|e| located(sc, &s, e))?;
             bar.finish_and_clear();
             out!("{}", pipeline::output::ensemble_text(&stats));
+            print_scenario_notes(&s, pipeline::output::MARSHALL_KEYS);
             vec![
                 (names[0].to_owned(), json(&stats)?.into_bytes()),
                 provenance(set, Some(&s))?,
@@ -488,16 +492,27 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
 
 /// The NOTE lines of a run (`as_run`: the scenario the test ran).
 fn print_notes(as_run: &Scenario, o: &marshall::Outcome) {
+    let keys = if o.summary.its.is_some() {
+        pipeline::output::ITS_KEYS
+    } else {
+        pipeline::output::MARSHALL_KEYS
+    };
     let run = [
         pipeline::output::step_note(as_run, o),
         pipeline::output::overlap_note(as_run, o),
-        pipeline::output::prony_note(as_run),
     ];
-    for note in pipeline::output::unit_notes(as_run)
+    for note in pipeline::output::scenario_notes(as_run, keys)
         .into_iter()
         .chain(run.into_iter().flatten())
         .chain(pipeline::graded::notes(as_run, &o.built))
     {
+        outln!("{note}");
+    }
+}
+
+/// The NOTE lines of an ensemble: those that need only the scenario as run.
+fn print_scenario_notes(as_run: &Scenario, keys: pipeline::output::TestKeys) {
+    for note in pipeline::output::scenario_notes(as_run, keys) {
         outln!("{note}");
     }
 }
@@ -513,6 +528,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Fail
                 .map_err(|e| its_located(sc, &s, e))?;
         bar.finish_and_clear();
         out!("{}", pipeline::output::ensemble_text(&stats));
+        print_scenario_notes(&pipeline::its_as_run(&s), pipeline::output::ITS_KEYS);
         let mut v = provenance_value(set, Some(&s));
         v["its"] = serde_json::json!(s.its);
         let files = vec![
@@ -935,9 +951,8 @@ fn validate(sc: &ScenarioArgs) -> Result<(), Failure> {
         st.coordination_min,
         st.coordination_max
     );
-    for note in pipeline::output::unit_notes(&s)
+    for note in pipeline::output::scenario_notes(&s, pipeline::output::MARSHALL_KEYS)
         .into_iter()
-        .chain(pipeline::output::prony_note(&s))
         .chain(pipeline::graded::notes(&s, &built))
     {
         outln!("# {note}");

@@ -17,9 +17,21 @@ mod common;
 
 use common::run_cli as run;
 
+/// The notes of `validate`, whose stdout must re-read as YAML: comments
+/// only (a bare `NOTE` line fails here).
 fn notes(out: &str) -> Vec<&str> {
-    out.lines()
-        .filter(|l| l.starts_with("# NOTE") || l.starts_with("NOTE"))
+    assert!(
+        !out.lines().any(|l| l.starts_with("NOTE")),
+        "a note that is not a comment: {out}"
+    );
+    out.lines().filter(|l| l.starts_with("# NOTE")).collect()
+}
+
+/// The small specimen's `--set` arguments with `extra`.
+fn small(extra: &[&str]) -> Vec<String> {
+    common::small_failure_sets(extra)
+        .into_iter()
+        .flat_map(|s| ["--set".to_owned(), s])
         .collect()
 }
 
@@ -59,6 +71,15 @@ fn the_printed_prony_form_away_from_60_degrees_says_colder_is_not_stiffer() {
             .any(|l| l.contains("E-PRONY") && l.contains("readings.prony_form: relaxation")),
         "{out}"
     );
+    // The rate counts too (a faster test is softer with the printed form).
+    let (code, out, err) = run(&["validate", "--set", "marshall.rate_mm_per_min=100"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        notes(&out)
+            .iter()
+            .any(|l| l.contains("marshall.rate_mm_per_min = 100 mm/min") && l.contains("E-PRONY")),
+        "{out}"
+    );
     // The physical form, or the paper's temperature: no such note.
     for sets in [
         &[
@@ -75,6 +96,40 @@ fn the_printed_prony_form_away_from_60_degrees_says_colder_is_not_stiffer() {
         assert_eq!(code, 0, "{err}");
         assert!(!out.contains("E-PRONY"), "{sets:?}: {out}");
     }
+}
+
+#[test]
+fn its_and_ensembles_name_the_keys_the_user_sets() {
+    // The its test runs at its.temperature_c (15 °C): its note names that
+    // key, not matrix.temperature_c, which the test does not use.
+    let d = std::env::temp_dir().join(format!("asphalt-dem-its-note-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let mut args = vec!["its", "--out", d.to_str().unwrap()];
+    let sets = small(&[]);
+    args.extend(sets.iter().map(String::as_str));
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let note = out
+        .lines()
+        .find(|l| l.contains("E-PRONY"))
+        .unwrap_or_else(|| panic!("no Prony note in: {out}"));
+    assert!(
+        note.starts_with("NOTE: its.temperature_c = 15 °C"),
+        "{note}"
+    );
+    assert!(!note.contains("matrix.temperature_c"), "{note}");
+    std::fs::remove_dir_all(&d).unwrap();
+    // An ensemble prints the notes that need only the scenario.
+    let mut args = vec!["marshall", "--seeds", "2", "--out", d.to_str().unwrap()];
+    let sets = small(&["failure.law=none", "particle.youngs_modulus_pa=30000"]);
+    args.extend(sets.iter().map(String::as_str));
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("NOTE: particle.youngs_modulus_pa = 30000 Pa"),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
 }
 
 #[test]
@@ -142,6 +197,19 @@ fn a_deck_says_what_of_the_scenario_its_elastic_step_leaves_out() {
     assert!(note.contains("one elastic step of 1e-5 m"), "{note}");
     assert!(note.contains("matrix.temperature_c = 40"), "{note}");
     assert!(note.contains("failure.law: brittle"), "{note}");
+    assert!(
+        note.contains("`crosscheck --failure` runs the engines"),
+        "{note}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+    // Linear softening has no engine check, and the note does not offer one.
+    args.extend(["--set", "failure.law=linear_softening"]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("no engine check covers linear softening"),
+        "{out}"
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -149,10 +217,7 @@ fn a_deck_says_what_of_the_scenario_its_elastic_step_leaves_out() {
 fn calibrate_fits_the_users_own_force_at_3_8_mm() {
     // The small specimen (200 particles), no failure: its F(3.8 mm) fitted
     // to 0.5 kN; the factor then reproduces it in a marshall run.
-    let small: Vec<String> = common::small_failure_sets(&["failure.law=none"])
-        .into_iter()
-        .flat_map(|s| ["--set".to_owned(), s])
-        .collect();
+    let small = small(&["failure.law=none"]);
     let mut args = vec!["calibrate", "--marshall", "--json", "--target-kn", "0.5"];
     args.extend(small.iter().map(String::as_str));
     let (code, out, err) = run(&args);
@@ -179,4 +244,18 @@ fn calibrate_fits_the_users_own_force_at_3_8_mm() {
     let (code, _, err) = run(&args);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--target-kn"), "{err}");
+    // The factor scales eqn (1): with Table 2's constant modulus it would
+    // change nothing, so that is refused, naming the key.
+    let mut args = vec![
+        "calibrate",
+        "--marshall",
+        "--target-kn",
+        "0.5",
+        "--set",
+        "marshall.modulus=table2",
+    ];
+    args.extend(small.iter().map(String::as_str));
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("marshall.modulus"), "{err}");
 }

@@ -246,14 +246,13 @@ pub fn validate(
             "(0, specimen radius): the heads cannot pass the specimen's centre",
         ));
     }
+    let steps_range = || {
+        format!(
+            "[1, {MAX_STEPS}] (the curve's memory is checked against the machine's before a run)"
+        )
+    };
     if cfg.steps == 0 {
-        return Err(RangeError::new(
-            "marshall.steps",
-            0.0,
-            format!(
-                "[1, {MAX_STEPS}] (the curve's memory is checked against the machine's before a run)"
-            ),
-        ));
+        return Err(RangeError::new("marshall.steps", 0.0, steps_range()));
     }
     require_positive("marshall.band_mm", cfg.band_mm)?;
     if cfg.boundary == Boundary::Strips {
@@ -276,9 +275,7 @@ pub fn validate(
         return Err(RangeError::new(
             "marshall.steps",
             cfg.steps as f64,
-            format!(
-                "[1, {MAX_STEPS}] (the curve's memory is checked against the machine's before a run)"
-            ),
+            steps_range(),
         ));
     }
     if cfg.boundary == Boundary::RigidHeads {

@@ -108,6 +108,17 @@ pub struct Network {
     pub elements: Vec<Element>,
 }
 
+impl Network {
+    /// The smallest and largest particle diameter, mm ((inf, 0) without nodes).
+    pub fn diameter_range_mm(&self) -> (f64, f64) {
+        self.radii
+            .iter()
+            .fold((f64::INFINITY, 0.0), |(lo, hi), &r| {
+                (lo.min(2e3 * r), hi.max(2e3 * r))
+            })
+    }
+}
+
 /// Why a network could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NetworkError {

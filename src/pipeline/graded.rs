@@ -115,13 +115,11 @@ pub fn diameter_note(sc: &Scenario, built: &Built) -> Option<String> {
         None => "eqn (24)'s mean diameter of the sieve curve, as particle.diameter_mm is not given"
             .to_owned(),
     };
-    let radii = &built.network.radii;
-    let lo = 2e3 * radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = 2e3 * radii.iter().copied().fold(0.0, f64::max);
+    let (lo, hi) = built.network.diameter_range_mm();
     match sc.specimen.packing {
         Packing::MeanSize if sc.particle.diameter_mm.is_none() => Some(format!(
             "NOTE: the particles are D = {d:.3} mm ({source}); the {} particles fill {:.4} of the mould (the paper's 1012 of 7.1 mm: 0.368); specimen.particles sets the count",
-            radii.len(),
+            built.network.radii.len(),
             built.stats.volume_fraction
         )),
         Packing::Polydisperse | Packing::File

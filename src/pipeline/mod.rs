@@ -330,6 +330,15 @@ pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
     ))
 }
 
+/// The scenario as the indirect tensile test runs it: the `marshall` section
+/// with the strips and the `its` rate, `matrix.temperature_c` the test's.
+pub fn its_as_run(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.marshall = sc.its.loading(&sc.marshall);
+    s.matrix.temperature_c = sc.its.temperature_c;
+    s
+}
+
 /// The indirect tensile test (EN 12697-23, [`crate::its`]) of the scenario:
 /// its strips, rate and temperature on the scenario's specimen, network and
 /// failure law. Returns the scenario as run (the `marshall` section with the
@@ -341,9 +350,7 @@ pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
 /// `PipelineError` when failure is off (a linear model has no peak) or the run fails.
 pub fn simulate_its(sc: &Scenario) -> Result<(Scenario, Outcome), PipelineError> {
     its_needs_failure(sc)?;
-    let mut s = sc.clone();
-    s.marshall = sc.its.loading(&sc.marshall);
-    s.matrix.temperature_c = sc.its.temperature_c;
+    let s = its_as_run(sc);
     // The failure section against the strips, before the specimen is packed.
     marshall::validate_failure(&s.marshall, &s.failure, s.specimen.diameter_mm)
         .map_err(MarshallError::from)?;
@@ -396,17 +403,20 @@ pub const CALIBRATION_ITERATIONS: usize = 50;
 pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineError> {
     let mut s = sc.clone();
     s.film.thickness_um = Some(0.0);
+    s.marshall.modulus = ModulusSource::Prony;
     calibrate_modulus_factor_to(&s, marshall::TABLE4_NO_FILM_KN)
 }
 
 /// The user's calibration: the `marshall.modulus_factor` that gives this
-/// scenario (its film, `marshall.modulus: prony`) F(3.8 mm) = `target_kn`.
-/// Returns (factor, F at 3.8 mm in kN).
+/// scenario as it is (its film; `marshall.modulus: prony`, the only modulus
+/// the factor scales) F(3.8 mm) = `target_kn`. Returns (factor, F at 3.8 mm
+/// in kN).
 ///
 /// # Errors
 ///
 /// As [`calibrate_modulus_factor`]; a target that is not positive and finite
-/// is a `RangeError` on `--target-kn`.
+/// is a `RangeError` on `--target-kn`, `marshall.modulus: table2` one on
+/// `marshall.modulus`.
 pub fn calibrate_modulus_factor_to(
     sc: &Scenario,
     target_kn: f64,
@@ -419,8 +429,15 @@ pub fn calibrate_modulus_factor_to(
         ))
         .into());
     }
+    if sc.marshall.modulus != ModulusSource::Prony {
+        return Err(MarshallError::Range(crate::material::RangeError::choice(
+            "marshall.modulus",
+            "table2",
+            "prony to calibrate marshall.modulus_factor (it scales eqn (1); Table 2's constant modulus does not use it)",
+        ))
+        .into());
+    }
     let mut s = sc.clone();
-    s.marshall.modulus = ModulusSource::Prony;
     check_memory(&s, Stage::Marshall)?;
     let (_, built) = build_network(&s)?;
     let mut factor = 1.0;
@@ -434,7 +451,7 @@ pub fn calibrate_modulus_factor_to(
                 MarshallError::Range(crate::material::RangeError::new(
                     "marshall.max_displacement_mm",
                     s.marshall.max_displacement_mm,
-                    "[3.8, specimen radius) for the Table 4 calibration (F at 3.8 mm)",
+                    "[3.8, specimen radius) for the calibration (F at 3.8 mm)",
                 ))
             })?;
         let next = factor * target_kn / f;

@@ -102,11 +102,41 @@ pub fn step_note(sc: &Scenario, o: &Outcome) -> Option<String> {
     ))
 }
 
+/// The keys a user sets a test's temperature and rate with: the scenario's
+/// for `marshall`, the `its` section's for `its` (whose scenario as run
+/// holds them in `matrix.temperature_c` and `marshall.rate_mm_per_min`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TestKeys {
+    /// The temperature's key.
+    pub temperature: &'static str,
+    /// The rate's key.
+    pub rate: &'static str,
+}
+
+/// The Marshall test's keys.
+pub const MARSHALL_KEYS: TestKeys = TestKeys {
+    temperature: "matrix.temperature_c",
+    rate: "marshall.rate_mm_per_min",
+};
+
+/// The indirect tensile test's keys.
+pub const ITS_KEYS: TestKeys = TestKeys {
+    temperature: "its.temperature_c",
+    rate: "its.rate_mm_per_min",
+};
+
+/// The notes that need only the scenario as run: [`unit_notes`], [`prony_note`].
+pub fn scenario_notes(sc: &Scenario, keys: TestKeys) -> Vec<String> {
+    let mut notes = unit_notes(sc, keys);
+    notes.extend(prony_note(sc, keys));
+    notes
+}
+
 /// Lines for the CLI on values that are allowed but look like a unit slip:
 /// a film between 0 and 0.1 µm (mm or m typed for µm), particles no stiffer
 /// than the binder (MPa typed for Pa), a test temperature outside
 /// −40…100 °C (kelvin typed for °C). The run goes on: they may be meant.
-pub fn unit_notes(sc: &Scenario) -> Vec<String> {
+pub fn unit_notes(sc: &Scenario, keys: TestKeys) -> Vec<String> {
     let mut notes = Vec::new();
     let film = sc.film_thickness_um();
     if film > 0.0 && film < 0.1 {
@@ -131,36 +161,49 @@ pub fn unit_notes(sc: &Scenario) -> Vec<String> {
     let t = sc.matrix.temperature_c;
     if !(-40.0..=100.0).contains(&t) {
         notes.push(format!(
-            "NOTE: matrix.temperature_c = {} °C lies outside -40 to 100 °C, where bitumen is tested (Marshall 60 °C, ITS 5 to 25 °C); the temperature is in °C",
+            "NOTE: {} = {} °C lies outside -40 to 100 °C, where bitumen is tested (Marshall 60 °C, ITS 5 to 25 °C); the temperature is in °C",
+            keys.temperature,
             crate::numfmt::fmt_num(t)
         ));
     }
     notes
 }
 
-/// The paper's test temperature (§6), °C: [`prony_note`] is printed away from it.
-pub const PAPER_TEMPERATURE_C: f64 = 60.0;
-
 /// A line for the CLI when a test with the time-dependent modulus of the
-/// printed eqn (1) runs away from the paper's 60 °C: that form's E(t) rises
-/// with time (errata E-PRONY), so a colder test is softer, not stiffer.
-pub fn prony_note(sc: &Scenario) -> Option<String> {
+/// printed eqn (1) runs at another temperature or rate than the paper's
+/// (60 °C, 50.8 mm/min): that form's E(t) rises with time (errata E-PRONY),
+/// so a colder or faster test is softer, not stiffer.
+pub fn prony_note(sc: &Scenario, keys: TestKeys) -> Option<String> {
     use crate::marshall::ModulusSource;
     use crate::material::PronyForm;
-    #[allow(
-        clippy::float_cmp,
-        reason = "the paper's temperature exactly, as given"
-    )]
-    let paper_t = sc.matrix.temperature_c == PAPER_TEMPERATURE_C;
+    let paper = Scenario::canonical();
+    let mut away = Vec::new();
+    #[allow(clippy::float_cmp, reason = "the paper's values exactly, as given")]
+    {
+        if sc.matrix.temperature_c != paper.matrix.temperature_c {
+            away.push(format!(
+                "{} = {} °C",
+                keys.temperature,
+                crate::numfmt::fmt_num(sc.matrix.temperature_c)
+            ));
+        }
+        if sc.marshall.rate_mm_per_min != paper.marshall.rate_mm_per_min {
+            away.push(format!(
+                "{} = {} mm/min",
+                keys.rate,
+                crate::numfmt::fmt_num(sc.marshall.rate_mm_per_min)
+            ));
+        }
+    }
     if sc.marshall.modulus != ModulusSource::Prony
         || sc.readings.prony_form != PronyForm::Printed
-        || paper_t
+        || away.is_empty()
     {
         return None;
     }
     Some(format!(
-        "NOTE: matrix.temperature_c = {} with eqn (1) as printed (readings.prony_form: printed, the paper's): that form's E(t) rises with time, so a colder test comes out softer and the temperature moves the curve little (docs/errata.md, E-PRONY); readings.prony_form: relaxation gives the physical trend (marshall.modulus_factor is calibrated for the printed form)",
-        crate::numfmt::fmt_num(sc.matrix.temperature_c)
+        "NOTE: {} (the paper's: 60 °C, 50.8 mm/min) with eqn (1) as printed (readings.prony_form: printed, the paper's): that form's E(t) rises with time, so a colder or faster test comes out softer, not stiffer (docs/errata.md, E-PRONY); readings.prony_form: relaxation gives the physical trend (marshall.modulus_factor is calibrated for the printed form)",
+        away.join(", ")
     ))
 }
 
@@ -174,12 +217,7 @@ pub const OVERLAP_NOTE_FRACTION: f64 = 0.1;
 pub fn overlap_note(sc: &Scenario, o: &Outcome) -> Option<String> {
     use crate::marshall::{Boundary, Geometry};
     let f = o.summary.failure.as_ref()?;
-    let d_min_mm = 2e3
-        * o.built
-            .network
-            .radii
-            .iter()
-            .fold(f64::INFINITY, |m, &r| m.min(r));
+    let d_min_mm = o.built.network.diameter_range_mm().0;
     // NaN (no particles) or small: no note.
     if f.overlap_at_end_mm
         .partial_cmp(&(OVERLAP_NOTE_FRACTION * d_min_mm))
