@@ -472,7 +472,10 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
                     .map_err(|e| located(sc, &s, e))?;
             bar.finish_and_clear();
             out!("{}", pipeline::output::ensemble_text(&stats));
-            print_scenario_notes(&s, pipeline::output::MARSHALL_KEYS);
+            print_notes(pipeline::output::scenario_notes(
+                &s,
+                pipeline::output::MARSHALL_KEYS,
+            ));
             vec![
                 (names[0].to_owned(), json(&stats)?.into_bytes()),
                 provenance(set, Some(&s))?,
@@ -481,7 +484,7 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
         None => {
             let o = pipeline::simulate(&s).map_err(|e| located(sc, &s, e))?;
             out!("{}", pipeline::output::summary_text(&o));
-            print_notes(&s, &o);
+            print_notes(pipeline::output::notes(&s, &o));
             let mut files = pipeline::output::files(&s, &o)?;
             files.push(provenance(set, Some(&s))?);
             files
@@ -490,29 +493,10 @@ fn marshall_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(),
     write_outputs(out, set, &files)
 }
 
-/// The NOTE lines of a run (`as_run`: the scenario the test ran).
-fn print_notes(as_run: &Scenario, o: &marshall::Outcome) {
-    let keys = if o.summary.its.is_some() {
-        pipeline::output::ITS_KEYS
-    } else {
-        pipeline::output::MARSHALL_KEYS
-    };
-    let run = [
-        pipeline::output::step_note(as_run, o),
-        pipeline::output::overlap_note(as_run, o),
-    ];
-    for note in pipeline::output::scenario_notes(as_run, keys)
-        .into_iter()
-        .chain(run.into_iter().flatten())
-        .chain(pipeline::graded::notes(as_run, &o.built))
-    {
-        outln!("{note}");
-    }
-}
-
-/// The NOTE lines of an ensemble: those that need only the scenario as run.
-fn print_scenario_notes(as_run: &Scenario, keys: pipeline::output::TestKeys) {
-    for note in pipeline::output::scenario_notes(as_run, keys) {
+/// Print NOTE lines (`pipeline::output::notes` of a run, `scenario_notes`
+/// of an ensemble).
+fn print_notes(notes: Vec<String>) {
+    for note in notes {
         outln!("{note}");
     }
 }
@@ -528,7 +512,10 @@ fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Fail
                 .map_err(|e| its_located(sc, &s, e))?;
         bar.finish_and_clear();
         out!("{}", pipeline::output::ensemble_text(&stats));
-        print_scenario_notes(&pipeline::its_as_run(&s), pipeline::output::ITS_KEYS);
+        print_notes(pipeline::output::scenario_notes(
+            &pipeline::its_as_run(&s),
+            pipeline::output::ITS_KEYS,
+        ));
         let mut v = provenance_value(set, Some(&s));
         v["its"] = serde_json::json!(s.its);
         let files = vec![
@@ -565,7 +552,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Fail
             }
         );
     }
-    print_notes(&run, &o);
+    print_notes(pipeline::output::notes(&run, &o));
     let mut files = pipeline::output::files(&run, &o)?;
     // The scenario as given (it re-runs the same test) and what the test
     // put in place of its keys: the its section, defaults included, the

@@ -187,6 +187,15 @@ pub fn line_chart(name: &str, chart: &Chart) -> Result<String, IoError> {
     Ok(out)
 }
 
+/// A user's text (a scenario name) cut to `max` characters of letters,
+/// digits, spaces and `.,:;()-+=/%`: nothing SVG would read as markup.
+pub fn plain_text(text: &str, max: usize) -> String {
+    text.chars()
+        .filter(|c| c.is_ascii_alphanumeric() || " .,:;()-+=/%".contains(*c))
+        .take(max)
+        .collect()
+}
+
 /// The crack pattern: every element projected on the x–z plane (the
 /// specimen's loaded face, the heads moving along z), intact ones thin grey,
 /// damaged ones (`state` 1) orange, broken ones (`state` 2) thick red,
@@ -204,11 +213,7 @@ pub fn crack_map(
     let (cx, cy) = (0.5 * w, 0.5 * (h + 40.0));
     let px = |p: &[f64; 3]| (cx + scale * p[0], cy - scale * p[2]);
     let mut s = String::new();
-    let safe: String = title
-        .chars()
-        .filter(|c| c.is_ascii_alphanumeric() || " .,:;()-+=/%".contains(*c))
-        .take(120)
-        .collect();
+    let safe = plain_text(title, 120);
     let _ = writeln!(
         s,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#

@@ -125,6 +125,22 @@ pub const ITS_KEYS: TestKeys = TestKeys {
     rate: "its.rate_mm_per_min",
 };
 
+/// Every NOTE line of a run (`as_run`: the scenario the test ran; an `its`
+/// outcome names the `its` keys): [`scenario_notes`], [`step_note`],
+/// [`overlap_note`] and the specimen's ([`super::graded::notes`]).
+pub fn notes(as_run: &Scenario, o: &Outcome) -> Vec<String> {
+    let keys = if o.summary.its.is_some() {
+        ITS_KEYS
+    } else {
+        MARSHALL_KEYS
+    };
+    let mut notes = scenario_notes(as_run, keys);
+    notes.extend(step_note(as_run, o));
+    notes.extend(overlap_note(as_run, o));
+    notes.extend(super::graded::notes(as_run, &o.built));
+    notes
+}
+
 /// The notes that need only the scenario as run: [`unit_notes`], [`prony_note`].
 pub fn scenario_notes(sc: &Scenario, keys: TestKeys) -> Vec<String> {
     let mut notes = unit_notes(sc, keys);
@@ -365,12 +381,7 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
             crate::numfmt::fmt_num(c.rate_mm_per_min)
         )
     });
-    let name: String = sc
-        .name
-        .chars()
-        .filter(|c| c.is_alphanumeric() || " .,:;()-+=/%_".contains(*c))
-        .take(80)
-        .collect();
+    let name = io::svg::plain_text(&sc.name, 80);
     let chart = if o.summary.its.is_some() {
         io::svg::Chart {
             title: format!("Indirect tensile test (EN 12697-23){of}"),
