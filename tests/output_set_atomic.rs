@@ -164,6 +164,151 @@ fn killed_at_every_step_the_reader_sees_the_old_or_the_new_set() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A write that fails with an I/O error (the process goes on, unlike a kill)
+/// at any step says where its set stands, and the folder is as it says:
+/// before the commit point the previous set stays whole and nothing of the new
+/// one is left; past it the error says the new set is committed but not
+/// complete and how many of its files are not in place (the temporaries the
+/// folder holds), and the next reader completes the new set; a failure of the
+/// very last step (the folder's fsync) says the set is complete; one before
+/// the commit point says the new set was not committed.
+#[test]
+fn a_write_failing_at_every_step_says_where_its_set_stands() {
+    let (old, new) = (reference("ref-old-f", OLD), reference("ref-new-f", NEW));
+    let d = tmpdir("fail");
+    let (mut before, mut after) = (0, 0);
+    for n in 1.. {
+        assert!(n < 1000, "the failure loop does not end");
+        assert!(sweep(&d, OLD, None).status.success());
+        let mut c = Command::new(common::bin());
+        let set = format!("particle.diameter_mm={NEW}");
+        c.args(["sweep", "--set", &set, "--out", d.to_str().unwrap()])
+            .env_remove(io::KILL_AT_ENV)
+            .env(io::FAIL_AT_ENV, n.to_string());
+        let o = c.output().unwrap();
+        if o.status.success() {
+            break;
+        }
+        let why = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(1), "step {n}: a write error: {why}");
+        assert!(why.contains(io::FAIL_AT_ENV), "step {n}: {why}");
+        let temps = entries(&d)
+            .iter()
+            .filter(|e| io::temp_pid(e).is_some())
+            .count();
+        let journal = d.join(io::journal_name("sweep")).exists();
+        if why.contains("is complete and in place") {
+            after += 1;
+            assert!(!journal && temps == 0, "step {n}: {why}");
+            assert!(io::read_set(&d, "sweep").unwrap() == new, "step {n}: {why}");
+        } else if why.contains("committed but not complete") {
+            after += 1;
+            assert!(journal, "step {n}: committed without a journal: {why}");
+            let state = if temps > 0 {
+                format!("{temps} of its {} files are not in place", new.len())
+            } else {
+                "its files are all in place".to_owned()
+            };
+            assert!(why.contains(&state), "step {n}: {temps} temps, but: {why}");
+            let got = io::read_set(&d, "sweep").unwrap_or_else(|e| panic!("step {n}: {e}"));
+            assert!(
+                got == new,
+                "step {n}: the reader does not complete the new set"
+            );
+        } else {
+            before += 1;
+            assert!(why.contains("was not committed"), "step {n}: {why}");
+            assert!(
+                !journal && temps == 0,
+                "step {n}: before the commit point nothing of the new set is left: {:?}",
+                entries(&d)
+            );
+            let got = io::read_set(&d, "sweep").unwrap_or_else(|e| panic!("step {n}: {e}"));
+            assert!(got == old, "step {n}: the previous set is not whole");
+        }
+        let got = io::read_set(&d, "sweep").unwrap();
+        assert!(
+            on_disk(&d, &got) == got,
+            "step {n}: files on disk differ from the reader's"
+        );
+        assert_eq!(leftovers(&d), Vec::<String>::new(), "step {n}");
+    }
+    eprintln!("{before} failure points before the commit point, {after} after");
+    // sweep's 5 files: 2 × 5 + 3 steps up to the journal's rename, 5 + 8 after it.
+    assert_eq!(
+        (before, after),
+        (13, 13),
+        "failure points before and after the commit"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// `sweep` of `diameter_mm` into `dir` with file-system steps failing:
+/// `fail` is `ASPHALT_DEM_FAIL_AT` (`N`, or `N..` for every step from N on).
+fn sweep_failing(dir: &Path, diameter_mm: &str, fail: &str) -> Output {
+    let set = format!("particle.diameter_mm={diameter_mm}");
+    Command::new(common::bin())
+        .args(["sweep", "--set", &set, "--out", dir.to_str().unwrap()])
+        .env_remove(io::KILL_AT_ENV)
+        .env(io::FAIL_AT_ENV, fail)
+        .output()
+        .unwrap()
+}
+
+/// A committed write left pending (its first rename failed), then the next
+/// write failing in its recovery or its own write — at one step m and again
+/// d steps later, or at every step from m on (a cause that stays, as a full
+/// disk): the folder never holds a set no reader can complete. A recovery
+/// whose step fails keeps the journal and stops the write; it used to
+/// discard it as if it could not be completed, which left part old, part
+/// new files and no journal once the new write failed too.
+#[test]
+fn a_recovery_failing_at_every_step_never_loses_both_sets() {
+    let (old, new) = (reference("ref-old-rf", OLD), reference("ref-new-rf", NEW));
+    let d = tmpdir("fail-recovery");
+    let pending_at = |n: usize| {
+        assert!(sweep(&d, OLD, None).status.success());
+        let o = sweep_failing(&d, NEW, &n.to_string());
+        String::from_utf8_lossy(&o.stderr).contains(&format!(
+            "{} of its {} files are not in place",
+            new.len(),
+            new.len()
+        ))
+    };
+    let first_rename = (1..100).find(|&n| pending_at(n)).expect("a first rename");
+    let mut failed = 0;
+    for m in 1.. {
+        assert!(m < 1000, "the failure loop does not end");
+        let mut any = false;
+        for fail in [1, 4, 8, 16]
+            .map(|d| format!("{m},{}", m + d))
+            .into_iter()
+            .chain([format!("{m}..")])
+        {
+            assert!(pending_at(first_rename));
+            let o = sweep_failing(&d, OLD, &fail);
+            let why = String::from_utf8_lossy(&o.stderr).into_owned();
+            let got = io::read_set(&d, "sweep").unwrap_or_else(|e| panic!("{fail} ({why}): {e}"));
+            assert!(got == new || got == old, "{fail}: a mixed set ({why})");
+            assert!(on_disk(&d, &got) == got, "{fail}: disk differs");
+            assert_eq!(leftovers(&d), Vec::<String>::new(), "{fail}");
+            if o.status.success() {
+                assert!(got == old, "{fail}");
+            } else {
+                assert_eq!(o.status.code(), Some(1), "{fail}: {why}");
+                failed += 1;
+                any = true;
+            }
+        }
+        if !any {
+            break;
+        }
+    }
+    eprintln!("{failed} failing runs in recovery + rewrite");
+    assert!(failed > 40, "only {failed} failing runs");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_recovery_killed_at_every_step_still_leaves_a_complete_set() {
     let (old, new) = (reference("ref-old-r", OLD), reference("ref-new-r", NEW));

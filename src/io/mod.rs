@@ -18,9 +18,10 @@
 //! 1. Every file is written to `.<name>.asphalt-dem-tmp-<pid>` in `dir` and fsynced.
 //! 2. The journal `.<command>.journal` (JSON: pid, and for every file its
 //!    temp, target name, size and FNV-1a 64 hash) is written to a temp,
-//!    fsynced, renamed into place, and the directory is fsynced. **This is the
-//!    commit point**: before it the previous set is untouched; after it the
-//!    new set is what the directory will hold.
+//!    fsynced, renamed into place, and the directory is fsynced. **Its rename
+//!    is the commit point**: before it the previous set is untouched; after
+//!    it (the directory's fsync included) the new set is what the directory
+//!    will hold.
 //! 3. The temps are renamed onto their targets; the directory is fsynced.
 //! 4. The manifest `.<command>.manifest.json` (names, sizes, hashes) is
 //!    written (temp, fsync, rename, fsync directory); the journal is removed
@@ -46,6 +47,10 @@
 //! each fsync of a file or the directory, each rename, each removal) calls
 //! `std::process::abort()` just before doing it, after naming the step on
 //! standard error. tests/output_set_atomic.rs kills a run at every step this way.
+//! `ASPHALT_DEM_FAIL_AT=N` (counting the same steps) makes the N-th step fail
+//! with an I/O error instead, which the command reports as any write error:
+//! the same test checks the message of a write that fails before and after
+//! its commit point.
 
 pub mod csv;
 pub mod specimen_json;
@@ -56,8 +61,8 @@ mod output_set;
 
 pub use crate::numfmt::fmt_num;
 pub use output_set::{
-    KILL_AT_ENV, fnv1a64, journal_name, manifest_name, preflight, read_set, recover, temp_name,
-    temp_pid, write_set,
+    FAIL_AT_ENV, KILL_AT_ENV, fnv1a64, journal_name, manifest_name, preflight, read_set, recover,
+    temp_name, temp_pid, write_set,
 };
 
 /// Why outputs could not be written.
@@ -140,6 +145,58 @@ pub fn non_finite_word(text: &str) -> Option<(usize, String)> {
     None
 }
 
+/// [`non_finite_word`] of an output file `name` holding `text`, outside the
+/// places that hold free text the user gave (a scenario name, a file path, a
+/// provenance note), which may spell `Inf` or `NaN` as words: JSON string
+/// literals (`.json`, `.series`), a legacy VTK file's title (its line 2), and
+/// SVG text between tags. Numbers are never there: a JSON number, a VTK
+/// value and an SVG coordinate are all outside them.
+pub fn non_finite_in(name: &str, text: &str) -> Option<(usize, String)> {
+    let masked: String = if name.ends_with(".json") || name.ends_with(".series") {
+        let (mut in_string, mut escaped) = (false, false);
+        text.chars()
+            .map(|c| {
+                let inside = in_string;
+                if in_string {
+                    if escaped {
+                        escaped = false;
+                    } else if c == '\\' {
+                        escaped = true;
+                    } else if c == '"' {
+                        in_string = false;
+                    }
+                } else if c == '"' {
+                    in_string = true;
+                }
+                if inside && c != '\n' { ' ' } else { c }
+            })
+            .collect()
+    } else if name.ends_with(".vtk") {
+        text.split_inclusive('\n')
+            .enumerate()
+            .map(|(i, l)| if i == 1 { "\n" } else { l })
+            .collect()
+    } else if name.ends_with(".svg") {
+        let mut in_text = false;
+        text.chars()
+            .map(|c| {
+                match c {
+                    '<' => in_text = false,
+                    '>' => {
+                        in_text = true;
+                        return c;
+                    }
+                    _ => {}
+                }
+                if in_text && c != '\n' { ' ' } else { c }
+            })
+            .collect()
+    } else {
+        text.to_owned()
+    };
+    non_finite_word(&masked)
+}
+
 /// Format a float with 17 significant digits (round-trips exactly).
 pub fn f17(x: f64) -> String {
     format!("{x:.16e}")
@@ -147,12 +204,40 @@ pub fn f17(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::non_finite_word;
+    use super::{non_finite_in, non_finite_word};
 
     #[test]
     fn finds_non_finite_words_not_names_that_contain_them() {
         assert_eq!(non_finite_word("a,b\n1,NaN\n"), Some((2, "NaN".into())));
         assert_eq!(non_finite_word("x = -inf"), Some((1, "inf".into())));
         assert_eq!(non_finite_word("e_inf info infinite 1e308"), None);
+    }
+
+    #[test]
+    fn a_users_text_may_spell_inf_but_a_number_may_not() {
+        // The scenario's name and a path, in JSON strings, a VTK title, SVG text.
+        let json = "{\n  \"name\": \"Inf mix \\\" NaN\",\n  \"file\": \"/data/inf/p.csv\"\n}\n";
+        assert_eq!(non_finite_in("specimen.json", json), None);
+        assert_eq!(
+            non_finite_in("summary.json", "{\n  \"f\": NaN\n}\n"),
+            Some((2, "NaN".into()))
+        );
+        let vtk = "# vtk DataFile Version 3.0\nInf mix\nASCII\nPOINTS 1 double\n0 0 NaN\n";
+        assert_eq!(non_finite_in("specimen.vtk", vtk), Some((5, "NaN".into())));
+        assert_eq!(
+            non_finite_in("specimen.vtk", &vtk.replace(" NaN", " 0")),
+            None
+        );
+        let svg = "<svg><text x=\"1\">Inf mix</text>\n<line x1=\"inf\"/></svg>";
+        assert_eq!(non_finite_in("curve.svg", svg), Some((2, "inf".into())));
+        assert_eq!(
+            non_finite_in("curve.svg", &svg.replace("\"inf\"", "\"2\"")),
+            None
+        );
+        // Elsewhere (CSV) every word counts.
+        assert_eq!(
+            non_finite_in("curve.csv", "a\nInf\n"),
+            Some((2, "Inf".into()))
+        );
     }
 }

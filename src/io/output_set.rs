@@ -9,8 +9,12 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// The environment variable of the fault-injection test hook.
+/// The environment variable of the fault-injection test hook: abort at a step.
 pub const KILL_AT_ENV: &str = "ASPHALT_DEM_KILL_AT";
+
+/// The environment variable of the fault-injection test hook: fail a step
+/// with an I/O error (the process goes on and reports it).
+pub const FAIL_AT_ENV: &str = "ASPHALT_DEM_FAIL_AT";
 
 /// What every temporary file name of this tool carries: `.<name>` + this + `<pid>`.
 const TEMP_MARK: &str = ".asphalt-dem-tmp-";
@@ -89,23 +93,49 @@ pub fn temp_pid(file: &str) -> Option<u32> {
     pid.parse().ok()
 }
 
-/// The test hook: the N-th mutation step aborts the process (N from
-/// [`KILL_AT_ENV`], read once).
-fn step(what: &str, path: &Path) {
-    static AT: OnceLock<Option<u64>> = OnceLock::new();
+/// The test hooks: the N-th mutation step aborts the process (N from
+/// [`KILL_AT_ENV`]) or fails with an I/O error before it is done (from
+/// [`FAIL_AT_ENV`]: a comma-separated list of `N`, or `N..` for every step
+/// from the N-th on, a cause that stays); both read once, counting the same
+/// steps.
+fn step(what: &str, path: &Path) -> Result<(), IoError> {
+    type Hooks = (Option<u64>, Vec<(u64, bool)>);
+    static AT: OnceLock<Hooks> = OnceLock::new();
     static COUNT: AtomicU64 = AtomicU64::new(0);
-    let at = *AT.get_or_init(|| {
-        std::env::var(KILL_AT_ENV)
-            .ok()
-            .and_then(|v| v.trim().parse().ok())
+    let (kill, fail) = AT.get_or_init(|| {
+        let var = |name| {
+            std::env::var(name)
+                .ok()
+                .map(|v: String| v.trim().to_owned())
+        };
+        let kill = var(KILL_AT_ENV).and_then(|v| v.parse().ok());
+        let fail = var(FAIL_AT_ENV)
+            .map(|v| {
+                v.split(',')
+                    .filter_map(|e| match e.trim().strip_suffix("..") {
+                        Some(from) => from.parse().ok().map(|n| (n, true)),
+                        None => e.trim().parse().ok().map(|n| (n, false)),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        (kill, fail)
     });
-    if let Some(at) = at {
-        let n = COUNT.fetch_add(1, Ordering::Relaxed) + 1;
-        if n == at {
-            eprintln!("{KILL_AT_ENV}={at}: abort before {what} {}", path.display());
-            std::process::abort();
-        }
+    if kill.is_none() && fail.is_empty() {
+        return Ok(());
     }
+    let n = COUNT.fetch_add(1, Ordering::Relaxed) + 1;
+    if *kill == Some(n) {
+        eprintln!("{KILL_AT_ENV}={n}: abort before {what} {}", path.display());
+        std::process::abort();
+    }
+    if fail.iter().any(|&(at, on)| n == at || (on && n > at)) {
+        return Err(werr(
+            path,
+            std::io::Error::other(format!("{FAIL_AT_ENV}={n}: injected failure before {what}")),
+        ));
+    }
+    Ok(())
 }
 
 fn werr(p: &Path, e: std::io::Error) -> IoError {
@@ -131,7 +161,7 @@ fn out_dir(p: &Path, why: impl Into<String>) -> IoError {
 
 /// Make the directory entries of `dir` durable (no-op where directories cannot be opened).
 fn sync_dir(dir: &Path) -> Result<(), IoError> {
-    step("fsync of directory", dir);
+    step("fsync of directory", dir)?;
     #[cfg(unix)]
     std::fs::File::open(dir)
         .and_then(|f| f.sync_all())
@@ -142,10 +172,10 @@ fn sync_dir(dir: &Path) -> Result<(), IoError> {
 /// Write `bytes` to `path` and fsync it: two steps.
 fn write_synced(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     use std::io::Write as _;
-    step("write of", path);
+    step("write of", path)?;
     let mut f = std::fs::File::create(path).map_err(|e| werr(path, e))?;
     f.write_all(bytes).map_err(|e| werr(path, e))?;
-    step("fsync of", path);
+    step("fsync of", path)?;
     f.sync_all().map_err(|e| werr(path, e))
 }
 
@@ -157,17 +187,18 @@ fn write_durable(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), IoError> {
         let _ = std::fs::remove_file(&tmp);
         return Err(e);
     }
-    step("rename onto", &target);
-    if let Err(e) = std::fs::rename(&tmp, &target) {
+    if let Err(e) = step("rename onto", &target)
+        .and_then(|()| std::fs::rename(&tmp, &target).map_err(|e| werr(&target, e)))
+    {
         let _ = std::fs::remove_file(&tmp);
-        return Err(werr(&target, e));
+        return Err(e);
     }
     sync_dir(dir)
 }
 
 /// Remove `path`; a missing file is not an error.
 fn remove(path: &Path) -> Result<(), IoError> {
-    step("removal of", path);
+    step("removal of", path)?;
     match std::fs::remove_file(path) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
@@ -207,46 +238,73 @@ fn alive(pid: u32) -> bool {
         && Path::new("/proc").join(pid.to_string()).exists()
 }
 
+/// Why a roll-forward stopped.
+enum Roll {
+    /// The journal cannot be completed: a temp and its matching target are
+    /// both gone, or a temp does not match the journal (changed by hand).
+    Incomplete(IoError),
+    /// A step failed (an I/O error): the journal stays valid, and a later
+    /// roll-forward, once the cause is removed, completes it.
+    Io(IoError),
+}
+
+impl From<IoError> for Roll {
+    fn from(e: IoError) -> Self {
+        Roll::Io(e)
+    }
+}
+
+impl Roll {
+    fn into_inner(self) -> IoError {
+        match self {
+            Roll::Incomplete(e) | Roll::Io(e) => e,
+        }
+    }
+}
+
 /// Finish a committed write: rename every temp still present onto its target,
 /// write the manifest, drop the journal. Idempotent and safe to run by several
 /// processes at once (a temp another process already moved is accepted when
 /// its target has the journal's hash). `verify`: check each temp's hash first.
-fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), IoError> {
+fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), Roll> {
     let journal = dir.join(journal_name(&j.command));
     for e in &j.files {
         let target = dir.join(&e.name);
         let Some(temp) = e.temp.as_deref() else {
-            return Err(set_err(&journal, format!("no temp named for {}", e.name)));
+            return Err(Roll::Incomplete(set_err(
+                &journal,
+                format!("no temp named for {}", e.name),
+            )));
         };
         let tmp = dir.join(temp);
         if verify && tmp.exists() && !matches(&tmp, e) {
-            return Err(set_err(
+            return Err(Roll::Incomplete(set_err(
                 &tmp,
                 format!("does not match the journal {}", journal.display()),
-            ));
+            )));
         }
-        step("rename onto", &target);
+        step("rename onto", &target)?;
         match std::fs::rename(&tmp, &target) {
             Ok(()) => {}
             Err(err) if err.kind() == std::io::ErrorKind::NotFound => {
                 if !matches(&target, e) {
-                    return Err(set_err(
+                    return Err(Roll::Incomplete(set_err(
                         &journal,
                         format!(
                             "cannot be completed: neither the temp {} nor a matching {} exists",
                             tmp.display(),
                             target.display()
                         ),
-                    ));
+                    )));
                 }
             }
-            Err(err) => return Err(werr(&target, err)),
+            Err(err) => return Err(werr(&target, err).into()),
         }
     }
     for name in &j.obsolete {
         let path = dir.join(name);
         if valid_name(name) && path.is_file() {
-            step("remove obsolete", &path);
+            step("remove obsolete", &path)?;
             match std::fs::remove_file(&path) {
                 Ok(()) => {}
                 Err(err) if err.kind() == std::io::ErrorKind::NotFound => {}
@@ -254,7 +312,8 @@ fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), IoError> {
                     return Err(set_err(
                         &path,
                         format!("a file of the previous set cannot be removed: {err}"),
-                    ));
+                    )
+                    .into());
                 }
             }
         }
@@ -279,7 +338,7 @@ fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), IoError> {
         + "\n";
     write_durable(dir, &manifest_name(&j.command), text.as_bytes())?;
     remove(&journal)?;
-    sync_dir(dir)
+    Ok(sync_dir(dir)?)
 }
 
 fn read_record(path: &Path) -> Result<Record, IoError> {
@@ -342,11 +401,26 @@ pub fn recover(dir: &Path, own: Option<&str>) -> Result<(), IoError> {
                 }
             })
             .ok();
-        let done = journal
-            .as_ref()
-            .is_some_and(|j| roll_forward(dir, j, true).is_ok());
-        if done {
-            continue;
+        match journal.as_ref().map(|j| roll_forward(dir, j, true)) {
+            Some(Ok(())) => continue,
+            // A step failed: the journal stays valid. Never discarded (that
+            // would leave a set of part old, part new files): the caller's
+            // own set is an error, another command's is left for later.
+            Some(Err(Roll::Io(e))) => {
+                if own == Some(command) {
+                    return Err(set_err(
+                        &path,
+                        format!(
+                            "the interrupted `{command}` write this folder holds cannot be completed now ({e}); its journal is kept, and the next `{command}` run, once the cause is removed, completes it"
+                        ),
+                    ));
+                }
+                if let Some(j) = journal {
+                    kept.extend(j.files.into_iter().filter_map(|f| f.temp));
+                }
+                continue;
+            }
+            Some(Err(Roll::Incomplete(_))) | None => {}
         }
         if own == Some(command) {
             // Discard: the new write replaces the whole set; the temps go below.
@@ -547,10 +621,10 @@ fn files_of_other_sets(dir: &Path, command: &str) -> Vec<String> {
 /// (other commands' sets included) are not touched. Returns the written paths
 /// in the order of `files`.
 ///
-/// Recovery of earlier interrupted writes runs first. An error before the
-/// commit point leaves the previous set and removes the temporaries; after it
-/// (a failed rename), the journal stays and the next write or read completes
-/// the set.
+/// Recovery of earlier interrupted writes runs first. The commit point is the
+/// journal's rename onto its name. An error before it leaves the previous set
+/// and removes the temporaries; after it (the directory's fsync that follows
+/// included), the journal stays and the next write or read completes the set.
 ///
 /// # Errors
 ///
@@ -596,7 +670,7 @@ pub fn write_set(
             for en in &entries {
                 let _ = std::fs::remove_file(dir.join(en.temp.as_deref().unwrap_or_default()));
             }
-            return Err(e);
+            return Err(before_commit(dir, command, &e));
         }
     }
     // Files of the previous set that this one drops.
@@ -626,16 +700,40 @@ pub fn write_set(
     };
     let text =
         serde_json::to_string_pretty(&journal).map_err(|e| set_err(dir, e.to_string()))? + "\n";
-    if let Err(e) = write_durable(dir, &journal_name(command), text.as_bytes()) {
+    // The rename of the journal onto its name is the commit point: a failure
+    // up to it removes the journal's temp and the set's temps (the previous
+    // set stays), one after it (the directory's fsync included) is past it.
+    let journal_path = dir.join(journal_name(command));
+    let journal_temp = dir.join(temp_name(&journal_name(command), pid));
+    if let Err(e) = write_synced(&journal_temp, text.as_bytes())
+        .and_then(|()| step("rename onto", &journal_path))
+        .and_then(|()| {
+            std::fs::rename(&journal_temp, &journal_path).map_err(|e| werr(&journal_path, e))
+        })
+    {
+        let _ = std::fs::remove_file(&journal_temp);
         for en in &journal.files {
             let _ = std::fs::remove_file(dir.join(en.temp.as_deref().unwrap_or_default()));
         }
-        return Err(e);
+        return Err(before_commit(dir, command, &e));
     }
     // (3) renames, (4) manifest, journal removed. Past the commit point a
     // failure leaves the journal: the error says so (the folder holds part
     // of each set until the next write or read completes the new one).
-    roll_forward(dir, &journal, false).map_err(|e| {
+    sync_dir(dir)
+        .map_err(Roll::Io)
+        .and_then(|()| roll_forward(dir, &journal, false))
+        .map_err(|e| {
+        let e = e.into_inner();
+        if !journal_path.exists() {
+            // Only the last step, the directory's fsync after the journal's removal, failed.
+            return set_err(
+                dir,
+                format!(
+                    "{e}: the new `{command}` set is complete and in place, but the folder's last change (its journal removed) may not be on disk yet"
+                ),
+            );
+        }
         // A temp still there is a new file not yet renamed into place.
         let waiting = journal
             .files
@@ -651,13 +749,24 @@ pub fn write_set(
             "its files are all in place; its bookkeeping (removing the old files it drops, writing its manifest, removing the journal) is not finished".to_owned()
         };
         set_err(
-            &dir.join(journal_name(command)),
+            &journal_path,
             format!(
                 "{e}: the new `{command}` set is committed but not complete (its journal is kept; the next `{command}` run that writes or reads this folder, once the cause is removed, completes it): {state}"
             ),
         )
     })?;
     Ok(files.iter().map(|(n, _)| dir.join(n)).collect())
+}
+
+/// A write that failed before its commit point: the error, and that the
+/// previous set stands (its temporaries were removed).
+fn before_commit(dir: &Path, command: &str, e: &IoError) -> IoError {
+    set_err(
+        dir,
+        format!(
+            "{e}: the new `{command}` set was not committed; the previous one (if any) is unchanged and nothing of the new one is left"
+        ),
+    )
 }
 
 /// Read the output set of `command` in `dir` after running [`recover`]: the
