@@ -33,6 +33,17 @@ pub enum CrossError {
         /// Program looked for.
         program: String,
     },
+    /// Programs a cross-check needs are not installed (all of them named,
+    /// found before any work).
+    #[error(
+        "not found on PATH: {missing}; install them, e.g. `apt-get install -y --no-install-recommends {packages}`; nothing was run or written"
+    )]
+    NotInstalled {
+        /// Each missing program with what needs it.
+        missing: String,
+        /// The Debian packages that hold them.
+        packages: String,
+    },
     /// The engine failed or timed out.
     #[error("engine {engine} failed: {why} (log: {log})")]
     Failed {
@@ -81,7 +92,7 @@ impl CrossError {
     /// engine, a bad scenario) rather than a failure of the tool or an engine?
     pub fn is_input(&self) -> bool {
         match self {
-            CrossError::Missing { .. } => true,
+            CrossError::Missing { .. } | CrossError::NotInstalled { .. } => true,
             CrossError::Failed { .. } | CrossError::Log { .. } | CrossError::Ours(_) => false,
             CrossError::Io(e) => e.is_input(),
             CrossError::Pipeline(e) => e.is_input(),
@@ -110,15 +121,18 @@ pub struct EngineResult {
 }
 
 /// A comparison row.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Comparison {
     /// Engine (and process count).
     pub engine: String,
     /// Case name.
     pub case: String,
-    /// Our upper-head force, N.
+    /// Our upper-head force, N (JSON `ours_force_n`).
+    #[serde(rename = "ours_force_n")]
     pub ours_force: f64,
-    /// The engine's, N.
+    /// The engine's, N (JSON `engine_force_n`).
+    #[serde(rename = "engine_force_n")]
     pub engine_force: f64,
     /// |Δ force| / |ours|.
     pub rel_force: f64,
@@ -134,6 +148,41 @@ pub struct Comparison {
     pub version: String,
     /// Engine log file.
     pub log: String,
+}
+
+/// Check, before any work, that every program of `needs` — (what needs it,
+/// program) — is on PATH; the error names every one that is not.
+///
+/// # Errors
+///
+/// [`CrossError::NotInstalled`] listing the missing programs.
+pub fn require(needs: &[(&str, &str)]) -> Result<(), CrossError> {
+    let missing: Vec<&(&str, &str)> = needs
+        .iter()
+        .filter(|(_, program)| which(program).is_none())
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    fn package(program: &str) -> &str {
+        match program {
+            "lmp" => "lammps",
+            "mpirun" => "openmpi-bin",
+            other => other,
+        }
+    }
+    Err(CrossError::NotInstalled {
+        missing: missing
+            .iter()
+            .map(|(what, program)| format!("`{program}` ({what})"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        packages: missing
+            .iter()
+            .map(|(_, program)| package(program))
+            .collect::<Vec<_>>()
+            .join(" "),
+    })
 }
 
 /// Find a program on PATH.
@@ -562,13 +611,14 @@ fn specimen_label(sc: &crate::scenario::Scenario) -> String {
 
 /// The comparison rows as a text table.
 pub fn rows_text(rows: &[Comparison]) -> String {
+    let w = rows.iter().map(|r| r.case.len()).fold(20, usize::max);
     let mut o = format!(
-        "{:<14} {:<20} {:>22} {:>22} {:>10} {:>10} {:>9} {:>6}\n",
+        "{:<14} {:<w$} {:>22} {:>22} {:>10} {:>10} {:>9} {:>6}\n",
         "engine", "case", "ours F_top N", "engine F_top N", "rel F", "rel u", "converged", "pass"
     );
     for r in rows {
         o.push_str(&format!(
-            "{:<14} {:<20} {:>22.15e} {:>22.15e} {:>10.2e} {:>10.2e} {:>9} {:>6}\n",
+            "{:<14} {:<w$} {:>22.15e} {:>22.15e} {:>10.2e} {:>10.2e} {:>9} {:>6}\n",
             r.engine,
             r.case,
             r.ours_force,
@@ -579,6 +629,26 @@ pub fn rows_text(rows: &[Comparison]) -> String {
             r.pass
         ));
     }
+    let failed = rows.iter().filter(|r| !r.pass).count();
+    let tols: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{:e}", r.tolerance))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    o.push_str(&if failed == 0 {
+        format!(
+            "verdict: pass: all {} comparisons converged with rel F and rel u within their tolerances ({})\n",
+            rows.len(),
+            tols.join(", ")
+        )
+    } else {
+        format!(
+            "verdict: FAIL: {failed} of {} comparisons not converged or outside their tolerances ({})\n",
+            rows.len(),
+            tols.join(", ")
+        )
+    });
     o
 }
 

@@ -62,6 +62,17 @@ enum Engines {
     All,
 }
 
+impl Engines {
+    /// The value as `--engine` takes it.
+    fn name(self) -> &'static str {
+        match self {
+            Engines::Lammps => "lammps",
+            Engines::Yade => "yade",
+            Engines::All => "all",
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Two-particle connection element stiffness: every phase (eqns 16-23).
@@ -127,7 +138,7 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         seeds: Option<u32>,
     },
-    /// Write an engine deck for the default load case (the network under the heads, u = 1e-5 m) and this solver's head force for it (reference-<engine>.json)
+    /// Write an engine deck for the default load case (the network under the bands, u = 1e-5 m) and this solver's head force for it (reference-<engine>.json)
     Deck {
         /// The engine.
         #[arg(value_enum)]
@@ -299,11 +310,22 @@ fn provenance_file(command: &str, v: &serde_json::Value) -> Result<(String, Vec<
 /// Every number written must be finite: a text output holding `NaN` or `inf`
 /// is refused before anything is written.
 fn write_outputs(out: &Path, command: &str, files: &Files) -> Result<(), Failure> {
+    write_outputs_listing(out, command, files, true)
+}
+
+/// [`write_outputs`], listing the written files on standard output
+/// (`to_stdout`) or on standard error (when standard output is JSON).
+fn write_outputs_listing(
+    out: &Path,
+    command: &str,
+    files: &Files,
+    to_stdout: bool,
+) -> Result<(), Failure> {
     for (name, bytes) in files {
         if name.ends_with(".md") || name.ends_with(".py") {
             continue;
         }
-        if let Some((line, word)) = io::non_finite_word(&String::from_utf8_lossy(bytes)) {
+        if let Some((line, word)) = io::non_finite_in(name, &String::from_utf8_lossy(bytes)) {
             return Err(Failure::Input(
                 io::IoError::NonFinite {
                     name: name.clone(),
@@ -315,7 +337,11 @@ fn write_outputs(out: &Path, command: &str, files: &Files) -> Result<(), Failure
         }
     }
     for p in io::write_set(out, command, files)? {
-        outln!("wrote {}", p.display());
+        if to_stdout {
+            outln!("wrote {}", p.display());
+        } else {
+            eprintln!("wrote {}", p.display());
+        }
     }
     Ok(())
 }
@@ -327,7 +353,10 @@ fn stiffness(sc: &ScenarioArgs, as_json: bool) -> Result<(), Failure> {
         outln!("{}", json(&r)?);
     } else {
         out!("{}", pipeline::stiffness::report_text(&r));
-        for note in pipeline::output::unit_notes(&s, pipeline::output::MARSHALL_KEYS) {
+        for note in pipeline::output::unit_notes(&s, pipeline::output::MARSHALL_KEYS)
+            .into_iter()
+            .chain(pipeline::output::unread_notes(&s))
+        {
             outln!("{note}");
         }
     }
@@ -523,6 +552,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Fail
             &pipeline::its_as_run(&s),
             pipeline::output::ITS_KEYS,
         ));
+        print_notes(pipeline::output::its_replaced_notes(&s));
         let mut v = provenance_value(set, Some(&s));
         v["its"] = serde_json::json!(s.its);
         let files = vec![
@@ -561,6 +591,7 @@ fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Fail
         );
     }
     print_notes(pipeline::output::notes(&run, &o));
+    print_notes(pipeline::output::its_replaced_notes(&s));
     let mut files = pipeline::output::files(&run, &o)?;
     // The scenario as given (it re-runs the same test) and what the test
     // put in place of its keys: the its section, defaults included, the
@@ -707,7 +738,19 @@ fn deck(engine: Engine, sc: &ScenarioArgs, out: &Path, reference: bool) -> Resul
     if let Some(r) = reference {
         files.push((reference_name.clone(), json(&r)?.into_bytes()));
     }
-    files.push(provenance(command, Some(&s))?);
+    // The scenario as given, and what the deck models in its place (as
+    // `its` records its `as_run`): a deck handed on says what it holds.
+    let mut v = provenance_value(command, Some(&s));
+    v["as_run"] = serde_json::json!({
+        "load_case": "one elastic step of the upper head under the bands, the lower band held",
+        "u_m": case.u,
+        "boundary": "bands",
+        "band_mm": s.marshall.band_mm,
+        "element_stiffness": "the Table 2 interface modulus (interface.youngs_modulus_pa), rate-independent",
+        "failure_law": "none",
+        "note": cc::deck_note(&s),
+    });
+    files.push(provenance_file(command, &v)?);
     write_outputs(out, command, &files)
 }
 
@@ -719,7 +762,14 @@ fn crosscheck(
     as_json: bool,
 ) -> Result<(), Failure> {
     let s = load(sc)?;
-    prepare_out::<&str>(out, "crosscheck", &[])?;
+    require_engines(engine, mpi)?;
+    let cs = CrossSet {
+        out,
+        set: "crosscheck",
+        scenario: &s,
+        options: serde_json::json!({"engine": engine.name(), "mpi": mpi}),
+    };
+    cs.prepare()?;
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(600);
     let mut rows = Vec::new();
@@ -756,12 +806,37 @@ fn crosscheck(
     }
     let passed = rows.iter().all(|r| r.pass);
     print_rows(
+        &cs,
         &rows,
         as_json,
         &cc::rows_text(&rows),
         passed,
         "a comparison",
     )
+}
+
+/// The programs a cross-check of `engine` needs, checked before any work
+/// (every missing one named, exit 2): `lmp`, `mpirun` with `--mpi` N > 1,
+/// `yade`. `--mpi` runs LAMMPS only, so it is refused with `--engine yade`.
+fn require_engines(engine: Engines, mpi: Option<u32>) -> Result<(), Failure> {
+    if engine == Engines::Yade && mpi.is_some() {
+        return Err(Failure::Input(
+            "--mpi: LAMMPS runs under mpirun; YADE has no MPI run here, so --mpi needs --engine lammps or all".to_owned(),
+        ));
+    }
+    let mut needs = Vec::new();
+    let mpi_what;
+    if engine != Engines::Yade {
+        needs.push(("LAMMPS", "lmp"));
+        if let Some(n) = mpi.filter(|&n| n > 1) {
+            mpi_what = format!("LAMMPS under --mpi {n}");
+            needs.push((mpi_what.as_str(), "mpirun"));
+        }
+    }
+    if engine != Engines::Lammps {
+        needs.push(("YADE", "yade"));
+    }
+    cc::require(&needs).map_err(|e| Failure::Input(e.to_string()))
 }
 
 /// LAMMPS runs serial, and under mpirun with `--mpi` processes (once each).
@@ -771,25 +846,65 @@ fn process_counts(mpi: Option<u32>) -> Vec<usize> {
     nps
 }
 
-/// Print the cross-check rows (JSON or the table) and fail when one did not pass.
+/// The output set of one cross-check mode beside its engines' folders: the
+/// rows (`<set>.json`) and the provenance, which records the mode's options
+/// so that the run can be repeated.
+struct CrossSet<'a> {
+    out: &'a Path,
+    /// `crosscheck`, `crosscheck-curve` or `crosscheck-failure`.
+    set: &'static str,
+    scenario: &'a Scenario,
+    /// The command-line options of the mode.
+    options: serde_json::Value,
+}
+
+impl CrossSet<'_> {
+    fn names(&self) -> Vec<String> {
+        with_provenance(&[&format!("{}.json", self.set)], self.set)
+    }
+
+    /// Check `--out` for this set before any engine runs.
+    fn prepare(&self) -> Result<(), Failure> {
+        prepare_out(self.out, self.set, &self.names())
+    }
+}
+
+/// Print the cross-check rows (JSON or the table), then write them with the
+/// provenance ([`CrossSet`]; a failed check is a result too, written before
+/// the exit 1), and fail when one did not pass. With `--json` the standard
+/// output is the JSON alone (the written files are listed on standard error).
 fn print_rows<T: serde::Serialize>(
+    cs: &CrossSet<'_>,
     rows: &[T],
     as_json: bool,
     table: &str,
     passed: bool,
     what: &str,
 ) -> Result<(), Failure> {
+    let text = json(&rows)?;
     if as_json {
-        outln!("{}", json(&rows)?);
+        outln!("{text}");
     } else {
         out!("{table}");
     }
+    let mut v = provenance_value(cs.set, Some(cs.scenario));
+    v["crosscheck"] = cs.options.clone();
+    let files = vec![
+        (format!("{}.json", cs.set), text.into_bytes()),
+        provenance_file(cs.set, &v)?,
+    ];
+    let written = write_outputs_listing(cs.out, cs.set, &files, !as_json);
     if !passed {
-        return Err(Failure::Other(format!(
-            "cross-check failed: {what} is outside its tolerance or did not converge"
-        )));
+        let verdict =
+            format!("cross-check failed: {what} is outside its tolerance or did not converge");
+        return Err(match written {
+            Ok(()) => Failure::Other(verdict),
+            Err(Failure::Input(e) | Failure::Other(e)) => {
+                Failure::Other(format!("{verdict}; and its results were not written: {e}"))
+            }
+        });
     }
-    Ok(())
+    written
 }
 
 /// `crosscheck --failure`: brittle failure past the peak (issue 14, item 7).
@@ -801,7 +916,14 @@ fn crosscheck_failure(
 ) -> Result<(), Failure> {
     use asphalt_dem::crosscheck::failure as cf;
     let s = load(sc)?;
-    prepare_out::<&str>(out, "crosscheck", &[])?;
+    require_engines(engine, None)?;
+    let cs = CrossSet {
+        out,
+        set: "crosscheck-failure",
+        scenario: &s,
+        options: serde_json::json!({"engine": engine.name(), "failure": true}),
+    };
+    cs.prepare()?;
     let limit = std::time::Duration::from_secs(3600);
     let fc = cf::specimen_check(&s, cf::Schedule::default())?;
     let tol = cf::tolerance(&fc);
@@ -819,12 +941,44 @@ fn crosscheck_failure(
         "(the strengths are scaled so that the first element breaks at 1e-5 x the mean element length, where the small-strain and the engines' exact bars agree: the forces are the scaled network's, not the Marshall curve's; docs/crosscheck.md)\n",
     );
     let passed = rows.iter().all(|r| r.pass);
+    // Each engine's own cascade rule (docs/crosscheck.md): LAMMPS breaks
+    // every bond past its limit at an equilibrium at once, YADE's dynamics
+    // one after another.
+    let rule_of = |engine: &str| {
+        if engine == "lammps" {
+            asphalt_dem::failure::Events::AllOver
+        } else {
+            asphalt_dem::failure::Events::MostCritical
+        }
+    };
+    // Only where that is what failed: the first breaks agree, untied, and
+    // the peak does not.
+    for r in rows.iter().filter(|r| {
+        !r.pass
+            && r.converged
+            && r.ties == 0
+            && r.ours_first.len() == cf::FIRST
+            && r.ours_first == r.engine_first
+            && (r.rel_peak.is_nan() || r.rel_peak > r.tolerance)
+            && rule_of(&r.engine) != s.failure.events
+    }) {
+        let rule = asphalt_dem::failure::Events::name;
+        text.push_str(&format!(
+            "{}: the first breaks agree and the peak does not: {} breaks its bonds as failure.events = {} does (LAMMPS every bond past its limit at an equilibrium at once, YADE's dynamics one after another), this run used {}; where a cascade follows, the two rules give different peaks (6.3 % on the 200-particle specimen with the default bands, docs/crosscheck.md): --set failure.events={} compares like with like\n",
+            r.engine,
+            r.engine,
+            rule(rule_of(&r.engine)),
+            rule(s.failure.events),
+            rule(rule_of(&r.engine))
+        ));
+    }
     if !passed && s.failure.strength_weibull_modulus == 0.0 {
         text.push_str(
             "without strength scatter (failure.strength_weibull_modulus = 0) near-equal strengths fail in cascades whose order the engines' dynamics and our statics may resolve differently (ties); the documented passing runs draw a scatter: --set failure.strength_weibull_modulus=4 (docs/crosscheck.md)\n",
         );
     }
     print_rows(
+        &cs,
         &rows,
         as_json,
         &text,
@@ -845,7 +999,14 @@ fn crosscheck_curve(
 ) -> Result<(), Failure> {
     let s = load(sc)?;
     let u = u_mm.unwrap_or(s.marshall.max_displacement_mm);
-    prepare_out::<&str>(out, "crosscheck", &[])?;
+    require_engines(engine, mpi)?;
+    let cs = CrossSet {
+        out,
+        set: "crosscheck-curve",
+        scenario: &s,
+        options: serde_json::json!({"engine": engine.name(), "mpi": mpi, "points": points, "u_mm": u}),
+    };
+    cs.prepare()?;
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(3600);
     let curve = cc::curve_check(&s, points as usize, u)?;
@@ -884,6 +1045,7 @@ fn crosscheck_curve(
     }
     let passed = rows.iter().all(|r| r.pass);
     print_rows(
+        &cs,
         &rows,
         as_json,
         &cc::curve_rows_text(&rows),
@@ -916,7 +1078,8 @@ fn sweep_run(sc: &ScenarioArgs, out: &Path) -> Result<(), Failure> {
         ),
         (
             names[2].to_owned(),
-            io::svg::line_chart("fig5", &sweep::fig5_chart(&f5))?.into_bytes(),
+            io::svg::line_chart("fig5", &sweep::fig5_chart(&f5, sweep::paper_pair(&base)))?
+                .into_bytes(),
         ),
         (
             names[3].to_owned(),

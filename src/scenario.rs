@@ -820,6 +820,37 @@ fn user_words(message: &str) -> String {
             "expected one of the key's named values (docs/scenario.md)",
         );
     }
+    // Rust's type names as the allowed values they stand for.
+    for (rust, words) in [
+        (
+            "expected usize",
+            "expected a whole number >= 0, written without a point or exponent (e.g. 1000, not 1e3 or 1000.0)",
+        ),
+        (
+            "expected u64",
+            "expected a whole number in [0, 2^64 - 1], written without a point or exponent",
+        ),
+        (
+            "expected u32",
+            "expected a whole number in [0, 2^32 - 1], written without a point or exponent",
+        ),
+        (
+            "expected u16",
+            "expected a whole number in [0, 65535], written without a point or exponent",
+        ),
+        ("expected f64", "expected a number (without quotes)"),
+        (
+            "expected a boolean",
+            "expected true or false (without quotes)",
+        ),
+    ] {
+        if let Some(head) = message.strip_suffix(rust) {
+            return format!("{head}{words}");
+        }
+        if message.contains(&format!("{rust} ")) {
+            return message.replacen(rust, words, 1);
+        }
+    }
     message.to_owned()
 }
 

@@ -122,8 +122,19 @@ pub fn to_csv(curves: &[Curve], fixed_name: &'static str, swept_name: &'static s
     crate::io::csv::table(&header, &rows)
 }
 
-/// Chart of Fig 5's equivalent.
-pub fn fig5_chart(curves: &[Curve]) -> Chart {
+/// Is `base` the paper's pair (Table 2's particles, gap, interface and
+/// readings), whatever its film — the sweep's own variables? Only then are
+/// Table 2's points drawn on Fig 5.
+pub fn paper_pair(base: &ContactInput) -> bool {
+    let mut paper = crate::scenario::Scenario::canonical().contact_input();
+    paper.delta_m = base.delta_m;
+    paper.film.youngs_modulus_pa = base.film.youngs_modulus_pa;
+    paper == *base
+}
+
+/// Chart of Fig 5's equivalent; `with_table2`: Table 2's points as markers
+/// (for the paper's pair, [`paper_pair`]).
+pub fn fig5_chart(curves: &[Curve], with_table2: bool) -> Chart {
     let roman = ["I", "II", "III"];
     Chart {
         title: "Fig 5: total normal element stiffness vs film thickness".into(),
@@ -138,8 +149,16 @@ pub fn fig5_chart(curves: &[Curve]) -> Chart {
                 points: c.points.clone(),
             })
             .collect(),
-        markers: crate::calibrate::TABLE2.to_vec(),
-        marker_label: "Table 2 (paper)".into(),
+        markers: if with_table2 {
+            crate::calibrate::TABLE2.to_vec()
+        } else {
+            Vec::new()
+        },
+        marker_label: if with_table2 {
+            "Table 2 (paper)".into()
+        } else {
+            String::new()
+        },
     }
 }
 

@@ -267,7 +267,7 @@ fn a_failure_run_leads_with_stability_and_notes_an_early_peak() {
     // squash a curve that peaks at 0.25 kN).
     let svg = std::fs::read_to_string(d.join("curve.svg")).unwrap();
     assert!(
-        svg.contains("peak: stability 0.2489 kN, at 0.120 mm"),
+        svg.contains("peak: 0.2489 kN = stability, at 0.120 mm"),
         "{svg}"
     );
     assert!(!svg.contains("physical test"), "{svg}");

@@ -113,6 +113,29 @@ fn specimen_yade() {
     }
 }
 
+/// The same specimen with the default bands, where a cascade follows the
+/// first breaks (docs/crosscheck.md, "With the default bands the cascade
+/// rule decides"): LAMMPS's `fix bond/break` removes every bond past its
+/// limit at an equilibrium at once, which is `failure.events: all_over`;
+/// with that rule the codes agree as above (measured: peak 1.56e-5 apart,
+/// where `most_critical` parts from LAMMPS by 6.3e-2 and agrees with YADE).
+#[test]
+fn specimen_default_bands_lammps_all_over() {
+    if common::engine_available("lmp", "lammps") {
+        let sets: Vec<String> = common::small_failure_sets(&[
+            "failure.strength_weibull_modulus=4",
+            "failure.events=all_over",
+        ])
+        .into_iter()
+        .filter(|s| !s.starts_with("marshall.band_mm"))
+        .collect();
+        // Its own name: the engine's work folder is named after it, and
+        // `specimen_lammps` may run at the same time.
+        let sc = Scenario::from_yaml("test-default-bands", "", &sets).unwrap();
+        check("lammps", &specimen_check(&sc, Schedule::default()).unwrap());
+    }
+}
+
 #[test]
 fn the_specimen_check_refuses_rigid_heads() {
     // The engines' decks drive the bands' nodes: a scenario with rigid

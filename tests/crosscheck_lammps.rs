@@ -88,6 +88,49 @@ fn missing_engine_is_a_clear_error() {
     assert!(m.contains("lammps") && m.contains("apt-get install"), "{m}");
 }
 
+/// The CLI's `crosscheck --json`: standard output is the rows' JSON alone
+/// (what docs/crosscheck.json is made from: `… --json > docs/crosscheck.json`,
+/// which the report reads), and the same rows are written to --out with the
+/// provenance, which records the mode's options.
+#[test]
+fn the_cli_prints_json_alone_and_writes_its_rows_with_the_provenance() {
+    if !common::engine_available("lmp", "lammps") {
+        return;
+    }
+    let d = dir("cli-json");
+    let _ = std::fs::remove_dir_all(&d);
+    let mut args: Vec<String> = ["crosscheck", "--engine", "lammps", "--json", "--out"]
+        .map(str::to_owned)
+        .to_vec();
+    args.push(d.to_str().unwrap().to_owned());
+    for s in [
+        "specimen.particles=200",
+        "specimen.diameter_mm=50",
+        "specimen.height_mm=30",
+        "network.target_elements=950",
+    ] {
+        args.extend(["--set".to_owned(), s.to_owned()]);
+    }
+    let (code, out, err) = common::run_cli(&args);
+    assert_eq!(code, 0, "{err}");
+    let printed: Vec<crosscheck::Comparison> =
+        serde_json::from_str(&out).unwrap_or_else(|e| panic!("stdout is not the rows: {e}: {out}"));
+    assert_eq!(printed.len(), 3, "three cases, serial");
+    assert!(printed.iter().all(|r| r.pass));
+    let written: Vec<crosscheck::Comparison> =
+        serde_json::from_slice(&std::fs::read(d.join("crosscheck.json")).unwrap()).unwrap();
+    assert_eq!(written, printed);
+    let prov: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("crosscheck.provenance.json")).unwrap())
+            .unwrap();
+    assert_eq!(prov["crosscheck"]["engine"], "lammps", "{prov}");
+    assert!(
+        err.contains("wrote"),
+        "the written files are listed on stderr: {err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn lammps_and_ours_reproduce_columns_in_series() {
     // Simple cubic lattice 4 × 4 columns, 6 layers: F = 16 k u / 5 exactly.

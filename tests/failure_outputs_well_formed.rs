@@ -179,3 +179,60 @@ fn damage_series_and_crack_pattern_parse_back() {
     assert!(svg.contains(&format!("red: broken ({broken_end})")));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A curve that drops and rises again (the 200-particle specimen with
+/// stone contacts: its bonds' peak 0.2258 kN at 0.16 mm, a fall to 3.6 % of
+/// it, a rise to 0.2999 kN at 3.40 mm on particles whose bonds have failed):
+/// the summary's peak is the one before the drop (`marshall::summary::peak_of`),
+/// the later maximum is `max_after_drop_kn`, and the damage series' peak
+/// frame is the summary's peak's step, not the later maximum's.
+#[test]
+fn the_peak_frame_is_the_summarys_peak_after_a_drop_and_rise() {
+    let d = std::env::temp_dir().join(format!("asphalt-dem-fail-rise-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let mut args = vec![
+        "marshall".to_owned(),
+        "--out".to_owned(),
+        d.to_str().unwrap().to_owned(),
+    ];
+    args.extend(
+        common::small_failure_sets(&["failure.stone_contact=true"])
+            .into_iter()
+            .flat_map(|s| ["--set".to_owned(), s]),
+    );
+    let (code, out, err) = common::run_cli(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("the force rose again"), "{out}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("summary.json")).unwrap()).unwrap();
+    let f = &summary["failure"];
+    let (peak, flow) = (
+        f["peak_force_kn"].as_f64().unwrap(),
+        f["flow_mm"].as_f64().unwrap(),
+    );
+    let later = f["max_after_drop_kn"]
+        .as_f64()
+        .expect("a rise after the drop");
+    let later_mm = f["max_after_drop_mm"].as_f64().unwrap();
+    assert!(later > peak && later_mm > flow, "{f}");
+    assert_eq!(summary["peak_force_kn"].as_f64(), Some(peak));
+    // The peak frame: the end of the step that holds the flow (0.02 mm steps).
+    let index = std::fs::read_to_string(d.join("damage_frames.csv")).unwrap();
+    let peak_rows: Vec<Vec<f64>> = index
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap())
+                .collect::<Vec<f64>>()
+        })
+        .filter(|r| r[6] == 1.0)
+        .collect();
+    assert_eq!(peak_rows.len(), 1, "{index}");
+    let at = peak_rows[0][3];
+    assert!(
+        at >= flow - 1e-9 && at <= flow + 0.02 + 1e-9,
+        "peak frame at {at} mm, flow {flow} mm"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

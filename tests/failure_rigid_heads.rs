@@ -86,9 +86,11 @@ fn rigid_heads_fail_with_a_peak_a_drop_and_the_marshall_values() {
             assert_eq!(f.end_reason, "failure.max_displacement_mm", "{case}");
             assert!((f.end_displacement_mm - 10.0).abs() < 1e-9, "{case}");
         }
-        // The peak is the largest force of the curve.
+        // The peak is the largest force of the curve: these curves do not
+        // rise above it again after a drop (`summary::peak_of`).
         let top = o.curve.f_top.iter().fold(0.0_f64, |m, f| m.max(*f));
         assert!(rel(f.peak_force_kn, top * 1e-3) < 1e-12, "{case}");
+        assert_eq!(f.max_after_drop_kn, None, "{case}");
         // Each head carries what the other does (no slip: every tied dof
         // is a reaction; frictionless heads are left out, their early
         // force-free steps compare round-off).

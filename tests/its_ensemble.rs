@@ -83,14 +83,14 @@ fn its_seeds_gives_the_members_single_runs_and_their_statistics() {
             "seed {seed}"
         );
     }
-    // Mean, sample sd (n − 1) and t(0.975, 2) = 4.303.
+    // Mean, sample sd (n − 1) and t(0.975, 2) = 4.30265273 (to 9 digits).
     let n = values.len() as f64;
     let mean = values.iter().sum::<f64>() / n;
     let sd = (values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
     let rel = |a: f64, b: f64| ((a - b) / b).abs();
     assert!(rel(its_stat["mean"].as_f64().unwrap(), mean) < 1e-12);
     assert!(rel(its_stat["sd"].as_f64().unwrap(), sd) < 1e-12);
-    let h = 4.303 * sd / n.sqrt();
+    let h = 4.302_652_73 * sd / n.sqrt();
     assert!(rel(its_stat["ci95_high"].as_f64().unwrap(), mean + h) < 1e-12);
     assert_eq!(its_stat["post_peak_drop"].as_array().unwrap().len(), 3);
     // The provenance holds the its section with its defaults.

@@ -307,11 +307,7 @@ pub fn specimen_check(
     if fl.law != Law::Brittle {
         return Err(crate::marshall::MarshallError::from(RangeError::choice(
             "failure.law",
-            match fl.law {
-                Law::None => "none",
-                Law::Brittle => "brittle",
-                Law::LinearSoftening => "linear_softening",
-            },
+            fl.law.name(),
             "brittle with crosscheck --failure (the engines' bonds break, they do not soften)",
         ))
         .into());

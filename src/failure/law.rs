@@ -41,6 +41,17 @@ pub enum Law {
     LinearSoftening,
 }
 
+impl Law {
+    /// The law's name as the scenario spells it (`failure.law`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Law::None => "none",
+            Law::Brittle => "brittle",
+            Law::LinearSoftening => "linear_softening",
+        }
+    }
+}
+
 /// Why no saw-tooth fits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Softening {

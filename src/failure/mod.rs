@@ -51,6 +51,16 @@ pub enum Events {
     AllOver,
 }
 
+impl Events {
+    /// The rule's name as the scenario spells it (`failure.events`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Events::MostCritical => "most_critical",
+            Events::AllOver => "all_over",
+        }
+    }
+}
+
 /// Scenario section `failure` (every key has a default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -266,6 +276,11 @@ impl FailureError {
     /// Always the user's input (exit code 2).
     pub fn is_input(&self) -> bool {
         true
+    }
+
+    /// The scenario key the error is about.
+    pub fn field(&self) -> Option<&str> {
+        Some("failure.fracture_energy_j_per_m2")
     }
 }
 

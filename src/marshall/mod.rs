@@ -147,7 +147,7 @@ pub enum MarshallError {
     },
     /// The unilateral contact did not settle.
     #[error(
-        "marshall.steps: the unilateral contact set (the rigid heads' ties or the stone-on-stone contacts of failure) did not settle in step {step} after {passes} passes; allowed range: more marshall.steps (smaller steps), or with rigid heads a marshall.head_radius_mm that fits the specimen (the heads' default 50.8 mm is the Marshall breaking head's, for a 101.6 mm specimen)"
+        "marshall.steps: the unilateral contact set (the rigid heads' ties or the stone-on-stone contacts of failure) did not settle in step {step} after {passes} passes; allowed range: more marshall.steps (smaller steps), or with rigid heads a marshall.head_radius_mm that fits the specimen (the heads' default 50.8 mm is the Marshall breaking head's, for a 101.6 mm specimen); with failure on, a step past marshall.max_displacement_mm that does not settle ends the curve instead (the specimen has come apart), so a marshall.max_displacement_mm below this step's displacement (step {step} of marshall.steps; with marshall.steps scaled down with it to keep the step size, and marshall.stage2_window_mm inside it) keeps the curve up to it"
     )]
     ContactCycling {
         /// Step.
@@ -159,7 +159,7 @@ pub enum MarshallError {
     /// for the geometry: it did not converge in its iterations, or even the
     /// tangent with only the tensile geometric part lost definiteness).
     #[error(
-        "marshall.steps = {steps}: the co-rotational Newton solve of step {step} failed ({source}); allowed range: more marshall.steps (smaller steps)"
+        "marshall.steps = {steps}: the co-rotational Newton solve of step {step} failed ({source}); allowed range: more marshall.steps (smaller steps); with failure on, a step past marshall.max_displacement_mm whose Newton solve does not converge or loses definiteness ends the curve instead, so a marshall.max_displacement_mm below this step's displacement (step {step} of {steps}; with marshall.steps scaled down with it to keep the step size, and marshall.stage2_window_mm inside it) keeps the curve up to it"
     )]
     Newton {
         /// Step.
@@ -197,9 +197,15 @@ impl MarshallError {
     pub fn field(&self) -> Option<&str> {
         match self {
             MarshallError::Range(r) => Some(&r.field),
+            MarshallError::NoNodes { .. } => Some("marshall.band_mm"),
+            MarshallError::Seating { .. } => Some("marshall.seat_contacts"),
+            MarshallError::ContactCycling { .. } | MarshallError::Newton { .. } => {
+                Some("marshall.steps")
+            }
             MarshallError::Contact(c) => c.field(),
             MarshallError::Network(n) => n.field(),
-            _ => None,
+            MarshallError::Failure(f) => f.field(),
+            MarshallError::NonFinite | MarshallError::Solve(_) => None,
         }
     }
 
@@ -327,14 +333,21 @@ pub fn validate(
         return Err(RangeError::new(
             "marshall.stage2_window_mm[0]",
             a,
-            "[0, max_displacement_mm) mm",
+            format!(
+                "[0, max_displacement_mm) = [0, {}) mm",
+                crate::numfmt::fmt_num(cfg.max_displacement_mm)
+            ),
         ));
     }
     if !(b.is_finite() && a < b && b <= cfg.max_displacement_mm) {
         return Err(RangeError::new(
             "marshall.stage2_window_mm[1]",
             b,
-            "(stage2_window_mm[0], max_displacement_mm] mm",
+            format!(
+                "(stage2_window_mm[0], max_displacement_mm] = ({}, {}] mm",
+                crate::numfmt::fmt_num(a),
+                crate::numfmt::fmt_num(cfg.max_displacement_mm)
+            ),
         ));
     }
     // The least-squares slope needs at least two curve points in the window.

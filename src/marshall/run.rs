@@ -1478,9 +1478,9 @@ struct Damage {
     all_over: bool,
     /// The energy balance of time-dependent elements ([`Visco`]).
     visco: Option<Visco>,
-    /// The state at the end of the step that last raised the curve's
-    /// largest force (the peak's step), with that force.
-    peak_step: Option<(f64, crate::failure::Snapshot)>,
+    /// The state at the end of the step that holds the peak (as
+    /// [`crate::marshall::summary::peak_of`] takes it), with the peak's curve point.
+    peak_step: Option<(usize, crate::failure::Snapshot)>,
     trace: Trace,
 }
 
@@ -1572,13 +1572,19 @@ impl Damage {
         steps: usize,
         last: usize,
         peak: f64,
-        f_now: f64,
-        points: usize,
+        f_top: &[f64],
         u: &[f64],
     ) -> bool {
+        let points = f_top.len();
+        let f_now = f_top.last().copied().unwrap_or(0.0);
         let stop = n >= steps && peak > 0.0 && f_now < fl.config.stop_fraction * peak;
-        if self.peak_step.as_ref().is_none_or(|(f, _)| peak > *f) {
-            // Overwritten in place at each rising step (one buffer, not one a step).
+        // The peak as the summary takes it (`summary::peak_of`: before the
+        // first drop where the force rises again), so that the series' peak
+        // frame is the summary's; its index only moves on, into this step.
+        let (at, _, _) =
+            crate::marshall::summary::peak_of(f_top, &self.trace.broken, fl.config.stop_fraction);
+        if self.peak_step.as_ref().is_none_or(|(k, _)| at != *k) {
+            // Overwritten in place at each step the peak moves into (one buffer, not one a step).
             let mut f = self.peak_step.take().unwrap_or_default().1;
             f.point = points - 1;
             f.displacement.clear();
@@ -1586,7 +1592,7 @@ impl Damage {
                 .extend(u.chunks(3).map(|c| [c[0], c[1], c[2]]));
             f.omega.clear();
             f.omega.extend(self.s.iter().map(|s| 1.0 - s));
-            self.peak_step = Some((peak, f));
+            self.peak_step = Some((at, f));
         }
         if stop || n == last || n % last.div_ceil(crate::failure::FRAMES) == 0 {
             self.snapshot(points - 1, u);
@@ -2147,7 +2153,6 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 break;
             }
         }
-        let f_now = *curve.f_top.last().unwrap_or(&0.0);
         peak = peak.max(curve.f_top.iter().fold(0.0_f64, |m, f| m.max(*f)));
         if let (Some(fl), Some(dm)) = (p.failure, damage.as_mut()) {
             if fl.config.stone_contact {
@@ -2156,7 +2161,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                     dm.trace.max_overlap = dm.trace.max_overlap.max(-c.gap_at(&u));
                 }
             }
-            if dm.end_of_step(fl, n, p.steps, last, peak, f_now, curve.u.len(), &u) {
+            if dm.end_of_step(fl, n, p.steps, last, peak, &curve.f_top, &u) {
                 break;
             }
         }
@@ -2568,11 +2573,15 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 if let (Some(dm), Some(c)) = (damage.as_mut(), before) {
                     dm.rollback(c);
                 }
+                // What happened, without the error's advice (it is what happened).
                 ended = Some(match e {
-                    MarshallError::ContactCycling { .. } => format!(
-                        "{e} (taken as the end of the curve: the specimen has come apart, or its stone contacts cycle)"
+                    MarshallError::ContactCycling { step, passes } => format!(
+                        "the unilateral contact set did not settle in step {step} after {passes} passes (taken as the end of the curve: the specimen has come apart, or its stone contacts cycle)"
                     ),
-                    _ => format!("{e} (the specimen has come apart)"),
+                    MarshallError::Newton { step, source, .. } => format!(
+                        "the co-rotational Newton solve of step {step} failed ({source}) (the specimen has come apart)"
+                    ),
+                    other => format!("{other} (the specimen has come apart)"),
                 });
                 break;
             }
@@ -2619,7 +2628,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
                 }
             }
             peak = peak.max(f_now);
-            if dm.end_of_step(fl, n, p.steps, last, peak, f_now, curve.u.len(), &u) {
+            if dm.end_of_step(fl, n, p.steps, last, peak, &curve.f_top, &u) {
                 break;
             }
         }

@@ -98,7 +98,11 @@ pub struct MixAsPacked {
 /// Stage III of a run with failure (EN 12697-34, ASTM D6927 quantities).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FailureSummary {
-    /// Largest force on the curve, kN.
+    /// The peak, kN: the largest force on the curve, or, where the force
+    /// fell below `failure.stop_fraction` of its running maximum and later
+    /// rose above it again, the largest force before that first drop (the
+    /// bonded specimen's peak; the later rise, carried by loose particles on
+    /// stone contacts or heads, is `max_after_drop_kn`). See [`peak_of`].
     pub peak_force_kn: f64,
     /// Stability: the peak times the height correlation ratio, kN.
     pub stability_kn: f64,
@@ -125,6 +129,12 @@ pub struct FailureSummary {
     /// Why the curve ended: the post-peak drop, the displacement limit, or
     /// a step that could not settle (the specimen has come apart).
     pub end_reason: String,
+    /// Where the largest force of the whole curve came after its first drop
+    /// below `failure.stop_fraction` of the peak (so it is not the peak):
+    /// that force, kN, and its head displacement, mm; else `null`.
+    pub max_after_drop_kn: Option<f64>,
+    /// The head displacement of `max_after_drop_kn`, mm.
+    pub max_after_drop_mm: Option<f64>,
     /// Elements broken (last tooth passed) at the end.
     pub broken_elements: u32,
     /// Elements with ω > 0 at the end.
@@ -230,6 +240,49 @@ pub fn external_work(c: &Curve) -> f64 {
         .sum()
 }
 
+/// The peak of a failure curve `f` (N), with `broken` elements at each
+/// point: (its index, its force, and the index of the largest force after
+/// the first drop where that is larger).
+///
+/// The peak is the largest force, unless the force first fell below
+/// `stop_fraction` × its running maximum with elements broken (the
+/// post-peak drop that ends a curve past `marshall.max_displacement_mm`;
+/// a dip before any element has broken, as while rigid heads seat, is no
+/// drop) and later rose above that maximum again: then the peak is the
+/// running maximum at the first drop, and the later largest force is
+/// returned beside it. A specimen whose bonds have failed down to a few per
+/// cent of the peak is no longer the specimen whose stability the test
+/// measures; what loads it again is a skeleton of loose particles (stone
+/// contacts, rough heads). With `stop_fraction` 0 (run to the limit) the
+/// peak is the largest force.
+pub fn peak_of(f: &[f64], broken: &[u32], stop_fraction: f64) -> (usize, f64, Option<usize>) {
+    let largest = |f: &[f64]| {
+        f.iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or((0, 0.0), |(k, &v)| (k, v))
+    };
+    let (k, peak) = largest(f);
+    if stop_fraction > 0.0 {
+        let mut run = (0, f64::NEG_INFINITY);
+        for (j, &v) in f.iter().enumerate() {
+            if v > run.1 {
+                run = (j, v);
+            }
+            if run.1 > 0.0 && v < stop_fraction * run.1 && broken.get(j).is_some_and(|&b| b > 0) {
+                // The first drop: the peak is before it unless nothing later is higher.
+                // A later force equal to the peak is no rise above it.
+                return if k > j {
+                    (run.0, run.1, (peak > run.1).then_some(k))
+                } else {
+                    (k, peak, None)
+                };
+            }
+        }
+    }
+    (k, peak, None)
+}
+
 /// Fill the stage-III values of a run with failure (specimen `diameter_mm`
 /// × `height_mm`; the height correction only for the table's 101.6 mm).
 pub fn add_failure(
@@ -240,12 +293,7 @@ pub fn add_failure(
     height_mm: f64,
 ) {
     let Some(tr) = &c.failure else { return };
-    let (k, &peak) = c
-        .f_top
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .unwrap_or((0, &0.0));
+    let (k, peak, later) = peak_of(&c.f_top, &tr.broken, f.config.stop_fraction);
     let ratio = ((diameter_mm - 101.6).abs() <= 1.0)
         .then(|| correlation_ratio(height_mm))
         .flatten();
@@ -283,16 +331,21 @@ pub fn add_failure(
         quotient_kn_per_mm: stability / flow,
         end_over_peak: c.f_top.last().copied().unwrap_or(0.0) / peak,
         // stop_fraction 0 (run to the limit): any fall after the peak.
-        post_peak_drop: k + 1 < c.u.len()
-            && c.f_top.last().copied().unwrap_or(0.0)
-                < if f.config.stop_fraction > 0.0 {
-                    f.config.stop_fraction
-                } else {
-                    1.0 - 1e-9
-                } * peak,
+        post_peak_drop: later.is_some()
+            || (k + 1 < c.u.len()
+                && c.f_top.last().copied().unwrap_or(0.0)
+                    < if f.config.stop_fraction > 0.0 {
+                        f.config.stop_fraction
+                    } else {
+                        1.0 - 1e-9
+                    } * peak),
+        max_after_drop_kn: later.map(|j| c.f_top[j] * 1e-3),
+        max_after_drop_mm: later.map(|j| c.u[j] * 1e3),
         end_displacement_mm: c.u.last().copied().unwrap_or(0.0) * 1e3,
         end_reason: tr.ended.clone().unwrap_or_else(|| {
-            if c.f_top.last().copied().unwrap_or(0.0) < f.config.stop_fraction * peak {
+            // The stop rule's peak: the largest force of the whole curve.
+            let largest = c.f_top.iter().fold(0.0_f64, |m, v| m.max(*v));
+            if c.f_top.last().copied().unwrap_or(0.0) < f.config.stop_fraction * largest {
                 "the force fell below failure.stop_fraction of the peak".to_owned()
             } else {
                 "failure.max_displacement_mm".to_owned()
@@ -400,6 +453,30 @@ pub fn summarize(c: &Curve, window_mm: [f64; 2]) -> Summary {
 
 #[cfg(test)]
 mod tests {
+    use super::peak_of;
+
+    #[test]
+    fn the_peak_is_the_one_before_the_first_drop_when_the_force_rises_again() {
+        // Rises to 3, falls below 0.3 × 3, rises again to 5: the peak is 3.
+        let f = [0.0, 1.0, 2.0, 3.0, 0.5, 0.2, 4.0, 5.0];
+        let broken = [0, 0, 0, 1, 5, 9, 9, 9];
+        assert_eq!(peak_of(&f, &broken, 0.3), (3, 3.0, Some(7)));
+        // A dip before any element has broken (heads seating) is no drop.
+        assert_eq!(peak_of(&f, &[0; 8], 0.3), (7, 5.0, None));
+        // A later force equal to the peak is no rise: the first one.
+        let f = [0.0, 3.0, 0.5, 3.0];
+        assert_eq!(peak_of(&f, &[0, 1, 2, 2], 0.3), (1, 3.0, None));
+        // No rise above the peak after the drop: the largest force.
+        let f = [0.0, 1.0, 3.0, 0.5, 2.0];
+        assert_eq!(peak_of(&f, &[0, 0, 1, 4, 4], 0.3), (2, 3.0, None));
+        // No drop below the fraction: the largest force, late or not.
+        let f = [0.0, 3.0, 1.5, 5.0];
+        assert_eq!(peak_of(&f, &[0, 1, 2, 2], 0.3), (3, 5.0, None));
+        // Run to the limit (stop_fraction 0): the largest force.
+        let f = [0.0, 3.0, 0.1, 5.0];
+        assert_eq!(peak_of(&f, &[0, 1, 2, 2], 0.0), (3, 5.0, None));
+    }
+
     use super::correlation_ratio;
 
     #[test]

@@ -31,12 +31,63 @@ pub struct Stat {
     pub post_peak_drop: Option<Vec<bool>>,
 }
 
-/// Two-sided 97.5 % Student t quantiles for 1 … 30 degrees of freedom.
+/// Two-sided 95 % (upper 97.5 %) Student t quantiles for 1 … 30 degrees
+/// of freedom, to 9 digits (checked against a numerical integration of the
+/// density to 6 digits at 1, 2, 3, 10 and 30, and at 30 against the
+/// expansion of [`t975`] to 1e-7).
 const T975: [f64; 30] = [
-    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
-    2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
-    2.052, 2.048, 2.045, 2.042,
+    12.706_204_7,
+    4.302_652_73,
+    3.182_446_31,
+    2.776_445_11,
+    2.570_581_84,
+    2.446_911_85,
+    2.364_624_25,
+    2.306_004_14,
+    2.262_157_16,
+    2.228_138_85,
+    2.200_985_16,
+    2.178_812_83,
+    2.160_368_66,
+    2.144_786_69,
+    2.131_449_55,
+    2.119_905_30,
+    2.109_815_58,
+    2.100_922_04,
+    2.093_024_05,
+    2.085_963_45,
+    2.079_613_84,
+    2.073_873_07,
+    2.068_657_61,
+    2.063_898_56,
+    2.059_538_55,
+    2.055_529_44,
+    2.051_830_52,
+    2.048_407_14,
+    2.045_229_64,
+    2.042_272_46,
 ];
+
+/// The upper 97.5 % Student t quantile for `df` ≥ 1 degrees of freedom:
+/// [`T975`] up to 30, beyond it the Cornish–Fisher expansion in 1/df about
+/// the normal quantile z = 1.959963984540054 (the asymptotic expansion of
+/// Abramowitz & Stegun §26.7; below 1e-7 from the quantile at df ≥ 30).
+fn t975(df: usize) -> f64 {
+    if let Some(t) = T975.get(df.wrapping_sub(1)) {
+        return *t;
+    }
+    let z: f64 = 1.959_963_984_540_054;
+    #[allow(
+        clippy::cast_precision_loss,
+        reason = "degrees of freedom of an ensemble, far below 2^52"
+    )]
+    let v = df as f64;
+    let (z3, z5, z7, z9) = (z.powi(3), z.powi(5), z.powi(7), z.powi(9));
+    z + (z3 + z) / (4.0 * v)
+        + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * v * v)
+        + (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * v.powi(3))
+        + (79.0 * z9 + 776.0 * z7 + 1482.0 * z5 - 1920.0 * z3 - 945.0 * z) / (92160.0 * v.powi(4))
+}
 
 /// Mean, sd and 95 % interval of `v`, the values of `seeds`.
 pub fn stat(name: &'static str, v: Vec<f64>, seeds: &[u64]) -> Stat {
@@ -47,11 +98,7 @@ pub fn stat(name: &'static str, v: Vec<f64>, seeds: &[u64]) -> Stat {
     } else {
         0.0
     };
-    let t = if v.len() > 1 {
-        T975.get(v.len() - 2).copied().unwrap_or(1.960)
-    } else {
-        0.0
-    };
+    let t = if v.len() > 1 { t975(v.len() - 1) } else { 0.0 };
     let h = t * sd / n.sqrt();
     Stat {
         name,
@@ -208,4 +255,22 @@ fn members(
         })?;
     }
     Ok(seeds)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_t_quantiles_join_their_expansion() {
+        // A&S Table 26.10 at 40, 60, 120 degrees of freedom, and one past
+        // the table's last row, against the expansion.
+        for (df, t) in [(40, 2.021_075_39), (60, 2.000_297_82), (120, 1.979_930_41)] {
+            assert!(
+                (super::t975(df) - t).abs() < 1e-7,
+                "{df}: {}",
+                super::t975(df)
+            );
+        }
+        assert!((super::t975(31) - 2.039_513_45).abs() < 1e-7);
+        assert!((super::t975(2) - 4.302_652_73).abs() < 1e-15);
+    }
 }

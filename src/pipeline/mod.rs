@@ -435,7 +435,7 @@ pub fn calibrate_modulus_factor(sc: &Scenario) -> Result<(f64, f64), PipelineErr
 ///
 /// As [`calibrate_modulus_factor`]; a target that is not positive and finite
 /// is a `RangeError` on `--target-kn`, `marshall.modulus: table2` one on
-/// `marshall.modulus`.
+/// `marshall.modulus`, a failure law one on `failure.law`.
 pub fn calibrate_modulus_factor_to(
     sc: &Scenario,
     target_kn: f64,
@@ -453,6 +453,14 @@ pub fn calibrate_modulus_factor_to(
             "marshall.modulus",
             "table2",
             "prony to calibrate marshall.modulus_factor (it scales eqn (1); Table 2's constant modulus does not use it)",
+        ))
+        .into());
+    }
+    if sc.failure.enabled() {
+        return Err(MarshallError::Range(crate::material::RangeError::choice(
+            "failure.law",
+            sc.failure.law.name(),
+            "none to calibrate marshall.modulus_factor: the fit is of the linear curve's F(3.8 mm), which a failing curve has left behind at its peak (--set failure.law=none; the factor found holds for the failure runs too, whose curve is the linear one up to the first event)",
         ))
         .into());
     }

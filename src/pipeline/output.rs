@@ -121,7 +121,7 @@ pub fn step_note(sc: &Scenario, o: &Outcome) -> Option<String> {
         return None;
     }
     Some(format!(
-        "NOTE: the peak came at step {k:.0} of marshall.steps = {} ({} mm a step): these events are found at the steps' ends, so the peak can depend on the step (brittle, measured: the canonical specimen 1.1254 / 1.1398 / 1.1398 kN at 190 / 380 / 760 steps; a 200-particle one, peak at step 6, 0.2489 / 0.2637 / 0.2739 kN and 0.2790 from 1520 on); check with --set marshall.steps={}",
+        "NOTE: the peak came at step {k:.0} of marshall.steps = {} ({} mm a step): these events are found at the steps' ends, so the peak can depend on the step (brittle, measured: the canonical specimen 1.1254 / 1.1398 / 1.1398 kN at 190 / 380 / 760 steps; a 200-particle one with marshall.band_mm = 5, peak at step 6, 0.2489 / 0.2637 / 0.2739 kN and 0.2790 from 1520 on); check with --set marshall.steps={}",
         m.steps,
         crate::numfmt::fmt_num(du),
         4 * m.steps
@@ -153,7 +153,9 @@ pub const ITS_KEYS: TestKeys = TestKeys {
 
 /// Every NOTE line of a run (`as_run`: the scenario the test ran; an `its`
 /// outcome names the `its` keys): [`scenario_notes`], [`step_note`],
-/// [`overlap_note`] and the specimen's ([`super::graded::notes`]).
+/// [`rise_after_drop_note`], [`overlap_note`] and the specimen's
+/// ([`super::graded::notes`]). `its` adds [`its_replaced_notes`] of the
+/// scenario as given.
 pub fn notes(as_run: &Scenario, o: &Outcome) -> Vec<String> {
     let keys = if o.summary.its.is_some() {
         ITS_KEYS
@@ -162,15 +164,43 @@ pub fn notes(as_run: &Scenario, o: &Outcome) -> Vec<String> {
     };
     let mut notes = scenario_notes(as_run, keys);
     notes.extend(step_note(as_run, o));
+    notes.extend(rise_after_drop_note(o));
     notes.extend(overlap_note(as_run, o));
     notes.extend(super::graded::notes(as_run, &o.built));
     notes
 }
 
-/// The notes that need only the scenario as run: [`unit_notes`], [`prony_note`].
+/// The notes that need only the scenario as run: [`unit_notes`],
+/// [`unread_notes`], [`prony_note`].
 pub fn scenario_notes(sc: &Scenario, keys: TestKeys) -> Vec<String> {
     let mut notes = unit_notes(sc, keys);
+    notes.extend(unread_notes(sc));
     notes.extend(prony_note(sc, keys));
+    notes
+}
+
+/// Lines for the keys a user may set expecting the curve to change, which it
+/// does not read: Fig 10's mastic factor and eqn (25)'s particle volume
+/// fraction (read by `report` and `calibrate`'s prediction check only), when
+/// set away from their canonical values.
+pub fn unread_notes(sc: &Scenario) -> Vec<String> {
+    let canonical = Scenario::canonical();
+    let mut notes = Vec::new();
+    if sc.matrix.mastic_factor.to_bits() != canonical.matrix.mastic_factor.to_bits() {
+        notes.push(format!(
+            "NOTE: matrix.mastic_factor = {} is read by no command: it is Fig 10's mastic factor, whose paper value 2 `report` uses from its own verification cases (its row of the uncalibrated paper inputs); the factor on eqn (1)'s modulus in the curve is marshall.modulus_factor (here {})",
+            crate::numfmt::fmt_num(sc.matrix.mastic_factor),
+            crate::numfmt::fmt_num(sc.marshall.modulus_factor)
+        ));
+    }
+    if sc.matrix.particle_volume_fraction.to_bits()
+        != canonical.matrix.particle_volume_fraction.to_bits()
+    {
+        notes.push(format!(
+            "NOTE: matrix.particle_volume_fraction = {} is not read by `marshall`, `its`, `specimen` or `stiffness`: it is k of eqn (25), the matrix thickness, which only `calibrate` (its prediction check) reads (`report` uses its own verification cases'); the packing's fraction is specimen.target_volume_fraction",
+            crate::numfmt::fmt_num(sc.matrix.particle_volume_fraction)
+        ));
+    }
     notes
 }
 
@@ -253,6 +283,73 @@ pub fn prony_note(sc: &Scenario, keys: TestKeys) -> Option<String> {
 /// above which the CLI prints [`overlap_note`].
 pub const OVERLAP_NOTE_FRACTION: f64 = 0.1;
 
+/// Lines for the Marshall keys a user set that `its` replaces by its own
+/// (`crate::its::Its::loading`, the test temperature): the value is not
+/// read, and the `its` key that is.
+pub fn its_replaced_notes(sc: &Scenario) -> Vec<String> {
+    use crate::marshall::Boundary;
+    let c = Scenario::canonical();
+    let num = crate::numfmt::fmt_num;
+    let mut notes = Vec::new();
+    if sc.marshall.boundary != c.marshall.boundary && sc.marshall.boundary != Boundary::Strips {
+        let b = crate::numfmt::plain(&sc.marshall.boundary);
+        notes.push(format!(
+            "NOTE: marshall.boundary = {b} is not read by `its`: the indirect tensile test loads through its strips (its.strip_width_mm = {}; docs/scenario.md, the its section)",
+            num(sc.its.strip_width_mm)
+        ));
+    }
+    // (the Marshall key, its value, the `its` key read instead, its value)
+    for (key, given, canonical, its_key, used) in [
+        (
+            "marshall.strip_width_mm",
+            sc.marshall.strip_width_mm,
+            c.marshall.strip_width_mm,
+            "its.strip_width_mm",
+            sc.its.strip_width_mm,
+        ),
+        (
+            "marshall.rate_mm_per_min",
+            sc.marshall.rate_mm_per_min,
+            c.marshall.rate_mm_per_min,
+            "its.rate_mm_per_min",
+            sc.its.rate_mm_per_min,
+        ),
+        (
+            "matrix.temperature_c",
+            sc.matrix.temperature_c,
+            c.matrix.temperature_c,
+            "its.temperature_c",
+            sc.its.temperature_c,
+        ),
+    ] {
+        if given.to_bits() != canonical.to_bits() {
+            notes.push(format!(
+                "NOTE: {key} = {} is not read by `its`: the indirect tensile test uses {its_key} = {} (docs/scenario.md, the its section)",
+                num(given),
+                num(used)
+            ));
+        }
+    }
+    notes
+}
+
+/// The line for a failure curve whose force rose again after its first
+/// drop below `failure.stop_fraction` of the peak, above that peak
+/// ([`crate::marshall::summary::peak_of`]).
+pub fn rise_after_drop_note(o: &Outcome) -> Option<String> {
+    let f = o.summary.failure.as_ref()?;
+    let (kn, mm) = (f.max_after_drop_kn?, f.max_after_drop_mm?);
+    let what = if o.summary.its.is_some() {
+        "the peak P and the ITS are"
+    } else {
+        "the peak, stability and flow are"
+    };
+    Some(format!(
+        "NOTE: after falling below failure.stop_fraction of its peak ({:.4} kN at {:.3} mm) the force rose again, to {kn:.4} kN at {mm:.3} mm (summary.json max_after_drop_kn): that load is carried by particles whose bonds have failed (on stone contacts, heads or strips), not by the bonded specimen, so {what} those before the drop",
+        f.peak_force_kn, f.flow_mm
+    ))
+}
+
 /// A line for the CLI when a failure curve ends with particles overlapping
 /// by more than [`OVERLAP_NOTE_FRACTION`] of the smallest diameter: past the
 /// peak the state is then not physical (docs/limitations.md).
@@ -273,7 +370,7 @@ pub fn overlap_note(sc: &Scenario, o: &Outcome) -> Option<String> {
                 "without stone contacts (the default) particles pass through each other once their bonds have failed; failure.stone_contact: true keeps them apart, experimental, best with marshall.geometry: corotational for large displacement"
             }
             Boundary::RigidHeads | Boundary::Strips => {
-                "without stone contacts particles pass through each other once their bonds have failed, and these heads do not take them yet; read the curve up to the peak"
+                "without stone contacts particles pass through each other once their bonds have failed, and rigid heads and loading strips do not take stone contacts yet; read the curve up to the peak"
             }
         }
     } else if sc.marshall.geometry == Geometry::SmallStrain {
@@ -420,22 +517,40 @@ pub fn files(sc: &Scenario, o: &Outcome) -> Result<Vec<(String, Vec<u8>)>, IoErr
     let csv = io::csv::table(&header, &rows);
     let summary = summary_json(o);
     let mut series = vec![io::svg::Series {
-        name: format!("DE model, {}", sc.film_thickness_um()) + " um film",
+        name: if sc.film.per_particle {
+            "DE model, per-particle films (eqn 3)".to_owned()
+        } else {
+            format!(
+                "DE model, {} um film",
+                crate::numfmt::fmt_num(sc.film_thickness_um())
+            )
+        },
         points: c.points_mm_kn(),
     }];
     // The indirect tensile test has no paper point to show. A curve with
     // failure marks its own peak: a vertical line at the flow up to the
-    // stability's force.
+    // peak force (the stability, height-corrected, named beside it).
     let physical = physical_marker(sc);
     if let Some(f) = &o.summary.failure {
-        let (what, force) = if o.summary.its.is_some() {
-            ("force", f.peak_force_kn)
+        // The line reaches the curve's force; a height-corrected stability
+        // differs from it and is named beside it.
+        let corrected = if o.summary.its.is_none()
+            && f.height_correlation_ratio
+                .is_some_and(|r| (r - 1.0).abs() > 1e-12)
+        {
+            format!(
+                " (stability {:.4} kN with the height ratio)",
+                f.stability_kn
+            )
+        } else if o.summary.its.is_none() {
+            " = stability".to_owned()
         } else {
-            ("stability", f.stability_kn)
+            String::new()
         };
         series.push(io::svg::Series {
             name: format!(
-                "peak: {what} {force:.4} kN, at {:.3} mm{}",
+                "peak: {:.4} kN{corrected}, at {:.3} mm{}",
+                f.peak_force_kn,
                 f.flow_mm,
                 if f.post_peak_drop {
                     ""

@@ -339,6 +339,16 @@ pub fn compute(cases_dir: &Path) -> Result<ReportData, ReportError> {
         source,
     })?;
     let crosscheck = optional_json(&docs, "crosscheck.json")?;
+    // Its rows as `crosscheck --json` writes them: a key missing or renamed
+    // is an error here, not a NaN in the table.
+    if let Some(v) = &crosscheck {
+        serde_json::from_value::<Vec<crate::crosscheck::Comparison>>(v.clone()).map_err(
+            |source| ReportError::Json {
+                path: "docs/crosscheck.json".into(),
+                source,
+            },
+        )?;
+    }
     let graded = optional_json(&docs, "graded.json")?;
     let crosscheck_curve = optional_json(&docs, "crosscheck-curve.json")?;
     let crosscheck_heads = optional_json(&docs, "crosscheck-heads.json")?;

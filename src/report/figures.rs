@@ -27,7 +27,7 @@ pub fn all(d: &ReportData) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         (
             "fig5_k_vs_delta.svg",
             "fig5",
-            crate::sweep::fig5_chart(&d.fig5),
+            crate::sweep::fig5_chart(&d.fig5, true),
         ),
         (
             "fig6_k_vs_ef.svg",
