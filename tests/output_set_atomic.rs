@@ -243,6 +243,44 @@ fn a_write_failing_at_every_step_says_where_its_set_stands() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Into a folder that does not exist yet, a write failing before its commit
+/// point leaves no folder behind (it said nothing is left), and one failing
+/// after it does not speak of a set "before" that never was. A test hook set
+/// to what it cannot read stops the run instead of running it unhooked.
+#[test]
+fn a_write_into_a_new_folder_failing_says_what_is_true_of_that_folder() {
+    let d = tmpdir("fail-new");
+    let mut after = 0;
+    for n in 1.. {
+        assert!(n < 1000, "the failure loop does not end");
+        let _ = std::fs::remove_dir_all(&d);
+        let o = sweep_failing(&d, NEW, &n.to_string());
+        if o.status.success() {
+            break;
+        }
+        let why = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(
+            why.contains("injected failure before the "),
+            "step {n}: {why}"
+        );
+        if why.contains("was not committed") {
+            assert!(!d.exists(), "step {n}: a folder is left: {why}");
+        } else {
+            after += 1;
+            assert!(!why.contains("the one before"), "step {n}: {why}");
+        }
+    }
+    assert!(after > 0, "no failure past the commit point");
+    for bad in ["abc", "0", "3,x", ""] {
+        let _ = std::fs::remove_dir_all(&d);
+        let o = sweep_failing(&d, NEW, bad);
+        let why = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success(), "{bad:?}: ran unhooked");
+        assert!(why.contains("not a step number"), "{bad:?}: {why}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// `sweep` of `diameter_mm` into `dir` with file-system steps failing:
 /// `fail` is `ASPHALT_DEM_FAIL_AT` (`N`, or `N..` for every step from N on).
 fn sweep_failing(dir: &Path, diameter_mm: &str, fail: &str) -> Output {

@@ -101,6 +101,16 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
+    /// A write of an output set failed past its commit point: the new set
+    /// stands (complete, or completed by the next run that writes or reads
+    /// the folder), as the message says.
+    #[error("output set: {path}: {message}")]
+    Committed {
+        /// The directory or the set's journal.
+        path: String,
+        /// What is done and what is not.
+        message: String,
+    },
     /// An output would carry a non-finite number.
     #[error(
         "{name} line {line}: `{word}` would be written; every number written must be finite (an input overflowed: see the ranges in docs/scenario.md)"
@@ -127,6 +137,11 @@ impl IoError {
     /// Is this the user's fault (a bad `--out`)? The CLI exits with code 2 then.
     pub fn is_input(&self) -> bool {
         matches!(self, IoError::OutDir { .. })
+    }
+
+    /// Did the write fail past its commit point (the new set stands)?
+    pub fn committed(&self) -> bool {
+        matches!(self, IoError::Committed { .. })
     }
 }
 

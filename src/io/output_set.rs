@@ -108,13 +108,30 @@ fn step(what: &str, path: &Path) -> Result<(), IoError> {
                 .ok()
                 .map(|v: String| v.trim().to_owned())
         };
-        let kill = var(KILL_AT_ENV).and_then(|v| v.parse().ok());
+        // A test hook set to what it cannot read is a mistake in the test:
+        // said once, and the process aborts rather than runs unhooked.
+        let bad = |name: &str, v: &str| -> ! {
+            eprintln!(
+                "{name}={v:?}: not a step number (N >= 1; {FAIL_AT_ENV} also takes N.. and comma-separated lists)"
+            );
+            std::process::abort()
+        };
+        let kill = var(KILL_AT_ENV).map(|v| match v.parse::<u64>() {
+            Ok(n) if n >= 1 => n,
+            _ => bad(KILL_AT_ENV, &v),
+        });
         let fail = var(FAIL_AT_ENV)
             .map(|v| {
                 v.split(',')
-                    .filter_map(|e| match e.trim().strip_suffix("..") {
-                        Some(from) => from.parse().ok().map(|n| (n, true)),
-                        None => e.trim().parse().ok().map(|n| (n, false)),
+                    .map(|e| {
+                        let (from, on) = match e.trim().strip_suffix("..") {
+                            Some(from) => (from, true),
+                            None => (e.trim(), false),
+                        };
+                        match from.parse::<u64>() {
+                            Ok(n) if n >= 1 => (n, on),
+                            _ => bad(FAIL_AT_ENV, &v),
+                        }
                     })
                     .collect()
             })
@@ -130,9 +147,15 @@ fn step(what: &str, path: &Path) -> Result<(), IoError> {
         std::process::abort();
     }
     if fail.iter().any(|&(at, on)| n == at || (on && n > at)) {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        );
         return Err(werr(
             path,
-            std::io::Error::other(format!("{FAIL_AT_ENV}={n}: injected failure before {what}")),
+            std::io::Error::other(format!(
+                "{FAIL_AT_ENV}={n}: injected failure before the {what} {name}"
+            )),
         ));
     }
     Ok(())
@@ -304,7 +327,7 @@ fn roll_forward(dir: &Path, j: &Record, verify: bool) -> Result<(), Roll> {
     for name in &j.obsolete {
         let path = dir.join(name);
         if valid_name(name) && path.is_file() {
-            step("remove obsolete", &path)?;
+            step("removal of obsolete file", &path)?;
             match std::fs::remove_file(&path) {
                 Ok(()) => {}
                 Err(err) if err.kind() == std::io::ErrorKind::NotFound => {}
@@ -649,10 +672,24 @@ pub fn write_set(
     if dir.exists() && !dir.is_dir() {
         return Err(out_dir(dir, "exists and is not a directory"));
     }
+    // The missing components, deepest first: a write that fails before its
+    // commit point removes them again (when empty), so nothing is left.
+    let created: Vec<PathBuf> = dir
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    let undo_dirs = || {
+        for d in &created {
+            let _ = std::fs::remove_dir(d);
+        }
+    };
     std::fs::create_dir_all(dir).map_err(|e| out_dir(dir, format!("cannot be created: {e}")))?;
-    check_targets(dir, files.iter().map(|(n, _)| n.as_str()))?;
+    check_targets(dir, files.iter().map(|(n, _)| n.as_str())).inspect_err(|_| undo_dirs())?;
     check_previous(dir, command)?;
     recover(dir, Some(command))?;
+    // After the recovery, which may have completed a pending earlier set.
+    let had_previous = dir.join(manifest_name(command)).exists();
 
     // (1) every file to a temporary, fsynced.
     let pid = std::process::id();
@@ -670,6 +707,7 @@ pub fn write_set(
             for en in &entries {
                 let _ = std::fs::remove_file(dir.join(en.temp.as_deref().unwrap_or_default()));
             }
+            undo_dirs();
             return Err(before_commit(dir, command, &e));
         }
     }
@@ -715,6 +753,7 @@ pub fn write_set(
         for en in &journal.files {
             let _ = std::fs::remove_file(dir.join(en.temp.as_deref().unwrap_or_default()));
         }
+        undo_dirs();
         return Err(before_commit(dir, command, &e));
     }
     // (3) renames, (4) manifest, journal removed. Past the commit point a
@@ -725,9 +764,13 @@ pub fn write_set(
         .and_then(|()| roll_forward(dir, &journal, false))
         .map_err(|e| {
         let e = e.into_inner();
+        let committed = |p: &Path, message: String| IoError::Committed {
+            path: p.display().to_string(),
+            message,
+        };
         if !journal_path.exists() {
             // Only the last step, the directory's fsync after the journal's removal, failed.
-            return set_err(
+            return committed(
                 dir,
                 format!(
                     "{e}: the new `{command}` set is complete and in place, but the folder's last change (its journal removed) may not be on disk yet"
@@ -740,15 +783,20 @@ pub fn write_set(
             .iter()
             .filter(|en| en.temp.as_deref().is_some_and(|t| dir.join(t).exists()))
             .count();
-        let state = if waiting > 0 {
+        let state = if waiting > 0 && had_previous {
             format!(
                 "{waiting} of its {} files are not in place, so until then some files are of the new run and some of the one before",
+                journal.files.len()
+            )
+        } else if waiting > 0 {
+            format!(
+                "{waiting} of its {} files are not in place yet (the folder held no earlier `{command}` set)",
                 journal.files.len()
             )
         } else {
             "its files are all in place; its bookkeeping (removing the old files it drops, writing its manifest, removing the journal) is not finished".to_owned()
         };
-        set_err(
+        committed(
             &journal_path,
             format!(
                 "{e}: the new `{command}` set is committed but not complete (its journal is kept; the next `{command}` run that writes or reads this folder, once the cause is removed, completes it): {state}"
