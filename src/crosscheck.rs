@@ -11,6 +11,7 @@
 
 pub mod failure;
 pub mod heads;
+pub mod stage;
 
 use crate::decks::{self, LoadCase};
 use crate::network::Network;
@@ -580,8 +581,9 @@ pub fn standard_columns() -> (LoadCase, f64) {
 pub fn standard_cases(
     sc: &crate::scenario::Scenario,
 ) -> Result<Vec<(String, LoadCase)>, CrossError> {
+    let case = default_case(sc)?;
     Ok(vec![
-        (specimen_label(sc), default_case(sc)?),
+        (specimen_label(sc, case.network.nodes.len()), case),
         ("fcc lattice 3x3x3".to_owned(), standard_fcc()),
         ("cubic columns 4x4x6".to_owned(), standard_columns().0),
     ])
@@ -590,8 +592,10 @@ pub fn standard_cases(
 /// The name of the scenario's specimen case: "default specimen" where the
 /// network and its load case are the built-in scenario's (what
 /// [`default_case`] reads: particles, sieve curve, film, interface, matrix,
-/// readings, specimen, network, the bands), else the scenario's name.
-fn specimen_label(sc: &crate::scenario::Scenario) -> String {
+/// readings, specimen, network, the bands); a changed one (`--set`) keeps
+/// the built-in name, so it is called "changed default specimen" with its
+/// particle count; else the scenario's name with the count.
+fn specimen_label(sc: &crate::scenario::Scenario, particles: usize) -> String {
     let c = crate::scenario::Scenario::canonical();
     let same = sc.particle == c.particle
         && sc.gradation == c.gradation
@@ -604,8 +608,10 @@ fn specimen_label(sc: &crate::scenario::Scenario) -> String {
         && sc.marshall.band_mm.to_bits() == c.marshall.band_mm.to_bits();
     if same {
         "default specimen".to_owned()
+    } else if sc.name == c.name {
+        format!("changed default specimen ({particles} particles)")
     } else {
-        format!("{} specimen", sc.name)
+        format!("{} specimen ({particles} particles)", sc.name)
     }
 }
 
@@ -694,7 +700,38 @@ pub fn compare(
 /// scenario's time dependence, heads and failure are not in it; and which
 /// engine check covers more of the scenario, where one does.
 pub fn deck_note(sc: &crate::scenario::Scenario) -> String {
-    use crate::failure::Law;
+    let mut note = format!(
+        "NOTE: the deck is the scenario's specimen and network with the element stiffness of the Table 2 interface modulus, loaded by one elastic step of 1e-5 m under the bands: a check of the network, not the Marshall curve; {}",
+        further_check(sc)
+    );
+    let left = left_out(sc);
+    if !left.is_empty() {
+        note.push_str("; of this scenario it leaves out ");
+        note.push_str(&left.join(", "));
+    }
+    note
+}
+
+/// What the one-step `crosscheck` says where the scenario's heads are not
+/// the bands or its elements fail (what its step leaves out, as in
+/// [`deck_note`]), else nothing: the check passes on the network alone, so
+/// a pass says nothing of those. (The time-dependent modulus of the
+/// canonical scenario alone is not worth a line: docs/crosscheck.md says
+/// the step takes the Table 2 modulus.)
+pub fn one_step_note(sc: &crate::scenario::Scenario) -> Option<String> {
+    if sc.marshall.boundary == crate::marshall::Boundary::Bands && !sc.failure.enabled() {
+        return None;
+    }
+    let left = left_out(sc);
+    Some(format!(
+        "NOTE: the one-step check loads the scenario's network with the element stiffness of the Table 2 interface modulus by one elastic step of 1e-5 m under the bands, so it leaves out {}: it checks the network, not those; {}",
+        left.join(", "),
+        further_check(sc)
+    ))
+}
+
+/// The parts of the scenario a one-step deck leaves out ([`deck_note`]).
+fn left_out(sc: &crate::scenario::Scenario) -> Vec<String> {
     use crate::marshall::{Boundary, ModulusSource};
     let mut left = Vec::new();
     if sc.marshall.modulus == ModulusSource::Prony {
@@ -716,7 +753,14 @@ pub fn deck_note(sc: &crate::scenario::Scenario) -> String {
             crate::numfmt::plain(&sc.failure.law)
         ));
     }
-    let further = if sc.marshall.boundary != Boundary::Bands {
+    left
+}
+
+/// Which engine check covers more of the scenario than one step.
+fn further_check(sc: &crate::scenario::Scenario) -> &'static str {
+    use crate::failure::Law;
+    use crate::marshall::Boundary;
+    if sc.marshall.boundary != Boundary::Bands {
         "the engine checks along a curve load the bands (`crosscheck --points N`; docs/crosscheck.md)"
     } else if sc.failure.law == Law::Brittle {
         "`crosscheck --failure` runs the engines on this brittle network past its peak (docs/crosscheck.md)"
@@ -724,15 +768,7 @@ pub fn deck_note(sc: &crate::scenario::Scenario) -> String {
         "no engine check covers linear softening (`crosscheck --failure` takes brittle elements)"
     } else {
         "`crosscheck --points N` runs the engines along the whole curve (docs/crosscheck.md)"
-    };
-    let mut note = format!(
-        "NOTE: the deck is the scenario's specimen and network with the element stiffness of the Table 2 interface modulus, loaded by one elastic step of 1e-5 m under the bands: a check of the network, not the Marshall curve; {further}"
-    );
-    if !left.is_empty() {
-        note.push_str("; of this scenario it leaves out ");
-        note.push_str(&left.join(", "));
     }
-    note
 }
 
 /// The default specimen's load case: the canonical network with its Table 2

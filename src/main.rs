@@ -184,7 +184,7 @@ enum Command {
         /// the scenario's network with its strengths, loaded past its peak;
         /// the first 10 broken elements in order and the peak force
         /// (docs/crosscheck.md, "Brittle failure").
-        #[arg(long, conflicts_with_all = ["points", "mpi"])]
+        #[arg(long, conflicts_with_all = ["points", "mpi", "u_mm"])]
         failure: bool,
     },
     /// Regenerate the verification report (REPORT.md and its figures).
@@ -321,19 +321,36 @@ fn write_outputs_listing(
     files: &Files,
     to_stdout: bool,
 ) -> Result<(), Failure> {
+    write_set_listing(out, command, files, to_stdout).map_err(listing_failure)
+}
+
+/// A failure of [`write_set_listing`]: a non-finite number written comes
+/// from the input (an overflow: exit 2), else as the write's error says.
+fn listing_failure(e: io::IoError) -> Failure {
+    match e {
+        io::IoError::NonFinite { .. } => Failure::Input(e.to_string()),
+        other => Failure::from(other),
+    }
+}
+
+/// [`write_outputs_listing`] with the write's own error (which says whether
+/// the set was committed).
+fn write_set_listing(
+    out: &Path,
+    command: &str,
+    files: &Files,
+    to_stdout: bool,
+) -> Result<(), io::IoError> {
     for (name, bytes) in files {
         if name.ends_with(".md") || name.ends_with(".py") {
             continue;
         }
         if let Some((line, word)) = io::non_finite_in(name, &String::from_utf8_lossy(bytes)) {
-            return Err(Failure::Input(
-                io::IoError::NonFinite {
-                    name: name.clone(),
-                    line,
-                    word,
-                }
-                .to_string(),
-            ));
+            return Err(io::IoError::NonFinite {
+                name: name.clone(),
+                line,
+                word,
+            });
         }
     }
     for p in io::write_set(out, command, files)? {
@@ -370,9 +387,10 @@ fn calibrate_marshall(
 ) -> Result<(), Failure> {
     let s = load(sc)?;
     let (factor, f) = match target_kn {
-        None => pipeline::calibrate_modulus_factor(&s)?,
-        Some(t) => pipeline::calibrate_modulus_factor_to(&s, t)?,
-    };
+        None => pipeline::calibrate_modulus_factor(&s),
+        Some(t) => pipeline::calibrate_modulus_factor_to(&s, t),
+    }
+    .map_err(|e| located(sc, &s, e))?;
     let target = target_kn.unwrap_or(marshall::TABLE4_NO_FILM_KN);
     if as_json {
         let v = serde_json::json!({"modulus_factor": factor, "force_at_3_8mm_kn": f, "target_kn": target, "seed": s.specimen.seed});
@@ -538,7 +556,11 @@ fn print_notes(notes: Vec<String>) {
 }
 
 fn its_run(sc: &ScenarioArgs, out: &Path, seeds: Option<u32>) -> Result<(), Failure> {
-    let s = load(sc)?;
+    let s = Scenario::load_for(
+        sc.scenario.as_deref(),
+        &sc.sets,
+        asphalt_dem::scenario::Test::Its,
+    )?;
     if let Some(n) = seeds {
         let set = pipeline::output::ITS_ENSEMBLE_SET;
         prepare_out(out, set, &with_provenance(&["ensemble.json"], set))?;
@@ -767,52 +789,82 @@ fn crosscheck(
         out,
         set: "crosscheck",
         scenario: &s,
-        options: serde_json::json!({"engine": engine.name(), "mpi": mpi}),
+        options: cross_options(engine, mpi, None, None, false),
     };
     cs.prepare()?;
+    if let Some(note) = cc::one_step_note(&s) {
+        // With --json the standard output is the JSON alone.
+        if as_json {
+            eprintln!("{note}");
+        } else {
+            outln!("{note}");
+        }
+    }
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(600);
-    let mut rows = Vec::new();
-    for (k, (name, case)) in cc::standard_cases(&s)?.iter().enumerate() {
-        let ours = cc::ours(case)?;
-        if do_lammps {
-            for np in process_counts(mpi) {
-                let dir = out.join(format!("lammps-case{k}"));
-                let r = cc::run_lammps(case, &dir, np, limit)?;
+    let stage = cc::stage::Stage::new(out, cs.set)?;
+    let run = || -> Result<Vec<cc::Comparison>, cc::CrossError> {
+        let mut rows = Vec::new();
+        for (k, (name, case)) in cc::standard_cases(&s)?.iter().enumerate() {
+            let ours = cc::ours(case)?;
+            if do_lammps {
+                for np in process_counts(mpi) {
+                    let folder = format!("lammps-case{k}");
+                    let r = cc::run_lammps(case, &stage.path(&folder), np, limit)?;
+                    rows.push(cc::compare(
+                        &format!("lammps np={np}"),
+                        name,
+                        case,
+                        &ours,
+                        &r,
+                        cc::LAMMPS_TOL,
+                        &stage.final_path(&folder).join(format!("run-np{np}.log")),
+                    ));
+                }
+            }
+            if do_yade {
+                let folder = format!("yade-case{k}");
+                let r = cc::run_yade(case, &stage.path(&folder), limit)?;
                 rows.push(cc::compare(
-                    &format!("lammps np={np}"),
+                    "yade",
                     name,
                     case,
                     &ours,
                     &r,
-                    cc::LAMMPS_TOL,
-                    &dir.join(format!("run-np{np}.log")),
+                    cc::YADE_TOL,
+                    &stage.final_path(&folder).join("run.log"),
                 ));
             }
         }
-        if do_yade {
-            let dir = out.join(format!("yade-case{k}"));
-            let r = cc::run_yade(case, &dir, limit)?;
-            rows.push(cc::compare(
-                "yade",
-                name,
-                case,
-                &ours,
-                &r,
-                cc::YADE_TOL,
-                &dir.join("run.log"),
-            ));
-        }
-    }
+        Ok(rows)
+    };
+    let rows = match run() {
+        Ok(rows) => rows,
+        Err(e) => return Err(engine_failed(stage, e)),
+    };
     let passed = rows.iter().all(|r| r.pass);
     print_rows(
         &cs,
+        stage,
         &rows,
         as_json,
         &cc::rows_text(&rows),
         passed,
         "a comparison",
     )
+}
+
+/// An error while the engines ran: the user's input leaves nothing (the
+/// staging folder goes with `stage`); an engine's failure keeps what was
+/// staged as the evidence ([`cc::stage::Stage::fail`]).
+fn engine_failed(stage: cc::stage::Stage, e: cc::CrossError) -> Failure {
+    match e {
+        cc::CrossError::Failed { .. } | cc::CrossError::Log { .. } => {
+            Failure::Other(stage.fail(&e.to_string()))
+        }
+        // Our own solve, a deck that could not be written, the input: nothing stays.
+        other => Failure::from(other),
+    }
 }
 
 /// The programs a cross-check of `engine` needs, checked before any work
@@ -846,6 +898,25 @@ fn process_counts(mpi: Option<u32>) -> Vec<usize> {
     nps
 }
 
+/// The command-line options of a cross-check as its provenance records
+/// them, the same five keys in every mode (null or false where the mode
+/// does not take one; `u_mm` the curve's end as run, mm).
+fn cross_options(
+    engine: Engines,
+    mpi: Option<u32>,
+    points: Option<u32>,
+    u_mm: Option<f64>,
+    failure: bool,
+) -> serde_json::Value {
+    serde_json::json!({
+        "engine": engine.name(),
+        "mpi": mpi,
+        "points": points,
+        "u_mm": u_mm,
+        "failure": failure,
+    })
+}
+
 /// The output set of one cross-check mode beside its engines' folders: the
 /// rows (`<set>.json`) and the provenance, which records the mode's options
 /// so that the run can be repeated.
@@ -863,9 +934,11 @@ impl CrossSet<'_> {
         with_provenance(&[&format!("{}.json", self.set)], self.set)
     }
 
-    /// Check `--out` for this set before any engine runs.
+    /// Check `--out` for this set and its engines' folders before any
+    /// engine runs.
     fn prepare(&self) -> Result<(), Failure> {
-        prepare_out(self.out, self.set, &self.names())
+        prepare_out(self.out, self.set, &self.names())?;
+        Ok(cc::stage::check_out(self.out, self.set)?)
     }
 }
 
@@ -875,6 +948,7 @@ impl CrossSet<'_> {
 /// output is the JSON alone (the written files are listed on standard error).
 fn print_rows<T: serde::Serialize>(
     cs: &CrossSet<'_>,
+    stage: cc::stage::Stage,
     rows: &[T],
     as_json: bool,
     table: &str,
@@ -893,14 +967,24 @@ fn print_rows<T: serde::Serialize>(
         (format!("{}.json", cs.set), text.into_bytes()),
         provenance_file(cs.set, &v)?,
     ];
-    let written = write_outputs_listing(cs.out, cs.set, &files, !as_json);
+    // The engines' folders follow the set's files (crosscheck::stage): in
+    // once the set is committed (also when its write failed past the commit
+    // point), else removed with the stage.
+    let written = match write_set_listing(cs.out, cs.set, &files, !as_json) {
+        Ok(()) => stage.commit().map_err(|e| Failure::Other(e.to_string())),
+        Err(e) if e.committed() => Err(Failure::Other(match stage.commit() {
+            Ok(()) => format!("{e}; the engines' folders of this run are in place"),
+            Err(f) => format!("{e}; and {f}"),
+        })),
+        Err(e) => Err(listing_failure(e)),
+    };
     if !passed {
         let verdict =
             format!("cross-check failed: {what} is outside its tolerance or did not converge");
         return Err(match written {
             Ok(()) => Failure::Other(verdict),
             Err(Failure::Input(e) | Failure::Other(e)) => {
-                Failure::Other(format!("{verdict}; and its results were not written: {e}"))
+                Failure::Other(format!("{verdict}; and writing its results failed: {e}"))
             }
         });
     }
@@ -921,21 +1005,29 @@ fn crosscheck_failure(
         out,
         set: "crosscheck-failure",
         scenario: &s,
-        options: serde_json::json!({"engine": engine.name(), "failure": true}),
+        options: cross_options(engine, None, None, None, true),
     };
     cs.prepare()?;
     let limit = std::time::Duration::from_secs(3600);
     let fc = cf::specimen_check(&s, cf::Schedule::default())?;
     let tol = cf::tolerance(&fc);
-    let mut rows = Vec::new();
-    if engine != Engines::Yade {
-        let e = cf::run_lammps_failure(&fc, &out.join("lammps-failure"), limit)?;
-        rows.push(cf::compare_failure("lammps", &fc, &e, tol));
-    }
-    if engine != Engines::Lammps {
-        let e = cf::run_yade_failure(&fc, &out.join("yade-failure"), limit)?;
-        rows.push(cf::compare_failure("yade", &fc, &e, tol));
-    }
+    let stage = cc::stage::Stage::new(out, cs.set)?;
+    let run = || -> Result<Vec<cf::FailureComparison>, cc::CrossError> {
+        let mut rows = Vec::new();
+        if engine != Engines::Yade {
+            let e = cf::run_lammps_failure(&fc, &stage.path("lammps-failure"), limit)?;
+            rows.push(cf::compare_failure("lammps", &fc, &e, tol));
+        }
+        if engine != Engines::Lammps {
+            let e = cf::run_yade_failure(&fc, &stage.path("yade-failure"), limit)?;
+            rows.push(cf::compare_failure("yade", &fc, &e, tol));
+        }
+        Ok(rows)
+    };
+    let rows = match run() {
+        Ok(rows) => rows,
+        Err(e) => return Err(engine_failed(stage, e)),
+    };
     let mut text: String = rows.iter().map(cf::failure_text).collect();
     text.push_str(
         "(the strengths are scaled so that the first element breaks at 1e-5 x the mean element length, where the small-strain and the engines' exact bars agree: the forces are the scaled network's, not the Marshall curve's; docs/crosscheck.md)\n",
@@ -979,6 +1071,7 @@ fn crosscheck_failure(
     }
     print_rows(
         &cs,
+        stage,
         &rows,
         as_json,
         &text,
@@ -1004,7 +1097,7 @@ fn crosscheck_curve(
         out,
         set: "crosscheck-curve",
         scenario: &s,
-        options: serde_json::json!({"engine": engine.name(), "mpi": mpi, "points": points, "u_mm": u}),
+        options: cross_options(engine, mpi, Some(points), Some(u), false),
     };
     cs.prepare()?;
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
@@ -1019,33 +1112,42 @@ fn crosscheck_curve(
         "{} ({:?}, {:?}, {:?} stiffness)",
         s.name, s.marshall.modulus, s.marshall.formulation, s.network.stiffness
     );
-    let mut rows = Vec::new();
-    if do_lammps {
-        for np in process_counts(mpi) {
-            let dir = out.join(format!("lammps-curve-np{np}"));
-            let e = cc::run_lammps_curve(&curve, &dir, np, limit)?;
+    let stage = cc::stage::Stage::new(out, cs.set)?;
+    let run = || -> Result<Vec<cc::CurveComparison>, cc::CrossError> {
+        let mut rows = Vec::new();
+        if do_lammps {
+            for np in process_counts(mpi) {
+                let dir = stage.path(&format!("lammps-curve-np{np}"));
+                let e = cc::run_lammps_curve(&curve, &dir, np, limit)?;
+                rows.push(cc::compare_curve(
+                    &format!("lammps np={np}"),
+                    &name,
+                    &curve,
+                    &e,
+                    cc::LAMMPS_CURVE_TOL,
+                ));
+            }
+        }
+        if do_yade {
+            let e = cc::run_yade_curve(&curve, &stage.path("yade-curve"), limit)?;
             rows.push(cc::compare_curve(
-                &format!("lammps np={np}"),
+                "yade",
                 &name,
                 &curve,
                 &e,
-                cc::LAMMPS_CURVE_TOL,
+                cc::YADE_CURVE_TOL,
             ));
         }
-    }
-    if do_yade {
-        let e = cc::run_yade_curve(&curve, &out.join("yade-curve"), limit)?;
-        rows.push(cc::compare_curve(
-            "yade",
-            &name,
-            &curve,
-            &e,
-            cc::YADE_CURVE_TOL,
-        ));
-    }
+        Ok(rows)
+    };
+    let rows = match run() {
+        Ok(rows) => rows,
+        Err(e) => return Err(engine_failed(stage, e)),
+    };
     let passed = rows.iter().all(|r| r.pass);
     print_rows(
         &cs,
+        stage,
         &rows,
         as_json,
         &cc::curve_rows_text(&rows),

@@ -177,6 +177,16 @@ pub enum ScenarioError {
     Contact(#[from] ContactError),
 }
 
+/// The test a scenario is loaded for ([`Scenario::validate_for`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Test {
+    /// The Marshall test (`marshall`, and every command but `its`).
+    Marshall,
+    /// The indirect tensile test (`its`), which does not read the
+    /// stage-II window.
+    Its,
+}
+
 impl Scenario {
     /// The built-in canonical scenario.
     pub fn canonical() -> Self {
@@ -192,6 +202,21 @@ impl Scenario {
     ///
     /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
     pub fn from_yaml(origin: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioError> {
+        Self::from_yaml_for(origin, text, sets, Test::Marshall)
+    }
+
+    /// [`Scenario::from_yaml`] for the test that will read it
+    /// ([`Scenario::validate_for`]).
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
+    pub fn from_yaml_for(
+        origin: &str,
+        text: &str,
+        sets: &[String],
+        test: Test,
+    ) -> Result<Self, ScenarioError> {
         let mut value = parse_text("built-in canonical", CANONICAL_YAML)?;
         let user = parse_text(origin, text)?;
         match user {
@@ -234,7 +259,7 @@ impl Scenario {
             }
         };
         sc.resolve().map_err(located)?;
-        sc.validate().map_err(located)?;
+        sc.validate_for(test).map_err(located)?;
         Ok(sc)
     }
 
@@ -315,8 +340,22 @@ impl Scenario {
     ///
     /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
     pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self, ScenarioError> {
+        Self::load_for(path, sets, Test::Marshall)
+    }
+
+    /// [`Scenario::load`] for the test that will read it
+    /// ([`Scenario::validate_for`]).
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
+    pub fn load_for(
+        path: Option<&Path>,
+        sets: &[String],
+        test: Test,
+    ) -> Result<Self, ScenarioError> {
         match path {
-            None => Self::from_yaml("built-in canonical", CANONICAL_YAML, sets),
+            None => Self::from_yaml_for("built-in canonical", CANONICAL_YAML, sets, test),
             Some(p) => {
                 use std::io::Read as _;
                 let rerr = |e| ScenarioError::Read {
@@ -342,7 +381,7 @@ impl Scenario {
                     key: None,
                     message: format!("not UTF-8 text: {e}"),
                 })?;
-                Self::from_yaml(&p.display().to_string(), &text, sets)
+                Self::from_yaml_for(&p.display().to_string(), &text, sets, test)
             }
         }
     }
@@ -354,6 +393,19 @@ impl Scenario {
     ///
     /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.validate_for(Test::Marshall)
+    }
+
+    /// [`Scenario::validate`] for `test`: the indirect tensile test does not
+    /// read `marshall.stage2_window_mm` (its strips run the stroke of
+    /// `marshall.max_displacement_mm` and report no stage II), so the window
+    /// is not checked against that stroke ([`crate::pipeline::its_as_run`]
+    /// runs the whole stroke as the window).
+    ///
+    /// # Errors
+    ///
+    /// `ScenarioError` naming the key (with the file line or the `--set`) when the scenario cannot be read, parsed or validated.
+    pub fn validate_for(&self, test: Test) -> Result<(), ScenarioError> {
         Elastic::new(
             "particle",
             self.particle.youngs_modulus_pa,
@@ -450,7 +502,29 @@ impl Scenario {
             self.particle_diameter_mm() * 1e-3,
         )?;
         crate::network::validate(&self.network)?;
-        crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?;
+        match test {
+            Test::Marshall => crate::marshall::validate(&self.marshall, self.specimen.diameter_mm)?,
+            Test::Its => {
+                // Not read, but written to the provenance: a number.
+                for (i, v) in self.marshall.stage2_window_mm.iter().enumerate() {
+                    if !v.is_finite() {
+                        return Err(RangeError::new(
+                            format!("marshall.stage2_window_mm[{i}]"),
+                            *v,
+                            "a finite number of mm (not read by its, but kept in its provenance)",
+                        )
+                        .into());
+                    }
+                }
+                crate::marshall::validate(
+                    &crate::marshall::MarshallConfig {
+                        stage2_window_mm: [0.0, self.marshall.max_displacement_mm],
+                        ..self.marshall.clone()
+                    },
+                    self.specimen.diameter_mm,
+                )?;
+            }
+        }
         self.validate_marshall_modulus()?;
         self.solver.validate()?;
         crate::marshall::validate_failure(

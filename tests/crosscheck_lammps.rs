@@ -124,9 +124,49 @@ fn the_cli_prints_json_alone_and_writes_its_rows_with_the_provenance() {
         serde_json::from_slice(&std::fs::read(d.join("crosscheck.provenance.json")).unwrap())
             .unwrap();
     assert_eq!(prov["crosscheck"]["engine"], "lammps", "{prov}");
+    // The same five options in every mode.
+    for key in ["engine", "mpi", "points", "u_mm", "failure"] {
+        assert!(prov["crosscheck"].get(key).is_some(), "{key}: {prov}");
+    }
     assert!(
         err.contains("wrote"),
         "the written files are listed on stderr: {err}"
+    );
+    // The engines' folders follow the set (crosscheck::stage): a folder of
+    // an engine this run does not use and an earlier failed run's evidence
+    // go when the next run commits; the rows' logs are where they say.
+    let stale = d.join("yade-case0");
+    asphalt_dem::io::write_set(
+        &stale,
+        "crosscheck-yade",
+        &[("run.py".into(), b"old".to_vec())],
+    )
+    .unwrap();
+    asphalt_dem::io::write_set(
+        &d.join("crosscheck.failed/lammps-case0"),
+        "crosscheck-lammps",
+        &[("in.network".into(), b"old".to_vec())],
+    )
+    .unwrap();
+    let (code, _, err) = common::run_cli(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !stale.exists(),
+        "another engine's folder of the old run stays"
+    );
+    assert!(!d.join("crosscheck.failed").exists());
+    let rows: Vec<crosscheck::Comparison> =
+        serde_json::from_slice(&std::fs::read(d.join("crosscheck.json")).unwrap()).unwrap();
+    for r in &rows {
+        assert!(std::path::Path::new(&r.log).is_file(), "{}", r.log);
+    }
+    let names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(
+        !names.iter().any(|n| n.contains(".engines-")),
+        "a staging folder is left: {names:?}"
     );
     let _ = std::fs::remove_dir_all(&d);
 }

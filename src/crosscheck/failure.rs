@@ -594,9 +594,9 @@ pub struct FailureComparison {
     /// engine increment.
     pub ties: usize,
     /// Our peak force over the increments, N.
-    pub ours_peak: f64,
+    pub ours_peak_n: f64,
     /// The engine's, N.
-    pub engine_peak: f64,
+    pub engine_peak_n: f64,
     /// Increment of our peak (1-based) and of the engine's.
     pub peak_increment: [usize; 2],
     /// |Δ peak| / our peak.
@@ -694,8 +694,8 @@ pub fn compare_failure(
         ours_first,
         engine_first,
         ties,
-        ours_peak: fo,
-        engine_peak: fe,
+        ours_peak_n: fo,
+        engine_peak_n: fe,
         peak_increment: [po + 1, pe + 1],
         rel_peak,
         agreeing_increments: agreeing,
@@ -720,9 +720,9 @@ pub fn failure_text(c: &FailureComparison) -> String {
         c.ours_first,
         c.engine_first,
         c.ties,
-        c.ours_peak,
+        c.ours_peak_n,
         c.peak_increment[0],
-        c.engine_peak,
+        c.engine_peak_n,
         c.peak_increment[1],
         c.rel_peak,
         c.agreeing_increments,

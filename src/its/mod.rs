@@ -68,7 +68,10 @@ impl ItsConfig {
             self.strip_width_mm,
             1e-3,
             specimen_diameter_mm,
-            "(0, specimen diameter] mm (EN 12697-23: 12.7 for 100 mm)",
+            &format!(
+                "(0, specimen diameter = {}] mm (EN 12697-23: 12.7 for 100 mm)",
+                crate::numfmt::fmt_num(specimen_diameter_mm)
+            ),
         )
     }
 

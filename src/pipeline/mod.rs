@@ -350,10 +350,14 @@ pub fn simulate(sc: &Scenario) -> Result<Outcome, PipelineError> {
 }
 
 /// The scenario as the indirect tensile test runs it: the `marshall` section
-/// with the strips and the `its` rate, `matrix.temperature_c` the test's.
+/// with the strips and the `its` rate (`stage2_window_mm` the whole stroke:
+/// not read), `matrix.temperature_c` the test's.
 pub fn its_as_run(sc: &Scenario) -> Scenario {
     let mut s = sc.clone();
     s.marshall = sc.its.loading(&sc.marshall);
+    // Not read by the test (no stage II is reported): the whole stroke, so
+    // that a shorter stroke needs no window of its own.
+    s.marshall.stage2_window_mm = [0.0, s.marshall.max_displacement_mm];
     s.matrix.temperature_c = sc.its.temperature_c;
     s
 }

@@ -165,6 +165,7 @@ pub fn notes(as_run: &Scenario, o: &Outcome) -> Vec<String> {
     let mut notes = scenario_notes(as_run, keys);
     notes.extend(step_note(as_run, o));
     notes.extend(rise_after_drop_note(o));
+    notes.extend(run_to_limit_note(as_run, o));
     notes.extend(overlap_note(as_run, o));
     notes.extend(super::graded::notes(as_run, &o.built));
     notes
@@ -347,6 +348,38 @@ pub fn rise_after_drop_note(o: &Outcome) -> Option<String> {
     Some(format!(
         "NOTE: after falling below failure.stop_fraction of its peak ({:.4} kN at {:.3} mm) the force rose again, to {kn:.4} kN at {mm:.3} mm (summary.json max_after_drop_kn): that load is carried by particles whose bonds have failed (on stone contacts, heads or strips), not by the bonded specimen, so {what} those before the drop",
         f.peak_force_kn, f.flow_mm
+    ))
+}
+
+/// The `failure.stop_fraction` a run to the limit (`stop_fraction` 0) is
+/// compared with in [`run_to_limit_note`]: the default.
+const RUN_TO_LIMIT_REFERENCE: f64 = 0.3;
+
+/// The line for a failure curve run to the limit (`failure.stop_fraction`
+/// 0, whose peak is the largest force of the whole curve) whose force first
+/// fell below [`RUN_TO_LIMIT_REFERENCE`] of its running maximum with
+/// elements broken and later rose above it: at that stop fraction the peak
+/// would be the one before the drop ([`crate::marshall::summary::peak_of`]).
+pub fn run_to_limit_note(sc: &Scenario, o: &Outcome) -> Option<String> {
+    if sc.failure.stop_fraction != 0.0 {
+        return None;
+    }
+    let f = o.summary.failure.as_ref()?;
+    let tr = o.curve.failure.as_ref()?;
+    let (j, before, later) =
+        crate::marshall::summary::peak_of(&o.curve.f_top, &tr.broken, RUN_TO_LIMIT_REFERENCE);
+    later?;
+    let what = if o.summary.its.is_some() {
+        "the peak P and the ITS"
+    } else {
+        "the peak, stability and flow"
+    };
+    Some(format!(
+        "NOTE: failure.stop_fraction = 0 takes the largest force of the whole curve as the peak ({:.4} kN at {:.3} mm), but the force had first fallen below {RUN_TO_LIMIT_REFERENCE} (the default stop_fraction) of {:.4} kN at {:.3} mm with elements broken: the later load is carried by particles whose bonds have failed, and with failure.stop_fraction > 0 {what} are those before the drop",
+        f.peak_force_kn,
+        f.flow_mm,
+        before * 1e-3,
+        o.curve.u[j] * 1e3
     ))
 }
 
