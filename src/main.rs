@@ -802,8 +802,7 @@ fn crosscheck(
     }
     let (do_lammps, do_yade) = (engine != Engines::Yade, engine != Engines::Lammps);
     let limit = std::time::Duration::from_secs(600);
-    let stage = cc::stage::Stage::new(out, cs.set)?;
-    let run = || -> Result<Vec<cc::Comparison>, cc::CrossError> {
+    let (stage, rows) = cs.run_engines(|stage| {
         let mut rows = Vec::new();
         for (k, (name, case)) in cc::standard_cases(&s)?.iter().enumerate() {
             let ours = cc::ours(case)?;
@@ -837,11 +836,7 @@ fn crosscheck(
             }
         }
         Ok(rows)
-    };
-    let rows = match run() {
-        Ok(rows) => rows,
-        Err(e) => return Err(engine_failed(stage, e)),
-    };
+    })?;
     let passed = rows.iter().all(|r| r.pass);
     print_rows(
         &cs,
@@ -940,6 +935,20 @@ impl CrossSet<'_> {
         prepare_out(self.out, self.set, &self.names())?;
         Ok(cc::stage::check_out(self.out, self.set)?)
     }
+
+    /// Run the engines by `f` in this set's staging folder
+    /// ([`cc::stage::Stage`]): the stage (for [`print_rows`]) and the rows,
+    /// or the error, with what stays decided by [`engine_failed`].
+    fn run_engines<T>(
+        &self,
+        f: impl FnOnce(&cc::stage::Stage) -> Result<Vec<T>, cc::CrossError>,
+    ) -> Result<(cc::stage::Stage, Vec<T>), Failure> {
+        let stage = cc::stage::Stage::new(self.out, self.set)?;
+        match f(&stage) {
+            Ok(rows) => Ok((stage, rows)),
+            Err(e) => Err(engine_failed(stage, e)),
+        }
+    }
 }
 
 /// Print the cross-check rows (JSON or the table), then write them with the
@@ -1011,8 +1020,7 @@ fn crosscheck_failure(
     let limit = std::time::Duration::from_secs(3600);
     let fc = cf::specimen_check(&s, cf::Schedule::default())?;
     let tol = cf::tolerance(&fc);
-    let stage = cc::stage::Stage::new(out, cs.set)?;
-    let run = || -> Result<Vec<cf::FailureComparison>, cc::CrossError> {
+    let (stage, rows) = cs.run_engines(|stage| {
         let mut rows = Vec::new();
         if engine != Engines::Yade {
             let e = cf::run_lammps_failure(&fc, &stage.path("lammps-failure"), limit)?;
@@ -1023,11 +1031,7 @@ fn crosscheck_failure(
             rows.push(cf::compare_failure("yade", &fc, &e, tol));
         }
         Ok(rows)
-    };
-    let rows = match run() {
-        Ok(rows) => rows,
-        Err(e) => return Err(engine_failed(stage, e)),
-    };
+    })?;
     let mut text: String = rows.iter().map(cf::failure_text).collect();
     text.push_str(
         "(the strengths are scaled so that the first element breaks at 1e-5 x the mean element length, where the small-strain and the engines' exact bars agree: the forces are the scaled network's, not the Marshall curve's; docs/crosscheck.md)\n",
@@ -1112,8 +1116,7 @@ fn crosscheck_curve(
         "{} ({:?}, {:?}, {:?} stiffness)",
         s.name, s.marshall.modulus, s.marshall.formulation, s.network.stiffness
     );
-    let stage = cc::stage::Stage::new(out, cs.set)?;
-    let run = || -> Result<Vec<cc::CurveComparison>, cc::CrossError> {
+    let (stage, rows) = cs.run_engines(|stage| {
         let mut rows = Vec::new();
         if do_lammps {
             for np in process_counts(mpi) {
@@ -1139,11 +1142,7 @@ fn crosscheck_curve(
             ));
         }
         Ok(rows)
-    };
-    let rows = match run() {
-        Ok(rows) => rows,
-        Err(e) => return Err(engine_failed(stage, e)),
-    };
+    })?;
     let passed = rows.iter().all(|r| r.pass);
     print_rows(
         &cs,

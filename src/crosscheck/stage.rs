@@ -114,11 +114,7 @@ impl Stage {
     ///
     /// `IoError` when the folder cannot be made.
     pub fn new(out: &Path, set: &'static str) -> Result<Self, IoError> {
-        let made: Vec<PathBuf> = out
-            .ancestors()
-            .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
-            .map(Path::to_path_buf)
-            .collect();
+        let made = crate::io::missing_dirs(out);
         let prefix = format!(".{set}.engines-");
         if let Ok(rd) = std::fs::read_dir(out) {
             for e in rd.filter_map(Result::ok) {
@@ -126,10 +122,8 @@ impl Stage {
                 let Some(pid) = name.strip_prefix(&prefix) else {
                     continue;
                 };
-                let dead = pid
-                    .parse::<u32>()
-                    .is_ok_and(|p| !Path::new("/proc").join(p.to_string()).exists());
-                if dead && Path::new("/proc/self").exists() {
+                // Our own pid's is removed below, as a dead writer's would be.
+                if pid.parse::<u32>().is_ok_and(|p| !crate::io::alive(p)) {
                     let _ = std::fs::remove_dir_all(e.path());
                 }
             }
@@ -251,10 +245,7 @@ impl Drop for Stage {
     fn drop(&mut self) {
         if !self.done {
             let _ = std::fs::remove_dir_all(&self.dir);
-            for d in &self.made {
-                // Only empty directories go.
-                let _ = std::fs::remove_dir(d);
-            }
+            crate::io::remove_empty(&self.made);
         }
     }
 }

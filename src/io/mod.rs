@@ -64,6 +64,7 @@ pub use output_set::{
     FAIL_AT_ENV, KILL_AT_ENV, fnv1a64, journal_name, manifest_name, preflight, read_set, recover,
     temp_name, temp_pid, write_set,
 };
+pub(crate) use output_set::{alive, missing_dirs, remove_empty};
 
 /// Why outputs could not be written.
 #[derive(Debug, thiserror::Error)]

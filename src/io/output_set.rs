@@ -251,11 +251,28 @@ fn valid_name(name: &str) -> bool {
         && !name.contains(TEMP_MARK)
 }
 
+/// The components of `dir` that do not exist, deepest first: what
+/// `create_dir_all(dir)` would make, and [`remove_empty`] undoes.
+pub(crate) fn missing_dirs(dir: &Path) -> Vec<PathBuf> {
+    dir.ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .map(Path::to_path_buf)
+        .collect()
+}
+
+/// Remove `dirs` ([`missing_dirs`], deepest first) where they are empty:
+/// anything another process put there stays.
+pub(crate) fn remove_empty(dirs: &[PathBuf]) {
+    for d in dirs {
+        let _ = std::fs::remove_dir(d);
+    }
+}
+
 /// Is the writer `pid` possibly still running? Our own pid counts as dead: a
 /// file of ours found at the start of a write is from an earlier process that
 /// had the same pid. Where liveness cannot be checked (no /proc) every other
 /// writer counts as dead.
-fn alive(pid: u32) -> bool {
+pub(crate) fn alive(pid: u32) -> bool {
     pid != std::process::id()
         && Path::new("/proc/self").exists()
         && Path::new("/proc").join(pid.to_string()).exists()
@@ -486,18 +503,11 @@ pub fn preflight(dir: &Path, command: &str, names: &[&str]) -> Result<(), IoErro
         return Err(out_dir(dir, "exists and is not a directory"));
     }
     check_other_sets(dir, command, names)?;
-    // The missing components, deepest first.
-    let created: Vec<&Path> = dir
-        .ancestors()
-        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
-        .collect();
+    let created = missing_dirs(dir);
     let checked = probe(dir)
         .and_then(|()| check_targets(dir, names.iter().copied()))
         .and_then(|()| check_previous(dir, command));
-    for d in &created {
-        // Only empty directories go: anything another process put there stays.
-        let _ = std::fs::remove_dir(d);
-    }
+    remove_empty(&created);
     checked
 }
 
@@ -672,18 +682,10 @@ pub fn write_set(
     if dir.exists() && !dir.is_dir() {
         return Err(out_dir(dir, "exists and is not a directory"));
     }
-    // The missing components, deepest first: a write that fails before its
-    // commit point removes them again (when empty), so nothing is left.
-    let created: Vec<PathBuf> = dir
-        .ancestors()
-        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
-        .map(Path::to_path_buf)
-        .collect();
-    let undo_dirs = || {
-        for d in &created {
-            let _ = std::fs::remove_dir(d);
-        }
-    };
+    // A write that fails before its commit point removes the folders it
+    // made again (when empty), so nothing is left.
+    let created = missing_dirs(dir);
+    let undo_dirs = || remove_empty(&created);
     std::fs::create_dir_all(dir).map_err(|e| out_dir(dir, format!("cannot be created: {e}")))?;
     check_targets(dir, files.iter().map(|(n, _)| n.as_str())).inspect_err(|_| undo_dirs())?;
     check_previous(dir, command)?;
