@@ -454,20 +454,6 @@ fn validate_rejects_what_the_run_would_reject() {
     ] {
         validate_and_marshall_reject(&sets, &words, &d);
     }
-    // The its strips with stone contacts: refused before anything is written.
-    rejects(
-        &[
-            "its",
-            "--set",
-            "failure.law=brittle",
-            "--set",
-            "failure.stone_contact=true",
-            "--out",
-            d.to_str().unwrap(),
-        ],
-        &["failure.stone_contact", "strips"],
-        Some(&d),
-    );
     // The extension sections it leaves out while off are shown as comments.
     let v = run(&["validate"]);
     assert_eq!(v.code, 0, "{}", v.stderr);
@@ -765,10 +751,14 @@ fn its_errors_name_the_key_that_gave_the_value() {
         Some(&d),
     );
     let file = std::env::temp_dir().join(format!("asphalt-dem-its-{}.yaml", std::process::id()));
-    std::fs::write(&file, "failure:\n  law: brittle\n  stone_contact: true\n").unwrap();
+    std::fs::write(
+        &file,
+        "failure:\n  law: brittle\nmarshall:\n  geometry: corotational\n",
+    )
+    .unwrap();
     rejects(
         &["its", "--scenario", file.to_str().unwrap(), "--out", out],
-        &["failure.stone_contact", "line 3)"],
+        &["marshall.geometry", "line 4)"],
         Some(&d),
     );
     let _ = std::fs::remove_file(&file);

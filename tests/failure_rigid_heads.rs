@@ -19,7 +19,7 @@
 //! 60 °C as the canonical scenario), heads of radius 25 mm (the specimen's),
 //! ±60°, three seated particles each, 100 steps to 2 mm, brittle or
 //! linear_softening at the section's defaults (σ_t = 0.5 MPa, G_f = 300 J/m²,
-//! 10 teeth), no stone contact (refused with rigid heads: tested below).
+//! 10 teeth), no stone contact (but in the test that turns them on).
 //! Measured (2026-12-21): no slip, brittle: peak 0.187115 kN at 0.400 mm,
 //! 271 events; frictionless: 0.132738 kN at 2.360 mm, 17 events.
 mod common;
@@ -178,16 +178,39 @@ fn the_peak_does_not_move_with_the_step() {
 }
 
 #[test]
-fn stone_contacts_with_rigid_heads_are_refused() {
-    let sets: Vec<String> = SMALL
-        .iter()
-        .map(|s| (*s).replace("failure.stone_contact=false", "failure.stone_contact=true"))
-        .chain(["failure.law=brittle".to_owned()])
-        .collect();
-    let e = Scenario::load(None, &sets)
-        .map_err(|e| e.to_string())
-        .and_then(|s| simulate(&s).map(|_| ()).map_err(|e| e.to_string()))
-        .unwrap_err();
-    assert!(e.contains("failure.stone_contact"), "{e}");
-    assert!(e.contains("rigid_heads"), "{e}");
+fn stone_contacts_with_rigid_heads_keep_the_particles_apart() {
+    // The heads' tie set and the stone contacts settle together: for each
+    // tie set the contacts' damped passes (docs/model.md, "Stone contact"),
+    // then the ties again (refused until 2026-12-25: the undamped rule
+    // cycled, on the canonical specimen in step 142 of 190 after 400
+    // passes). Measured 2026-12-25, brittle: no slip 0.20816 kN at 0.26 mm,
+    // 227 events, overlap at the end 2.9e-4 mm against 1.45 mm without
+    // contacts; frictionless 0.13967 kN at 2.54 mm, 41 events, 3.2e-5 mm.
+    for slip in ["no_slip", "frictionless"] {
+        let head = format!("marshall.head_contact={slip}");
+        let without = run(&["failure.law=brittle", &head]);
+        let with = run(&["failure.law=brittle", &head, "failure.stone_contact=true"]);
+        let (f0, f1) = (
+            without.summary.failure.as_ref().unwrap(),
+            with.summary.failure.as_ref().unwrap(),
+        );
+        eprintln!(
+            "{slip}: peak {:.5} / {:.5} kN, overlap at the end {:.3e} / {:.3e} mm",
+            f0.peak_force_kn, f1.peak_force_kn, f0.overlap_at_end_mm, f1.overlap_at_end_mm
+        );
+        assert!(f1.post_peak_drop, "{slip}");
+        assert!(
+            f1.max_stone_overlap_mm < 1e-3,
+            "{slip}: {}",
+            f1.max_stone_overlap_mm
+        );
+        assert!(
+            f1.overlap_at_end_mm < 1e-3,
+            "{slip}: {}",
+            f1.overlap_at_end_mm
+        );
+        let tr = with.curve.failure.as_ref().unwrap();
+        assert!(tr.stones.iter().any(|&n| n > 0), "{slip}: contacts engaged");
+        assert!(f1.peak_force_kn.is_finite() && f1.peak_force_kn > 0.0);
+    }
 }

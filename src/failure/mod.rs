@@ -450,13 +450,14 @@ pub struct Trace {
     /// Final damage ω = 1 − s of each element.
     pub omega: Vec<f64>,
     /// Energy released by the events up to each point, J (rate-independent
-    /// elements with bands, on the small-strain path without stone contacts
-    /// and on the co-rotational path; time-dependent elements of positive
-    /// Prony arms with bands and without stone contacts; empty otherwise).
+    /// elements with bands or strips, small strain or co-rotational, with or
+    /// without stone contacts — small strain: none starting closed; time-
+    /// dependent elements of positive Prony arms with bands or strips and
+    /// without stone contacts; empty otherwise: rigid heads).
     pub dissipated: Vec<f64>,
-    /// Elastic energy Σ f²/(2 k s) at each point, plus Σ f²/(2 k_s) of the
-    /// engaged stone contacts on the co-rotational path, or Σ s κ U_ve of
-    /// time-dependent elements, J (same condition).
+    /// Elastic energy Σ f²/(2 k s) at each point, plus Σ f²/(2 k_s) = Σ ½ k_s g²
+    /// of the engaged stone contacts, or Σ s κ U_ve of time-dependent
+    /// elements, J (same condition).
     pub stored: Vec<f64>,
     /// Energy the matrix's dashpots dissipated up to each point, J
     /// (time-dependent elements of positive Prony moduli, hereditary, with

@@ -414,20 +414,6 @@ pub fn validate_failure(
     specimen_diameter_mm: f64,
 ) -> Result<(), crate::material::RangeError> {
     failure.validate(cfg.max_displacement_mm, specimen_diameter_mm)?;
-    if failure.enabled() && failure.stone_contact && cfg.boundary == Boundary::RigidHeads {
-        return Err(crate::material::RangeError::choice(
-            "failure.stone_contact",
-            "true",
-            "false with marshall.boundary: rigid_heads (the heads' ties and the stone contacts do not settle together: on the canonical specimen the step 142 of 190 cycled after 400 passes; docs/limitations.md)",
-        ));
-    }
-    if failure.enabled() && failure.stone_contact && cfg.boundary == Boundary::Strips {
-        return Err(crate::material::RangeError::choice(
-            "failure.stone_contact",
-            "true",
-            "false with loading strips (the its command; marshall.boundary: strips): the strips drive few nodes and the small-strain contacts do not hold there: measured 2026-12-24, a 200-particle specimen's pairs overlapped by up to 91 mm, the canonical one ran over 11 min; the co-rotational path, whose contacts do hold, has no strips; docs/limitations.md",
-        ));
-    }
     Ok(())
 }
 

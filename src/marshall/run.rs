@@ -1155,6 +1155,82 @@ impl Stepper<'_, '_> {
             .as_ref()
             .map_or(COLUMN_BLOCK, |s| low_rank_window(s.dofs.n_free).1)
     }
+
+    /// Step length α ∈ (0, 1) from the iterate `uc` (element tensions `fc`)
+    /// towards a solve's state `un` (`fnew`) at which the energy of the
+    /// elements and of every candidate contact, ½ k_s min(g, 0)², is least
+    /// along the segment: the root of its slope
+    /// φ'(α) = Σ_e f_e(α) Δε_e + Σ_c k_s min(g_c(α), 0) Δg_c
+    /// (f and g affine in α; φ' continuous and non-decreasing: the energy is
+    /// convex and C¹), by bisection to round-off: the upper end of the last
+    /// bracket (φ' ≥ 0 there), with each candidate's [g_c(α), Δg_c] there.
+    /// `None` (take the whole step) when it does not overshoot (φ'(1) ≤ 0),
+    /// or is no descent (φ'(0) ≥ 0: the iterate at its minimum along it, up
+    /// to the set's tolerance).
+    fn step_length(
+        &self,
+        uc: &[f64],
+        fc: &[f64],
+        un: &[f64],
+        fnew: &[f64],
+    ) -> Option<(f64, Vec<[f64; 2]>)> {
+        let (mut slope0, mut curvature) = (0.0, 0.0);
+        for (k, e) in self.p.network.elements.iter().enumerate() {
+            let de = e.elongation(un) - e.elongation(uc);
+            slope0 += fc[k] * de;
+            curvature += (fnew[k] - fc[k]) * de;
+        }
+        let lines: Vec<[f64; 3]> = self
+            .stones
+            .iter()
+            .map(|c| {
+                let g = c.gap_at(uc);
+                [c.k, g, c.gap_at(un) - g]
+            })
+            .collect();
+        let slope = |a: f64| {
+            slope0
+                + a * curvature
+                + lines
+                    .iter()
+                    .map(|&[k, g, dg]| k * (g + a * dg).min(0.0) * dg)
+                    .sum::<f64>()
+        };
+        if slope(0.0) >= 0.0 || slope(1.0) <= 0.0 {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if slope(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some((
+            hi,
+            lines.iter().map(|&[_, g, dg]| [g + hi * dg, dg]).collect(),
+        ))
+    }
+
+    /// Elastic energy Σ ½ k_s g² of the engaged stone contacts at the
+    /// displacements `u`, J (g < 0 closed; small-strain gap
+    /// [`Stone::gap_at`]; 0 without contacts).
+    fn contact_energy(&self, u: &[f64]) -> f64 {
+        self.stones
+            .iter()
+            .zip(&self.active)
+            .filter(|(_, on)| **on)
+            .map(|(c, _)| {
+                let g = c.gap_at(u);
+                0.5 * c.k * g * g
+            })
+            .sum()
+    }
 }
 
 /// One solved state: displacements, element tensions, resisting forces.
@@ -1280,12 +1356,9 @@ impl Stepper<'_, '_> {
         };
         let n_bonds = k_eff.len();
         let mut passes = 0;
-        // Stone contacts released in this solve stay released in it (an
-        // active set that re-engages a pair it has just released can cycle);
-        // a pair left overlapping so is found in the next solve. Kept by the
-        // pair's particles: a search inserts candidates and moves the indices.
-        let mut released: std::collections::BTreeSet<(u32, u32)> =
-            std::collections::BTreeSet::new();
+        // With stone contacts: the current iterate (displacements, element
+        // tensions) from the second pass on for the tie set as it is.
+        let mut current: Option<(Vec<f64>, Vec<f64>)> = None;
         loop {
             // Active stone contacts: stiffness k_s and the force at the state
             // the solve starts from (hereditary: increments from `u`;
@@ -1364,74 +1437,102 @@ impl Stepper<'_, '_> {
                 k_now,
                 &u_new,
             ));
-            let mut r = resisting(els, &f, n_nodes);
-            // Every closed pair engages, every pulled one leaves; a pair that
-            // left stays released until the passes settle (releasing and
-            // engaging the same pair in turn can cycle); then the released
-            // ones that overlap may engage again, up to 4 × MAX_CONTACT_PASSES
-            // passes in all (else ContactCycling).
-            let mut stones_changed = false;
-            for (c, on) in self.stones.iter().zip(self.active.iter_mut()) {
-                let g = c.gap_at(&u_new);
-                if *on {
-                    add_pair_force(&mut r, c, c.k * g);
-                    if g > self.gap_tol {
-                        *on = false;
-                        released.insert((c.i, c.j));
-                        stones_changed = true;
+            // The stone contacts first: with the tie set as it is, the
+            // equilibrium minimises the convex energy of elements and
+            // contacts (½ k_s min(g, 0)² each), found by a damped active-set
+            // Newton — from the second pass on, the way from the current
+            // iterate to this solve's state is cut where the energy along it
+            // is least ([`Stepper::step_length`]) and the set is read there.
+            // The energy falls at every damped pass (a whole step is taken
+            // where it does not overshoot, or where round-off or the set's
+            // tolerance make it no descent); a pass whose whole step keeps
+            // its set is that equilibrium. (The rule
+            // before kept a pair it had released in a solve released to the
+            // solve's end: closed pairs were left unengaged, and their energy
+            // appeared from no work at the next solve.)
+            let contacts_on = p.failure.is_some_and(|fl| fl.config.stone_contact);
+            let (u_new, f) = if contacts_on {
+                // The gaps where the set is read: at a cut, the affine
+                // g + α Δg the bisection used (not the gap of the
+                // interpolated state, which round-off may put on the other
+                // side of the kink of the pair that stopped it).
+                let (at_u, at_f, gaps, full) = match current.take() {
+                    None => (u_new, f, None, true),
+                    Some((uc, fc)) => match self.step_length(&uc, &fc, &u_new, &f) {
+                        None => (u_new, f, None, true),
+                        Some((a, gaps)) => {
+                            (lerp(&uc, &u_new, a), lerp(&fc, &f, a), Some(gaps), false)
+                        }
+                    },
+                };
+                // At a cut the set is read without the tolerance: the
+                // minimum lies past the kink of the pair that stopped it, by
+                // about φ'/(k_s Δg²), so that pair engages; one sitting on
+                // its kink engages if it was closing.
+                let mut changed = false;
+                for (k, (c, on)) in self.stones.iter().zip(self.active.iter_mut()).enumerate() {
+                    let flip = match &gaps {
+                        None => {
+                            let g = c.gap_at(&at_u);
+                            (*on && g > self.gap_tol) || (!*on && g < -self.gap_tol)
+                        }
+                        Some(gs) => {
+                            let [g, closing] = gs[k];
+                            (*on && g > 0.0) || (!*on && (g < 0.0 || (g == 0.0 && closing < 0.0)))
+                        }
+                    };
+                    if flip {
+                        *on = !*on;
+                        changed = true;
                     }
-                } else if g < -self.gap_tol && !released.contains(&(c.i, c.j)) {
-                    *on = true;
-                    stones_changed = true;
                 }
-            }
-            // Pairs outside the candidates that have met join them (active).
-            if let Some(fl) = p.failure {
-                if self.refresh_stones(fl, &u_new) {
+                // Pairs outside the candidates that have met join them.
+                if let Some(fl) = p.failure {
+                    changed |= self.refresh_stones(fl, &at_u);
+                }
+                if !full || changed {
+                    current = Some((at_u, at_f));
                     passes += 1;
                     if passes >= 4 * MAX_CONTACT_PASSES {
                         return Err(MarshallError::ContactCycling { step, passes });
                     }
                     continue;
                 }
+                (at_u, at_f)
+            } else {
+                (u_new, f)
+            };
+            let mut r = resisting(els, &f, n_nodes);
+            for (c, _) in self.stones.iter().zip(&self.active).filter(|(_, on)| **on) {
+                add_pair_force(&mut r, c, c.k * c.gap_at(&u_new));
             }
-            if p.contact.is_none() && !stones_changed {
+            if p.contact.is_none() {
                 return Ok(State { u: u_new, f, r });
             }
             // Frictionless: a force-free state's round-off is no pull (no
             // slip keeps its relative-only threshold).
             let floor = match self.slip {
                 HeadContact::NoSlip => 0.0,
-                HeadContact::Frictionless => k_eff.iter().fold(0.0_f64, |m, k| m.max(*k)) * self.du,
+                HeadContact::Frictionless => {
+                    k_eff[..n_bonds].iter().fold(0.0_f64, |m, k| m.max(*k)) * self.du
+                }
             };
-            let ties_changed = p.contact.is_some()
-                && update_ties(
-                    &self.cands,
-                    self.slip,
-                    &mut self.ties,
-                    &r,
-                    &u_new,
-                    &head_u,
-                    self.gap_tol,
-                    floor,
-                );
-            if !ties_changed && !stones_changed {
-                // A pair left released that now overlaps may engage again
-                // (reached with rigid heads only, which refuse stone contacts
-                // so far: bands return above).
-                let overlapping: Vec<(u32, u32)> = self
-                    .stones
-                    .iter()
-                    .filter(|c| released.contains(&(c.i, c.j)) && c.gap_at(&u_new) < -self.gap_tol)
-                    .map(|c| (c.i, c.j))
-                    .collect();
-                if overlapping.is_empty() {
-                    return Ok(State { u: u_new, f, r });
-                }
-                for key in overlapping {
-                    released.remove(&key);
-                }
+            let ties_changed = update_ties(
+                &self.cands,
+                self.slip,
+                &mut self.ties,
+                &r,
+                &u_new,
+                &head_u,
+                self.gap_tol,
+                floor,
+            );
+            if !ties_changed {
+                return Ok(State { u: u_new, f, r });
             }
+            // A new tie set prescribes other dofs: the stones' passes start
+            // again from its first solve.
+            current = None;
             passes += 1;
             if passes >= 4 * MAX_CONTACT_PASSES {
                 return Err(MarshallError::ContactCycling { step, passes });
@@ -1456,6 +1557,11 @@ impl Stepper<'_, '_> {
     }
 }
 
+/// a + α (b − a), entry by entry.
+fn lerp(a: &[f64], b: &[f64], alpha: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + alpha * (y - x)).collect()
+}
+
 /// Add the force `f` (tension > 0) of the pair `c` to the resisting vector `r`.
 fn add_pair_force(r: &mut [f64], c: &Stone, f: f64) {
     for a in 0..3 {
@@ -1471,9 +1577,13 @@ struct Damage {
     s: Vec<f64>,
     /// Rate-independent elements on the small-strain path with a fixed set
     /// of driven nodes and no stone contacts: the events are found exactly
-    /// (the step is cut) and [`accept`] keeps the energy trace (the
-    /// co-rotational path keeps its own).
+    /// (the step is cut).
     exact: bool,
+    /// Rate-independent elements on the small-strain path with a fixed set
+    /// of driven nodes, with or without stone contacts: [`accept`] keeps the
+    /// energy trace, elements' and engaged contacts' (the co-rotational path
+    /// keeps its own).
+    balance: bool,
     /// `failure.events: all_over`: an event advances every element over its strength.
     all_over: bool,
     /// The energy balance of time-dependent elements ([`Visco`]).
@@ -1534,14 +1644,15 @@ fn last_step(p: &Problem, du: f64) -> usize {
 
 impl Damage {
     /// No element damaged yet; `exact`: the events are cut exactly
-    /// (rate-independent elements with a fixed set of driven nodes).
-    fn new(fl: &Failure, k_ref: &[f64], exact: bool) -> Result<Self, MarshallError> {
+    /// (rate-independent elements with a fixed set of driven nodes, no stone
+    /// contacts); `balance`: [`accept`] keeps the energy trace.
+    fn new(fl: &Failure, k_ref: &[f64], exact: bool, balance: bool) -> Result<Self, MarshallError> {
         let bonds = fl.bonds(k_ref)?;
         let mut trace = Trace::default();
         trace.broken.push(0);
         trace.damaged.push(0);
         trace.stones.push(0);
-        if exact {
+        if balance {
             trace.dissipated.push(0.0);
             trace.stored.push(0.0);
         }
@@ -1550,6 +1661,7 @@ impl Damage {
             s: vec![1.0; bonds.len()],
             bonds,
             exact,
+            balance,
             all_over: fl.config.events == crate::failure::Events::AllOver,
             visco: None,
             peak_step: None,
@@ -1945,22 +2057,6 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
     let mut hist: Vec<History> = (0..els.len())
         .map(|_| History::new(p.relaxation.terms.len()))
         .collect();
-    let mut damage = match p.failure {
-        None => None,
-        Some(fl) => {
-            // Exact events: rate-independent elements and a fixed set of
-            // driven nodes (with rigid heads the contact set may change
-            // within a cut step, so the events are found at the steps' ends).
-            let fixed = p.contact.is_none() && !fl.config.stone_contact;
-            let exact = fixed && rate_independent(p);
-            let mut dm = Damage::new(fl, &k_ref, exact)?;
-            if fixed && viscous_balance(p) {
-                dm.balance_viscous(dt);
-            }
-            Some(dm)
-        }
-    };
-    let last = last_step(p, du);
     // Stone-on-stone contacts: candidates appended to the solves' elements.
     let stones: Vec<Stone> = match p.failure {
         Some(fl) if fl.config.stone_contact => crate::failure::stone::candidates(
@@ -1972,6 +2068,29 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         ),
         _ => Vec::new(),
     };
+    let mut damage = match p.failure {
+        None => None,
+        Some(fl) => {
+            // Exact events: rate-independent elements and a fixed set of
+            // driven nodes (with rigid heads the contact set may change
+            // within a cut step, so the events are found at the steps' ends).
+            let fixed = p.contact.is_none() && !fl.config.stone_contact;
+            let exact = fixed && rate_independent(p);
+            // The energy balance with stone contacts too: their energy is
+            // a function of the state (½ k_s g²). Not when a candidate starts
+            // closed (a pair nearer than its films): it engages in the first
+            // solve with energy no work gave (the state u = 0 is then no
+            // equilibrium).
+            let balance =
+                p.contact.is_none() && rate_independent(p) && stones.iter().all(|c| c.gap >= 0.0);
+            let mut dm = Damage::new(fl, &k_ref, exact, balance)?;
+            if fixed && viscous_balance(p) {
+                dm.balance_viscous(dt);
+            }
+            Some(dm)
+        }
+    };
+    let last = last_step(p, du);
     let mut st = Stepper {
         p,
         net: None,
@@ -2113,7 +2232,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // Events at the fixed head displacement h: the most critical
             // element (all_over: with every other one over its strength),
             // re-solved, until none is over its strength.
-            let mut energy = dm.exact.then(|| stored(&state.f, &k_now, &dm.s));
+            let mut energy = dm
+                .balance
+                .then(|| stored(&state.f, &k_now, &dm.s) + st.contact_energy(&state.u));
             // Found at the step's end: the force before the events, for
             // the late work (Trace::late_work).
             let f_before = (!dm.exact).then(|| st.head_forces(&resisting_of(p, &state)).0);
@@ -2126,7 +2247,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 dm.event(e, curve.u.len(), h, &state.f);
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
                 if let Some(before) = energy {
-                    let after = stored(&state.f, &k_now, &dm.s);
+                    let after = stored(&state.f, &k_now, &dm.s) + st.contact_energy(&state.u);
                     dissipated += before - after;
                     energy = Some(after);
                 }
@@ -2237,9 +2358,11 @@ fn accept(
     curve.push(t, un, ft, fb, count);
     if let Some(dm) = damage {
         dm.record(st.active.iter().filter(|a| **a).count() as u32);
-        if dm.exact {
+        if dm.balance {
             // Rate-independent: k_now is the elements' (undamaged) stiffness.
-            dm.trace.stored.push(stored(&state.f, k_now, &dm.s));
+            dm.trace
+                .stored
+                .push(stored(&state.f, k_now, &dm.s) + st.contact_energy(&state.u));
             dm.trace.dissipated.push(dm.trace.release);
         }
         dm.visco_stored(p, &st.kappa, hist);
@@ -2299,7 +2422,7 @@ fn corotational_path(p: &Problem, record: bool) -> Result<Curve, MarshallError> 
     // not linear between them), f = s f_spring with the damage factor s.
     let mut damage = p
         .failure
-        .map(|fl| Damage::new(fl, &k_ref, false))
+        .map(|fl| Damage::new(fl, &k_ref, false, false))
         .transpose()?;
     // The energy balance (rate-independent elements): the elastic energy
     // of elements and contacts at each point and the release of the events

@@ -166,10 +166,11 @@ pub struct FailureSummary {
     /// each step's state before its events where they are found at the
     /// steps' ends ([`crate::failure::Trace::late_work`]).
     pub external_work_j: f64,
-    /// Elastic energy at the end, J (rate-independent elements with bands:
-    /// small strain without stone contacts, co-rotational with or without
-    /// them; time-dependent elements of positive Prony arms with bands and
-    /// without stone contacts; else `null`).
+    /// Elastic energy at the end, J, of the elements and the engaged stone
+    /// contacts (rate-independent elements with bands or strips, small strain
+    /// or co-rotational, with or without stone contacts; time-dependent
+    /// elements of positive Prony arms with bands or strips and without stone
+    /// contacts; else `null`: rigid heads).
     pub stored_j: Option<f64>,
     /// Energy released by the events, J (same condition).
     pub dissipated_j: Option<f64>,

@@ -403,7 +403,7 @@ pub fn overlap_note(sc: &Scenario, o: &Outcome) -> Option<String> {
                 "without stone contacts (the default) particles pass through each other once their bonds have failed; failure.stone_contact: true keeps them apart, experimental, best with marshall.geometry: corotational for large displacement"
             }
             Boundary::RigidHeads | Boundary::Strips => {
-                "without stone contacts particles pass through each other once their bonds have failed, and rigid heads and loading strips do not take stone contacts yet; read the curve up to the peak"
+                "without stone contacts (the default) particles pass through each other once their bonds have failed; failure.stone_contact: true keeps them apart (experimental; small strain: past the peak the skeleton can jam and the force rise again)"
             }
         }
     } else if sc.marshall.geometry == Geometry::SmallStrain {
