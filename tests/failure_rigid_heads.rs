@@ -214,3 +214,51 @@ fn stone_contacts_with_rigid_heads_keep_the_particles_apart() {
         assert!(f1.peak_force_kn.is_finite() && f1.peak_force_kn > 0.0);
     }
 }
+
+#[test]
+fn energy_balance_with_rigid_heads_converges_with_the_step() {
+    // W (the upper head's work: trapezoids to each step's state before its
+    // events, the lower head fixed) against U (Σ f²/(2 k s) of the
+    // elements) plus D (U's drop at the events' fixed head displacement,
+    // and at the ties' snaps). A tie leaves when the head pulls its
+    // particle, found at a solve's end, so the particle snaps off with the
+    // pull it has reached: that releases ½ P² C (C the compliance it
+    // sees), at the same head displacement, dissipated as an event's
+    // energy is. On the canonical specimen a cluster whose bonds have all
+    // broken (residual stiffness 1e-6 k) is held by the lower head until
+    // 6.86 mm; its snap off (P = 0.037 N, C ≈ 19 m/N) released 0.0135 J,
+    // 1.58e-3 of W, which the balance missed before it counted snaps
+    // (1.58e-3 / 1.56e-3 at 190 / 380 steps). Entries are no snap (the
+    // head has moved onto those particles): an O(Δh²) term of the work.
+    // Measured 2026-12-25 (canonical specimen, `marshall.modulus: table2`,
+    // brittle, to 10 mm): no slip 1.16e-6 / 2.60e-7 / 7.7e-8 at 190 / 380
+    // / 760 steps; frictionless 1.99e-6 / 5.80e-7 / 1.58e-7.
+    // Tolerance: < 5e-6 at 190 steps, and doubling the steps cuts it by > 3.
+    let balance = |slip: &str, steps: usize| {
+        let sc = Scenario::load(
+            None,
+            &[
+                "failure.law=brittle".to_owned(),
+                "marshall.boundary=rigid_heads".to_owned(),
+                "marshall.modulus=table2".to_owned(),
+                format!("marshall.head_contact={slip}"),
+                format!("marshall.steps={steps}"),
+            ],
+        )
+        .unwrap();
+        let o = simulate(&sc).unwrap();
+        let f = o.summary.failure.unwrap();
+        assert!(f.dissipated_j.unwrap() > 0.0 && f.stored_j.unwrap() > 0.0);
+        f.energy_balance
+            .expect("rate-independent elements: a balance with rigid heads too")
+    };
+    for slip in ["no_slip", "frictionless"] {
+        let (coarse, fine) = (balance(slip, 190), balance(slip, 380));
+        eprintln!(
+            "{slip}: |W − U − D|/W = {coarse:.3e} at 190 steps, {fine:.3e} at 380 (ratio {:.2})",
+            coarse / fine
+        );
+        assert!(coarse < 5e-6, "{slip}: {coarse}");
+        assert!(coarse / fine > 3.0, "{slip}: {coarse} → {fine}");
+    }
+}

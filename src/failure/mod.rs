@@ -449,11 +449,12 @@ pub struct Trace {
     pub stage: Vec<u16>,
     /// Final damage ω = 1 − s of each element.
     pub omega: Vec<f64>,
-    /// Energy released by the events up to each point, J (rate-independent
-    /// elements with bands or strips, small strain or co-rotational, with or
-    /// without stone contacts — small strain: none starting closed; time-
-    /// dependent elements of positive Prony arms with bands or strips and
-    /// without stone contacts; empty otherwise: rigid heads).
+    /// Energy released by the events (and, with rigid heads, the ties'
+    /// snaps) up to each point, J (rate-independent elements with bands,
+    /// strips or rigid heads, small strain, or co-rotational with bands,
+    /// with or without stone contacts — small strain: none starting closed;
+    /// time-dependent elements of positive Prony arms with bands or strips
+    /// and without stone contacts; empty otherwise).
     pub dissipated: Vec<f64>,
     /// Elastic energy Σ f²/(2 k s) at each point, plus Σ f²/(2 k_s) = Σ ½ k_s g²
     /// of the engaged stone contacts, or Σ s κ U_ve of time-dependent
@@ -469,8 +470,10 @@ pub struct Trace {
     /// the steps' ends (co-rotational, rigid heads, stone contacts,
     /// time-dependent elements) the curve keeps each step's state after its
     /// events, and the head's work ran to the state before them:
-    /// Σ ½ (F_before − F_after) Δh over those steps. 0 where the step is cut
-    /// at each event (the curve then has both states).
+    /// Σ ½ (F_before − F_after) Δh over those steps, and likewise over the
+    /// ties' snaps with rigid heads (the force still tied against the one
+    /// settled). 0 where the step is cut at each event (the curve then has
+    /// both states).
     pub late_work: f64,
     /// Why the curve ended early, if it did (past `marshall.max_displacement_mm`).
     pub ended: Option<String>,

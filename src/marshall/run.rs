@@ -1037,7 +1037,7 @@ fn prescribed(
 /// let the specimen move rigidly, is no pull) leaves — frictionless heads:
 /// only the most pulled one per pass; a
 /// free candidate whose gap has closed (g < −`gap_tol`) is tied at its
-/// projection onto the head. Returns whether the tie set changed.
+/// projection onto the head. Returns how many particles entered and left.
 #[allow(
     clippy::too_many_arguments,
     reason = "one active-set pass: the candidates, the ties and the state it reads"
@@ -1051,8 +1051,8 @@ fn update_ties(
     head_u: &[[f64; 3]; 2],
     gap_tol: f64,
     force_floor: f64,
-) -> bool {
-    let mut changed = false;
+) -> [usize; 2] {
+    let [mut entered, mut left] = [0, 0];
     // Leave: the head would pull the particle (P·n > 0).
     let pull = |c: &Candidate| -> f64 {
         let i = 3 * c.node as usize;
@@ -1086,7 +1086,7 @@ fn update_ties(
             match ties[i] {
                 Some(_) if leaves(c) => {
                     ties[i] = None;
-                    changed = true;
+                    left += 1;
                 }
                 Some(_) => {}
                 None => {
@@ -1105,13 +1105,13 @@ fn update_ties(
                             anchor,
                             normal: (slip == HeadContact::Frictionless).then_some(c.normal),
                         });
-                        changed = true;
+                        entered += 1;
                     }
                 }
             }
         }
     }
-    changed
+    [entered, left]
 }
 
 /// The state of the stepping loop that every solve of a step shares: the
@@ -1139,9 +1139,32 @@ struct Stepper<'p, 'a> {
     kappa: Vec<f64>,
     decay: crate::solver::viscoelastic::Decay,
     timing: [f64; 3],
+    /// Measure the snaps of the heads' ties ([`Stepper::take_snaps`]): set
+    /// where the energy balance is formed.
+    snaps_on: bool,
+    /// Since the last [`Stepper::take_snaps`]: the energy the ties that
+    /// left released, J, and the head work the curve's trapezoids miss by
+    /// them, J.
+    snaps: [f64; 2],
 }
 
 impl Stepper<'_, '_> {
+    /// The energy released by the ties that left the heads in the solves
+    /// since the last call, and the work the curve's trapezoids miss by
+    /// them (both J; zeros unless `snaps_on`). A tie leaves when the head
+    /// pulls its particle, found at a solve's end: past the instant the
+    /// pull crossed zero, so the particle snaps off with the pull P it has
+    /// reached, releasing the energy between the state still tied and the
+    /// state it settles in at the same head displacement (½ P² C, C the
+    /// compliance it sees: small for a particle held by its bonds, large
+    /// for a cluster whose bonds have broken). Like an event's, that energy
+    /// is dissipated (Trace::release), and the curve, which keeps the
+    /// settled state, misses ½ (F_tied − F_settled) Δh of the head's work
+    /// (Trace::late_work).
+    fn take_snaps(&mut self) -> [f64; 2] {
+        std::mem::take(&mut self.snaps)
+    }
+
     /// The elements likely to change next ([`System::hint`]).
     fn hint(&mut self, elements: Vec<usize>) {
         if let Some(s) = self.sys.as_mut() {
@@ -1356,6 +1379,11 @@ impl Stepper<'_, '_> {
         };
         let n_bonds = k_eff.len();
         let mut passes = 0;
+        // The energy and upper-head force of the last settled state whose
+        // tie set changed in a snap (Stepper::take_snaps), and whether one
+        // has begun in this solve.
+        let mut snapped: Option<(f64, f64)> = None;
+        let mut snapping = false;
         // With stone contacts: the current iterate (displacements, element
         // tensions) from the second pass on for the tie set as it is.
         let mut current: Option<(Vec<f64>, Vec<f64>)> = None;
@@ -1517,7 +1545,19 @@ impl Stepper<'_, '_> {
                     k_eff[..n_bonds].iter().fold(0.0_f64, |m, k| m.max(*k)) * self.du
                 }
             };
-            let ties_changed = update_ties(
+            // The settled state after a pass of a snap: its energy and
+            // missed work (Stepper::take_snaps).
+            let energy_force = self.snaps_on.then(|| {
+                (
+                    stored(&f, k_now, s) + self.contact_energy(&u_new),
+                    self.head_forces(&r).0,
+                )
+            });
+            if let (Some((e0, f0)), Some((e1, f1))) = (snapped.take(), energy_force) {
+                self.snaps[0] += e0 - e1;
+                self.snaps[1] += 0.5 * (f0 - f1) * self.du;
+            }
+            let [entered, left] = update_ties(
                 &self.cands,
                 self.slip,
                 &mut self.ties,
@@ -1527,8 +1567,18 @@ impl Stepper<'_, '_> {
                 self.gap_tol,
                 floor,
             );
-            if !ties_changed {
+            if entered + left == 0 {
                 return Ok(State { u: u_new, f, r });
+            }
+            // A snap begins with a pass where ties only leave, at this head
+            // displacement; every pass after it is part of it (a particle
+            // that snapped off may meet the head again elsewhere). Entries
+            // before it are no snap: the head has moved onto those
+            // particles, which are put back on it, an O(Δh²) term of the
+            // work.
+            snapping |= entered == 0;
+            if snapping {
+                snapped = energy_force;
             }
             // A new tie set prescribes other dofs: the stones' passes start
             // again from its first solve.
@@ -1579,10 +1629,11 @@ struct Damage {
     /// of driven nodes and no stone contacts: the events are found exactly
     /// (the step is cut).
     exact: bool,
-    /// Rate-independent elements on the small-strain path with a fixed set
-    /// of driven nodes, with or without stone contacts: [`accept`] keeps the
-    /// energy trace, elements' and engaged contacts' (the co-rotational path
-    /// keeps its own).
+    /// Rate-independent elements on the small-strain path (bands, strips or
+    /// rigid heads, with or without stone contacts): [`accept`] keeps the
+    /// energy trace, elements' and engaged contacts', with the ties' snaps
+    /// ([`Stepper::take_snaps`]) in the released energy (the co-rotational
+    /// path keeps its own).
     balance: bool,
     /// `failure.events: all_over`: an event advances every element over its strength.
     all_over: bool,
@@ -2080,9 +2131,9 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // a function of the state (½ k_s g²). Not when a candidate starts
             // closed (a pair nearer than its films): it engages in the first
             // solve with energy no work gave (the state u = 0 is then no
-            // equilibrium).
-            let balance =
-                p.contact.is_none() && rate_independent(p) && stones.iter().all(|c| c.gap >= 0.0);
+            // equilibrium). With rigid heads too: the ties' snaps are
+            // dissipated (Stepper::take_snaps).
+            let balance = rate_independent(p) && stones.iter().all(|c| c.gap >= 0.0);
             let mut dm = Damage::new(fl, &k_ref, exact, balance)?;
             if fixed && viscous_balance(p) {
                 dm.balance_viscous(dt);
@@ -2107,6 +2158,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         kappa,
         decay,
         timing: [0.0; 3],
+        snaps_on: damage.as_ref().is_some_and(|d| d.balance),
+        snaps: [0.0; 2],
     };
     st.set_stones(stones);
     let bar = long_run(p).then(|| crate::progress::bar(last as u64, "load steps"));
@@ -2162,6 +2215,13 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
         loop {
             let s = damage.as_ref().map_or(&no_damage, |d| &d.s);
             let trial = solve_or_end!(st.solve(un, &k_now, s, &u, &hist, n), n, 'steps);
+            // The ties' snaps as the head moved (those of the events' solves
+            // at a fixed head are in the events' released energy).
+            let [snap, missed] = st.take_snaps();
+            if let Some(dm) = damage.as_mut().filter(|d| d.balance) {
+                dm.trace.release += snap;
+                dm.trace.late_work += missed;
+            }
             let Some(dm) = damage.as_mut() else {
                 u = accept(p, &mut hist, &st, trial, &mut curve, t, un, &k_now, None);
                 break;
@@ -2246,6 +2306,8 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 dm.visco_trial(|| elongations(p, &state.u));
                 dm.event(e, curve.u.len(), h, &state.f);
                 state = solve_or_end!(st.solve(h, &k_now, &dm.s, &u, &hist, n), n, 'steps);
+                // A snap at the fixed head is in this event's released energy.
+                st.take_snaps();
                 if let Some(before) = energy {
                     let after = stored(&state.f, &k_now, &dm.s) + st.contact_energy(&state.u);
                     dissipated += before - after;

@@ -167,12 +167,13 @@ pub struct FailureSummary {
     /// steps' ends ([`crate::failure::Trace::late_work`]).
     pub external_work_j: f64,
     /// Elastic energy at the end, J, of the elements and the engaged stone
-    /// contacts (rate-independent elements with bands or strips, small strain
-    /// or co-rotational, with or without stone contacts; time-dependent
-    /// elements of positive Prony arms with bands or strips and without stone
-    /// contacts; else `null`: rigid heads).
+    /// contacts (rate-independent elements with bands, strips or rigid heads
+    /// on the small-strain path, or with bands co-rotational, with or without
+    /// stone contacts; time-dependent elements of positive Prony arms with
+    /// bands or strips and without stone contacts; else `null`).
     pub stored_j: Option<f64>,
-    /// Energy released by the events, J (same condition).
+    /// Energy released by the events and, with rigid heads, by the ties'
+    /// snaps, J (same condition).
     pub dissipated_j: Option<f64>,
     /// Energy the matrix's dashpots dissipated, J (time-dependent elements
     /// of positive Prony moduli — `readings.prony_form: relaxation` —,
