@@ -218,7 +218,7 @@ fn stone_contacts_with_rigid_heads_keep_the_particles_apart() {
 #[test]
 fn energy_balance_with_rigid_heads_converges_with_the_step() {
     // W (the upper head's work: trapezoids to each step's state before its
-    // events, the lower head fixed) against U (Σ f²/(2 k s) of the
+    // events and its ties' snaps, the lower head fixed) against U (Σ f²/(2 k s) of the
     // elements) plus D (U's drop at the events' fixed head displacement,
     // and at the ties' snaps). A tie leaves when the head pulls its
     // particle, found at a solve's end, so the particle snaps off with the
@@ -227,12 +227,14 @@ fn energy_balance_with_rigid_heads_converges_with_the_step() {
     // energy is. On the canonical specimen a cluster whose bonds have all
     // broken (residual stiffness 1e-6 k) is held by the lower head until
     // 6.86 mm; its snap off (P = 0.037 N, C ≈ 19 m/N) released 0.0135 J,
-    // 1.58e-3 of W, which the balance missed before it counted snaps
-    // (1.58e-3 / 1.56e-3 at 190 / 380 steps). Entries are no snap (the
-    // head has moved onto those particles): an O(Δh²) term of the work.
+    // 1.58e-3 of W, which the balance missed when formed without the snaps
+    // (1.58e-3 / 1.56e-3 at 190 / 380 steps, with a temporary switch, not
+    // kept). Entries before a snap are no snap (the head has moved onto
+    // those particles): an O(Δh²) term of the work. The curve must reach
+    // past 6.86 mm for the no-slip run to hold that snap.
     // Measured 2026-12-25 (canonical specimen, `marshall.modulus: table2`,
     // brittle, to 10 mm): no slip 1.16e-6 / 2.60e-7 / 7.7e-8 at 190 / 380
-    // / 760 steps; frictionless 1.99e-6 / 5.80e-7 / 1.58e-7.
+    // / 760 steps; frictionless 2.10e-6 / 5.80e-7 / 1.58e-7.
     // Tolerance: < 5e-6 at 190 steps, and doubling the steps cuts it by > 3.
     let balance = |slip: &str, steps: usize| {
         let sc = Scenario::load(
@@ -249,6 +251,9 @@ fn energy_balance_with_rigid_heads_converges_with_the_step() {
         let o = simulate(&sc).unwrap();
         let f = o.summary.failure.unwrap();
         assert!(f.dissipated_j.unwrap() > 0.0 && f.stored_j.unwrap() > 0.0);
+        if slip == "no_slip" {
+            assert!(f.end_displacement_mm > 6.9, "{}", f.end_displacement_mm);
+        }
         f.energy_balance
             .expect("rate-independent elements: a balance with rigid heads too")
     };

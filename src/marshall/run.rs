@@ -1570,13 +1570,14 @@ impl Stepper<'_, '_> {
             if entered + left == 0 {
                 return Ok(State { u: u_new, f, r });
             }
-            // A snap begins with a pass where ties only leave, at this head
+            // A snap begins with a pass where ties leave, at this head
             // displacement; every pass after it is part of it (a particle
             // that snapped off may meet the head again elsewhere). Entries
-            // before it are no snap: the head has moved onto those
+            // in passes before it are no snap: the head has moved onto those
             // particles, which are put back on it, an O(Δh²) term of the
-            // work.
-            snapping |= entered == 0;
+            // work; entries in the pass that begins it are counted with it
+            // (their terms are O(Δh²) too).
+            snapping |= left > 0;
             if snapping {
                 snapped = energy_force;
             }
@@ -1774,6 +1775,16 @@ impl Damage {
 
     /// Balance the time-dependent elements' energy ([`Visco`]) from now on,
     /// steps of length `dt`.
+    /// The ties' snaps of an accepted step ([`Stepper::take_snaps`]): their
+    /// energy released, their missed head work late (where the balance is
+    /// formed).
+    fn add_snaps(&mut self, [snap, missed]: [f64; 2]) {
+        if self.balance {
+            self.trace.release += snap;
+            self.trace.late_work += missed;
+        }
+    }
+
     fn balance_viscous(&mut self, dt: f64) {
         self.trace.stored.push(0.0);
         self.trace.dissipated.push(0.0);
@@ -2216,17 +2227,16 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             let s = damage.as_ref().map_or(&no_damage, |d| &d.s);
             let trial = solve_or_end!(st.solve(un, &k_now, s, &u, &hist, n), n, 'steps);
             // The ties' snaps as the head moved (those of the events' solves
-            // at a fixed head are in the events' released energy).
-            let [snap, missed] = st.take_snaps();
-            if let Some(dm) = damage.as_mut().filter(|d| d.balance) {
-                dm.trace.release += snap;
-                dm.trace.late_work += missed;
-            }
+            // at a fixed head are in the events' released energy), counted
+            // when the step is accepted (a step that ends the curve leaves
+            // none).
+            let snaps = st.take_snaps();
             let Some(dm) = damage.as_mut() else {
                 u = accept(p, &mut hist, &st, trial, &mut curve, t, un, &k_now, None);
                 break;
             };
             let Some(crit) = dm.critical(&trial.f) else {
+                dm.add_snaps(snaps);
                 u = accept(
                     p,
                     &mut hist,
@@ -2317,6 +2327,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 next = first_over(&top);
             }
             dm.trace.release += dissipated;
+            dm.add_snaps(snaps);
             let th = if dm.exact { time_at(h) } else { t };
             u = accept(
                 p,

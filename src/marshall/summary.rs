@@ -164,7 +164,8 @@ pub struct FailureSummary {
     pub overlap_at_end_mm: f64,
     /// External work ∫ F du along the path, J: the curve's trapezoids, to
     /// each step's state before its events where they are found at the
-    /// steps' ends ([`crate::failure::Trace::late_work`]).
+    /// steps' ends, and with rigid heads before the ties' snaps
+    /// ([`crate::failure::Trace::late_work`]).
     pub external_work_j: f64,
     /// Elastic energy at the end, J, of the elements and the engaged stone
     /// contacts (rate-independent elements with bands, strips or rigid heads
