@@ -1240,19 +1240,22 @@ impl Stepper<'_, '_> {
         ))
     }
 
-    /// Elastic energy Σ ½ k_s g² of the engaged stone contacts at the
-    /// displacements `u`, J (g < 0 closed; small-strain gap
-    /// [`Stone::gap_at`]; 0 without contacts).
-    fn contact_energy(&self, u: &[f64]) -> f64 {
-        self.stones
-            .iter()
-            .zip(&self.active)
-            .filter(|(_, on)| **on)
-            .map(|(c, _)| {
-                let g = c.gap_at(u);
-                0.5 * c.k * g * g
-            })
-            .sum()
+    /// Elastic energy of a state, J: the elements' Σ f²/(2 k s) ([`stored`],
+    /// tensions `f`, stiffness `k_now`, factors `s`) plus Σ ½ k_s g² of the
+    /// engaged stone contacts at the displacements `u` (g < 0 closed;
+    /// small-strain gap [`Stone::gap_at`]; 0 without contacts).
+    fn stored_energy(&self, f: &[f64], k_now: &[f64], s: &[f64], u: &[f64]) -> f64 {
+        stored(f, k_now, s)
+            + self
+                .stones
+                .iter()
+                .zip(&self.active)
+                .filter(|(_, on)| **on)
+                .map(|(c, _)| {
+                    let g = c.gap_at(u);
+                    0.5 * c.k * g * g
+                })
+                .sum::<f64>()
     }
 }
 
@@ -1545,15 +1548,13 @@ impl Stepper<'_, '_> {
                     k_eff[..n_bonds].iter().fold(0.0_f64, |m, k| m.max(*k)) * self.du
                 }
             };
-            // The settled state after a pass of a snap: its energy and
-            // missed work (Stepper::take_snaps).
-            let energy_force = self.snaps_on.then(|| {
-                (
-                    stored(&f, k_now, s) + self.contact_energy(&u_new),
-                    self.head_forces(&r).0,
-                )
-            });
-            if let (Some((e0, f0)), Some((e1, f1))) = (snapped.take(), energy_force) {
+            // The upper head's force with the ties this state was solved
+            // with (read before they change), for a snap's missed work; the
+            // energy only where a snap needs it (Stepper::take_snaps).
+            let head_force = self.snaps_on.then(|| self.head_forces(&r).0);
+            // The settled state after a pass of a snap closes that pass.
+            if let (Some((e0, f0)), Some(f1)) = (snapped.take(), head_force) {
+                let e1 = self.stored_energy(&f, k_now, s, &u_new);
                 self.snaps[0] += e0 - e1;
                 self.snaps[1] += 0.5 * (f0 - f1) * self.du;
             }
@@ -1579,7 +1580,7 @@ impl Stepper<'_, '_> {
             // (their terms are O(Δh²) too).
             snapping |= left > 0;
             if snapping {
-                snapped = energy_force;
+                snapped = head_force.map(|fh| (self.stored_energy(&f, k_now, s, &u_new), fh));
             }
             // A new tie set prescribes other dofs: the stones' passes start
             // again from its first solve.
@@ -1773,8 +1774,6 @@ impl Damage {
         });
     }
 
-    /// Balance the time-dependent elements' energy ([`Visco`]) from now on,
-    /// steps of length `dt`.
     /// The ties' snaps of an accepted step ([`Stepper::take_snaps`]): their
     /// energy released, their missed head work late (where the balance is
     /// formed).
@@ -1785,6 +1784,8 @@ impl Damage {
         }
     }
 
+    /// Balance the time-dependent elements' energy ([`Visco`]) from now on,
+    /// steps of length `dt`.
     fn balance_viscous(&mut self, dt: f64) {
         self.trace.stored.push(0.0);
         self.trace.dissipated.push(0.0);
@@ -2304,7 +2305,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
             // re-solved, until none is over its strength.
             let mut energy = dm
                 .balance
-                .then(|| stored(&state.f, &k_now, &dm.s) + st.contact_energy(&state.u));
+                .then(|| st.stored_energy(&state.f, &k_now, &dm.s, &state.u));
             // Found at the step's end: the force before the events, for
             // the late work (Trace::late_work).
             let f_before = (!dm.exact).then(|| st.head_forces(&resisting_of(p, &state)).0);
@@ -2319,7 +2320,7 @@ pub fn run_stepping(p: &Problem) -> Result<Curve, MarshallError> {
                 // A snap at the fixed head is in this event's released energy.
                 st.take_snaps();
                 if let Some(before) = energy {
-                    let after = stored(&state.f, &k_now, &dm.s) + st.contact_energy(&state.u);
+                    let after = st.stored_energy(&state.f, &k_now, &dm.s, &state.u);
                     dissipated += before - after;
                     energy = Some(after);
                 }
@@ -2435,7 +2436,7 @@ fn accept(
             // Rate-independent: k_now is the elements' (undamaged) stiffness.
             dm.trace
                 .stored
-                .push(stored(&state.f, k_now, &dm.s) + st.contact_energy(&state.u));
+                .push(st.stored_energy(&state.f, k_now, &dm.s, &state.u));
             dm.trace.dissipated.push(dm.trace.release);
         }
         dm.visco_stored(p, &st.kappa, hist);
